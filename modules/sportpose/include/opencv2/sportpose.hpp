@@ -1,0 +1,28 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#ifndef OPENCV_SPORTPOSE_HPP
+#define OPENCV_SPORTPOSE_HPP
+
+#include "opencv2/sportpose/errors.hpp"
+#include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/floor_calibrator.hpp"
+
+/**
+@defgroup sportpose 3D posing of sports players from uncalibrated monocular footage
+
+This module recovers the 3D motion of sports players from old, uncalibrated, single-camera TV footage and
+photos, following the viewpoint-dependent posing method of @cite Unzueta2014. A user marks, on a few key-frames,
+the four image corners of a floor rectangle of known size and the 2D key-points of each player; from these the
+module calibrates the camera, fits a constrained kinematic body model to every player and fills the frames in
+between.
+
+Conventions (the same in every class and file):
+- units are metres, seconds and pixels; angles are radians;
+- the world frame is right-handed with **Z up**; the floor is the plane Z = 0 and players stand at Z >= 0;
+- cameras are OpenCV pinholes without distortion: \f$x_{cam} = R X_{world} + t\f$;
+- quaternions are written [w, x, y, z].
+
+The main classes:
+- cv::sportpose::FloorCalibrator — camera from the image of a floor rectangle (paper section 3.2).
+*/
+
+#endif

@@ -1,0 +1,74 @@
+// This file is part of sportpose. Shared pieces of the command-line tool.
+#include "cli_common.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+
+#include <unistd.h>
+
+namespace sportpose_cli {
+
+double parseNumber(const std::string& text, const std::string& what)
+{
+    const char* begin = text.c_str();
+    char* end = nullptr;
+    const double value = std::strtod(begin, &end);
+    if (text.empty() || end != begin + text.size())
+        throw CliError(what + ": '" + text + "' is not a number");
+    if (!std::isfinite(value))
+        throw CliError(what + ": '" + text + "' is not a finite number");
+    return value;
+}
+
+std::vector<double> Args::numbers(const std::string& option, int count)
+{
+    std::vector<double> out;
+    for (int i = 0; i < count; ++i)
+    {
+        if (empty() || (words_[pos_].rfind("--", 0) == 0 && words_[pos_].size() > 2 &&
+                        !std::isdigit((unsigned char)words_[pos_][2])))
+            throw CliError(option + ": expects " + std::to_string(count) + " numbers, got " + std::to_string(i));
+        out.push_back(parseNumber(next(), option));
+    }
+    return out;
+}
+
+std::string Args::value(const std::string& option)
+{
+    if (empty())
+        throw CliError(option + ": expects a value");
+    return next();
+}
+
+void writeFileAtomically(const std::string& path, const std::string& text)
+{
+    const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out)
+            throw CliError(path + ": cannot open for writing");
+        out << text;
+        out.flush();
+        if (!out)
+        {
+            std::remove(tmp.c_str());
+            throw CliError(path + ": write failed");
+        }
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+    {
+        std::remove(tmp.c_str());
+        throw CliError(path + ": cannot rename the temporary file into place");
+    }
+}
+
+// nlohmann::json writes NaN as null already; infinities too. Keep the output compact and one object.
+void printJson(const nlohmann::json& object)
+{
+    std::cout << object.dump() << std::endl;
+}
+
+}  // namespace sportpose_cli

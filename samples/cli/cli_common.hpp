@@ -1,0 +1,69 @@
+// This file is part of sportpose. Shared pieces of the command-line tool: arguments, exit codes, output.
+#ifndef SPORTPOSE_CLI_COMMON_HPP
+#define SPORTPOSE_CLI_COMMON_HPP
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace sportpose_cli {
+
+//! Exit codes of CONTRACT section 3.
+enum ExitCode
+{
+    EXIT_OK = 0,
+    EXIT_BAD_INPUT = 2,
+    EXIT_UNSOLVABLE = 3
+};
+
+//! Thrown for bad usage or bad input; main() prints `error: <what>` and exits with `code`.
+struct CliError : std::runtime_error
+{
+    CliError(const std::string& message, int exit_code = EXIT_BAD_INPUT)
+        : std::runtime_error(message), code(exit_code) {}
+    int code;
+};
+
+//! The words after the command name, consumed left to right.
+class Args
+{
+public:
+    explicit Args(std::vector<std::string> words) : words_(std::move(words)) {}
+    bool empty() const { return pos_ >= words_.size(); }
+    std::string next() { return words_.at(pos_++); }
+    //! The next `count` words as finite numbers, for option `option`.
+    std::vector<double> numbers(const std::string& option, int count);
+    //! The next word, which must exist, for option `option`.
+    std::string value(const std::string& option);
+
+private:
+    std::vector<std::string> words_;
+    size_t pos_ = 0;
+};
+
+//! Parses a finite number or throws CliError naming `what`.
+double parseNumber(const std::string& text, const std::string& what);
+
+//! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
+void writeFileAtomically(const std::string& path, const std::string& text);
+
+//! Prints a JSON object on stdout, with NaN written as null.
+void printJson(const nlohmann::json& object);
+
+//! A Vec/Matx-like sequence of doubles as a JSON array.
+template <typename T>
+nlohmann::json jsonArray(const T& values, int n)
+{
+    nlohmann::json a = nlohmann::json::array();
+    for (int i = 0; i < n; ++i)
+        a.push_back(values[i]);
+    return a;
+}
+
+int runCalibrate(Args& args);
+
+}  // namespace sportpose_cli
+
+#endif

@@ -1,0 +1,81 @@
+// This file is part of sportpose. `sportpose <command> ...`: the command-line tool (CONTRACT section 3).
+#include <iostream>
+#include <map>
+
+#include <opencv2/core/utility.hpp>
+#include <opencv2/sportpose.hpp>
+
+#include "cli_common.hpp"
+
+using namespace sportpose_cli;
+
+namespace {
+
+struct Command
+{
+    int (*run)(Args&);
+    const char* summary;
+};
+
+const std::map<std::string, Command>& commands()
+{
+    static const std::map<std::string, Command> table = {
+        {"calibrate", {runCalibrate, "camera from one image of a floor rectangle"}},
+    };
+    return table;
+}
+
+void printUsage(std::ostream& out)
+{
+    out << "usage: sportpose <command> [options]\n\n"
+           "3D motion of sports players from uncalibrated single-camera footage.\n\ncommands:\n";
+    for (const auto& c : commands())
+        out << "  " << c.first << std::string(12 - c.first.size(), ' ') << c.second.summary << "\n";
+    out << "\n'sportpose <command> --help' describes a command.\n"
+           "exit codes: 0 success, 2 bad usage or input, 3 unsolvable geometry\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    // Errors are ours to print, once, as `error: ...`.
+    cv::redirectError([](int, const char*, const char*, const char*, int, void*) { return 0; });
+    if (argc < 2)
+    {
+        printUsage(std::cerr);
+        return EXIT_BAD_INPUT;
+    }
+    const std::string name = argv[1];
+    if (name == "--help" || name == "-h" || name == "help")
+    {
+        printUsage(std::cout);
+        return EXIT_OK;
+    }
+    const auto it = commands().find(name);
+    if (it == commands().end())
+    {
+        std::cerr << "error: unknown command '" << name << "' (see sportpose --help)\n";
+        return EXIT_BAD_INPUT;
+    }
+    Args args(std::vector<std::string>(argv + 2, argv + argc));
+    try
+    {
+        return it->second.run(args);
+    }
+    catch (const CliError& e)
+    {
+        std::cerr << "error: " << e.what() << "\n";
+        return e.code;
+    }
+    catch (const cv::Exception& e)
+    {
+        std::cerr << "error: " << e.err << "\n";
+        return cv::sportpose::isUnsolvableGeometry(e) ? EXIT_UNSOLVABLE : EXIT_BAD_INPUT;
+    }
+    catch (const std::exception& e)
+    {
+        std::cerr << "error: " << e.what() << "\n";
+        return EXIT_BAD_INPUT;
+    }
+}

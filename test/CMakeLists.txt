@@ -1,0 +1,26 @@
+# GoogleTest suite (Debian ships no opencv_ts): one binary from every test/test_<concept>.cpp.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(sportpose_test ${sportpose_test_sources})
+target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest::gtest_main Eigen3::Eigen
+                                             PkgConfig::NLOPT)
+target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                                                  ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
+get_filename_component(sportpose_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+target_compile_definitions(sportpose_test PRIVATE
+  SPORTPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SPORTPOSE_SHARED_DATA_DIR="${sportpose_shared_data}"
+  $<$<TARGET_EXISTS:sportpose>:SPORTPOSE_CLI="$<TARGET_FILE:sportpose>">)
+if(TARGET sportpose)
+  add_dependencies(sportpose_test sportpose)
+endif()
+# One ctest entry per TEST, so that `ctest -j` spreads them over the cores.
+gtest_discover_tests(sportpose_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# A consumer project built against the installed tree: find_package(opencv_sportpose) must work.
+add_test(NAME Sportpose_Install.consumer_project
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(Sportpose_Install.consumer_project PROPERTIES TIMEOUT 600)
