@@ -4,3 +4,10 @@ file(GLOB sportpose_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cl
 add_executable(sportpose ${sportpose_cli_sources})
 target_link_libraries(sportpose PRIVATE opencv_sportpose nlohmann_json::nlohmann_json)
 install(TARGETS sportpose RUNTIME DESTINATION bin)
+
+# Accuracy of FloorCalibrator on the real data in ../shared/data (doc/accuracy.md): the folder is an argument.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_calibration.cpp)
+  find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
+  add_executable(sportpose_eval_calibration eval_calibration.cpp)
+  target_link_libraries(sportpose_eval_calibration PRIVATE opencv_sportpose opencv_calib3d nlohmann_json::nlohmann_json)
+endif()

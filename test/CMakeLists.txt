@@ -1,11 +1,12 @@
 # GoogleTest suite (Debian ships no opencv_ts): one binary from every test/test_<concept>.cpp.
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(sportpose_test ${sportpose_test_sources})
 target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest::gtest_main Eigen3::Eigen
-                                             PkgConfig::NLOPT)
+                                             PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
 get_filename_component(sportpose_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
