@@ -1,0 +1,728 @@
+// This file is part of sportpose. FloorCalibrator's accuracy on real data (doc/accuracy.md):
+//
+//   sportpose_eval_calibration DATA_DIR [--json]
+//
+// DATA_DIR is the shared research data folder (../shared/data): its licences keep it out of the project, so the
+// tool reads it from wherever it is. Two measurements:
+//  1. the OpenCV left chessboard views: the 4 outer inner corners of each (an 8 x 5 square rectangle),
+//     undistorted with left_intrinsics.yml, principal point from it, focal compared with its fx;
+//  2. the World Cup 2014 ground-truth homographies: every goal area fully inside the image is calibrated from
+//     its 4 corners, and the whole visible pitch (1 m grid) is reprojected against the ground truth.
+// Exit 0 after printing the figures (whether or not the targets are met), 2 when the data cannot be read.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/sportpose.hpp>
+
+namespace sp = cv::sportpose;
+using nlohmann::json;
+
+namespace {
+
+const char* kUsage =
+    "usage: sportpose_eval_calibration DATA_DIR [--json]\n\n"
+    "Measures FloorCalibrator on real data: DATA_DIR/calib/chessboard (focal error of the 13 OpenCV left views\n"
+    "from the 4 outer inner corners) and DATA_DIR/field/worldcup2014 (whole-pitch reprojection error of the\n"
+    "camera calibrated from each fully visible goal area). Prints a table, or one JSON object with --json.\n";
+
+// Targets of issue 2, item 8.
+const double kChessboardTargetPct = 0.75;  // median |focal error|, percent
+const double kWorldCupTargetPx = 8.8;      // median whole-pitch reprojection error, pixels
+const double kMetresPerYard = 0.9144;
+
+struct DataError : std::runtime_error
+{
+    using std::runtime_error::runtime_error;
+};
+
+json readJsonFile(const std::string& path)
+{
+    std::ifstream in(path);
+    if (!in)
+        throw DataError(path + ": cannot be opened");
+    try
+    {
+        return json::parse(in);
+    }
+    catch (const json::exception& e)
+    {
+        throw DataError(path + ": not valid JSON (" + e.what() + ")");
+    }
+}
+
+cv::Point2d jsonPoint(const json& p, const std::string& what)
+{
+    if (!p.is_array() || p.size() != 2 || !p[0].is_number() || !p[1].is_number())
+        throw DataError(what + ": expected a point [x, y]");
+    return cv::Point2d(p[0].get<double>(), p[1].get<double>());
+}
+
+cv::Matx33d jsonMatrix(const json& m, const std::string& what)
+{
+    if (!m.is_array() || m.size() != 3)
+        throw DataError(what + ": expected a 3x3 matrix");
+    cv::Matx33d H;
+    for (int r = 0; r < 3; ++r)
+    {
+        if (!m[r].is_array() || m[r].size() != 3)
+            throw DataError(what + ": expected a 3x3 matrix");
+        for (int c = 0; c < 3; ++c)
+        {
+            if (!m[r][c].is_number())
+                throw DataError(what + ": matrix entries must be numbers");
+            H(r, c) = m[r][c].get<double>();
+        }
+    }
+    return H;
+}
+
+//! Quantile with linear interpolation between order statistics (numpy's default).
+double quantile(std::vector<double> v, double q)
+{
+    if (v.empty())
+        return std::numeric_limits<double>::quiet_NaN();
+    std::sort(v.begin(), v.end());
+    const double pos = q * (v.size() - 1);
+    const size_t lo = (size_t)std::floor(pos), hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
+double mean(const std::vector<double>& v)
+{
+    if (v.empty())
+        return std::numeric_limits<double>::quiet_NaN();
+    double s = 0;
+    for (double x : v)
+        s += x;
+    return s / v.size();
+}
+
+struct Summary
+{
+    int count = 0;
+    double median = NAN, mean = NAN, p90 = NAN, max = NAN;
+};
+
+Summary summarise(const std::vector<double>& v)
+{
+    Summary s;
+    s.count = (int)v.size();
+    if (v.empty())
+        return s;
+    s.median = quantile(v, 0.5);
+    s.mean = mean(v);
+    s.p90 = quantile(v, 0.9);
+    s.max = *std::max_element(v.begin(), v.end());
+    return s;
+}
+
+json toJson(const Summary& s)
+{
+    return {{"count", s.count}, {"median", s.median}, {"mean", s.mean}, {"p90", s.p90}, {"max", s.max}};
+}
+
+std::string fmt(double x, int precision)
+{
+    if (!std::isfinite(x))
+        return "-";
+    std::ostringstream o;
+    o << std::fixed << std::setprecision(precision) << x;
+    return o.str();
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// 1. Chessboard
+
+struct ChessboardView
+{
+    std::string name;
+    double focal = NAN, focal_std = NAN, rms = NAN;
+    double error_pct = NAN;      // signed, (f - fx) / fx
+    double focal_all54 = NAN;    // the same view from all 54 corners (calibrateFloorPoints), for comparison
+    std::string failure;         // non-empty when the calibrator refused the view
+};
+
+struct ChessboardResult
+{
+    double reference_fx = NAN;
+    cv::Point2d principal_point;
+    std::vector<ChessboardView> views;
+    Summary abs_error_pct;       // |focal error| over the solved views, percent
+    Summary abs_error_pct_all54;
+    double joint_focal = NAN, joint_focal_std = NAN;  // the 13 views' 4 corners jointly (calibrateViews)
+    int within_2_sigma = 0;
+};
+
+ChessboardResult evalChessboard(const std::string& dir)
+{
+    const std::string yml = dir + "/left_intrinsics.yml";
+    cv::Mat K, dist;
+    cv::Size image_size;
+    {
+        cv::FileStorage fs;
+        try
+        {
+            fs.open(yml, cv::FileStorage::READ);
+        }
+        catch (const cv::Exception&)
+        {
+        }
+        if (!fs.isOpened())
+            throw DataError(yml + ": cannot be opened");
+        fs["camera_matrix"] >> K;
+        fs["distortion_coefficients"] >> dist;
+        image_size = cv::Size((int)fs["image_width"], (int)fs["image_height"]);
+        if (K.rows != 3 || K.cols != 3 || dist.empty() || image_size.width <= 0 || image_size.height <= 0)
+            throw DataError(yml + ": camera_matrix, distortion_coefficients, image_width or image_height missing");
+        K.convertTo(K, CV_64F);
+        dist.convertTo(dist, CV_64F);
+    }
+
+    const std::string corners_path = dir + "/DERIVED_chessboard_corners_9x6.json";
+    const json doc = readJsonFile(corners_path);
+    if (!doc.contains("images") || !doc["images"].is_object())
+        throw DataError(corners_path + ": no \"images\" object");
+    const double square = doc.value("square_size_m_as_in_left_intrinsics_yml", 0.025);
+
+    ChessboardResult result;
+    result.reference_fx = K.at<double>(0, 0);
+    result.principal_point = cv::Point2d(K.at<double>(0, 2), K.at<double>(1, 2));
+
+    sp::FloorCalibrator::Params params;
+    params.image_size = image_size;
+    params.use_principal_point = true;
+    params.principal_point = result.principal_point;
+    const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
+
+    // Board frame: corner (i, j) of the 9 x 6 grid at (i, j) squares; the outer inner corners 0, 8, 53, 45 go
+    // round an 8 x 5 square rectangle.
+    const int cols = 9, rows = 6;
+    const int outer[4] = {0, cols - 1, cols * rows - 1, cols * (rows - 1)};
+    const cv::Size2d rect_size(square * (cols - 1), square * (rows - 1));
+    std::vector<cv::Point2d> board_points;
+    for (int j = 0; j < rows; ++j)
+        for (int i = 0; i < cols; ++i)
+            board_points.emplace_back(square * i, square * j);
+
+    std::vector<std::vector<cv::Point2d>> joint_image, joint_floor;
+    std::vector<double> abs_errors, abs_errors_all;
+    for (auto it = doc["images"].begin(); it != doc["images"].end(); ++it)
+    {
+        if (it.key().rfind("left", 0) != 0)
+            continue;
+        const json& pts = it.value();
+        if (!pts.is_array() || pts.size() != (size_t)(cols * rows))
+            throw DataError(corners_path + ": " + it.key() + ": expected 54 corners");
+        std::vector<cv::Point2d> distorted;
+        for (size_t k = 0; k < pts.size(); ++k)
+            distorted.push_back(jsonPoint(pts[k], corners_path + ": " + it.key()));
+        std::vector<cv::Point2d> undistorted;
+        // P = K keeps the undistorted points in pixels of the same camera.
+        cv::undistortPoints(distorted, undistorted, K, dist, cv::noArray(), K);
+
+        ChessboardView view;
+        view.name = it.key();
+        std::vector<cv::Point2d> corners;
+        for (int k : outer)
+            corners.push_back(undistorted[k]);
+        try
+        {
+            const sp::FloorCalibration c = calibrator->calibrate(corners, rect_size);
+            view.focal = c.camera.fx;
+            view.focal_std = c.focal_std_px;
+            view.rms = c.rms_px;
+            view.error_pct = 100.0 * (view.focal - result.reference_fx) / result.reference_fx;
+            abs_errors.push_back(std::abs(view.error_pct));
+            if (std::abs(view.focal - result.reference_fx) <= 2 * view.focal_std)
+                ++result.within_2_sigma;
+            joint_image.push_back(corners);
+            joint_floor.push_back(sp::rectangleFloorPoints(rect_size));
+        }
+        catch (const cv::Exception& e)
+        {
+            view.failure = e.err;
+        }
+        try
+        {
+            // The calibrator takes its homography's general position from the first four points: the outer
+            // corners first, then the other 50.
+            std::vector<cv::Point2d> image_all, floor_all;
+            for (int k : outer)
+            {
+                image_all.push_back(undistorted[k]);
+                floor_all.push_back(board_points[k]);
+            }
+            for (int k = 0; k < cols * rows; ++k)
+                if (std::find(std::begin(outer), std::end(outer), k) == std::end(outer))
+                {
+                    image_all.push_back(undistorted[k]);
+                    floor_all.push_back(board_points[k]);
+                }
+            view.focal_all54 = calibrator->calibrateFloorPoints(image_all, floor_all).camera.fx;
+            abs_errors_all.push_back(100.0 * std::abs(view.focal_all54 - result.reference_fx) / result.reference_fx);
+        }
+        catch (const cv::Exception&)
+        {
+        }
+        result.views.push_back(view);
+    }
+    if (result.views.empty())
+        throw DataError(corners_path + ": no left views");
+    result.abs_error_pct = summarise(abs_errors);
+    result.abs_error_pct_all54 = summarise(abs_errors_all);
+    if (!joint_image.empty())
+    {
+        try
+        {
+            const std::vector<sp::FloorCalibration> joint = calibrator->calibrateViews(joint_image, joint_floor);
+            result.joint_focal = joint.front().camera.fx;
+            result.joint_focal_std = joint.front().focal_std_px;
+        }
+        catch (const cv::Exception&)
+        {
+        }
+    }
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// 2. World Cup 2014
+
+//! The pitch template in metres (template yards * 0.9144), checked against the metre template file.
+struct PitchTemplate
+{
+    double length = 0, width = 0;            // metres
+    double goal_depth = 6 * kMetresPerYard;  // goal area, metres
+    double goal_width = 20 * kMetresPerYard;
+    //! Corners c1..c4 of the goal area at one end (0: X = 0, 1: X = length), in order round it; c1c2 is the
+    //! depth (along the pitch), c1c4 the width (along the goal line).
+    std::vector<cv::Point2d> goalArea(int end) const
+    {
+        const double y0 = 0.5 * (width - goal_width), y1 = 0.5 * (width + goal_width);
+        const double x0 = end == 0 ? 0.0 : length, x1 = end == 0 ? goal_depth : length - goal_depth;
+        return {cv::Point2d(x0, y0), cv::Point2d(x1, y0), cv::Point2d(x1, y1), cv::Point2d(x0, y1)};
+    }
+};
+
+PitchTemplate readTemplate(const std::string& path)
+{
+    const json doc = readJsonFile(path);
+    if (!doc.contains("points") || !doc["points"].is_array() || doc["points"].empty())
+        throw DataError(path + ": no \"points\" array");
+    PitchTemplate t;
+    std::vector<cv::Point2d> points;
+    for (const json& p : doc["points"])
+        points.push_back(jsonPoint(p, path));
+    for (const cv::Point2d& p : points)
+    {
+        t.length = std::max(t.length, p.x);
+        t.width = std::max(t.width, p.y);
+    }
+    // The goal-area corners of our template must be points of the file's (its line end points).
+    for (int end = 0; end < 2; ++end)
+        for (const cv::Point2d& c : t.goalArea(end))
+        {
+            double best = std::numeric_limits<double>::infinity();
+            for (const cv::Point2d& p : points)
+                best = std::min(best, cv::norm(p - c));
+            if (best > 0.01)
+                throw DataError(cv::format("%s: no goal-area corner near (%.3f, %.3f) m: the template is not the "
+                                           "%.2f x %.2f m pitch with 6 x 20 yd goal areas this tool assumes",
+                                           path.c_str(), c.x, c.y, t.length, t.width));
+        }
+    return t;
+}
+
+struct WorldCupSample
+{
+    std::string split, frame;
+    int end = 0;                   // which goal area: 0 at X = 0, 1 at X = length
+    double focal = NAN, focal_std = NAN;
+    double mean_px = NAN, max_px = NAN;
+    int grid_points = 0;           // visible pitch grid points compared
+    int behind_calibrated = 0;     // of those, behind the calibrated camera (left out of the mean)
+    double oracle_mean_px = NAN;   // best pinhole (centred principal point) fitted to the whole visible grid
+    double oracle_focal = NAN;
+    std::string failure;
+};
+
+struct WorldCupResult
+{
+    PitchTemplate pitch;
+    std::map<std::string, int> frames;            // split -> frames in the file
+    std::vector<WorldCupSample> samples;
+};
+
+//! Image of a template point (metres) by a template(yards)->image homography; w > 0 is in front once the
+//! homography's sign has been fixed.
+cv::Vec3d applyHomography(const cv::Matx33d& H, const cv::Point2d& metres)
+{
+    return H * cv::Vec3d(metres.x / kMetresPerYard, metres.y / kMetresPerYard, 1.0);
+}
+
+bool insideImage(const cv::Point2d& p, const cv::Size& size)
+{
+    // OpenCV pixel convention: the image covers [-0.5, W - 0.5] x [-0.5, H - 0.5].
+    return p.x >= -0.5 && p.x <= size.width - 0.5 && p.y >= -0.5 && p.y <= size.height - 0.5;
+}
+
+WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, int end, cv::Matx33d H,
+                            const PitchTemplate& pitch, const cv::Size& image_size,
+                            const cv::Ptr<sp::FloorCalibrator>& calibrator, bool& usable)
+{
+    WorldCupSample s;
+    s.split = split;
+    s.frame = frame;
+    s.end = end;
+    usable = false;
+    const std::vector<cv::Point2d> corners_m = pitch.goalArea(end);
+    // Fix the homography's sign so that the goal area is in front (w > 0); a goal area that straddles the
+    // horizon cannot be wholly visible.
+    if (applyHomography(H, corners_m[0])[2] < 0)
+        H = -H;
+    std::vector<cv::Point2d> image_corners;
+    for (const cv::Point2d& c : corners_m)
+    {
+        const cv::Vec3d x = applyHomography(H, c);
+        if (!(x[2] > 0))
+            return s;
+        const cv::Point2d p(x[0] / x[2], x[1] / x[2]);
+        if (!insideImage(p, image_size))
+            return s;
+        image_corners.push_back(p);
+    }
+    usable = true;
+
+    // Floor coordinates (a, b) of a template point: a along c1->c2, b along c1->c4, exactly as the calibrator
+    // was given the corners; the world point is then FloorCalibration::floorToWorld(a, b).
+    const cv::Point2d c1 = corners_m[0];
+    const cv::Point2d e_a = (corners_m[1] - c1) * (1.0 / cv::norm(corners_m[1] - c1));
+    const cv::Point2d e_b = (corners_m[3] - c1) * (1.0 / cv::norm(corners_m[3] - c1));
+    auto floorCoords = [&](const cv::Point2d& P) { return cv::Point2d((P - c1).dot(e_a), (P - c1).dot(e_b)); };
+
+    // The visible 1 m grid of the pitch and its ground-truth image.
+    std::vector<cv::Point2d> grid_floor, grid_image;
+    for (int i = 0; i <= (int)std::floor(pitch.length + 1e-9); ++i)
+        for (int j = 0; j <= (int)std::floor(pitch.width + 1e-9); ++j)
+        {
+            const cv::Point2d P(i, j);
+            const cv::Vec3d x = applyHomography(H, P);
+            if (!(x[2] > 0))
+                continue;
+            const cv::Point2d p(x[0] / x[2], x[1] / x[2]);
+            if (!insideImage(p, image_size))
+                continue;
+            grid_floor.push_back(floorCoords(P));
+            grid_image.push_back(p);
+        }
+
+    try
+    {
+        const sp::FloorCalibration c =
+            calibrator->calibrate(image_corners, cv::Size2d(pitch.goal_depth, pitch.goal_width));
+        s.focal = c.camera.fx;
+        s.focal_std = c.focal_std_px;
+        std::vector<double> errors;
+        for (size_t k = 0; k < grid_floor.size(); ++k)
+        {
+            const cv::Vec3d X = c.floorToWorld(grid_floor[k]);
+            if (!(c.camera.toCamera(X)[2] > 0))
+            {
+                ++s.behind_calibrated;
+                continue;
+            }
+            errors.push_back(cv::norm(c.camera.project(X) - grid_image[k]));
+        }
+        s.grid_points = (int)errors.size();
+        s.mean_px = mean(errors);
+        s.max_px = errors.empty() ? NAN : *std::max_element(errors.begin(), errors.end());
+    }
+    catch (const cv::Exception& e)
+    {
+        s.failure = e.err;
+    }
+    // What any camera with the principal point at the centre and square pixels can reach on this frame: the
+    // pinhole fitted to the whole visible grid. Its residual measures how far the ground truth is from that model.
+    if (grid_floor.size() >= 4)
+    {
+        try
+        {
+            const sp::FloorCalibration c = calibrator->calibrateFloorPoints(grid_image, grid_floor);
+            std::vector<double> errors;
+            for (size_t k = 0; k < grid_floor.size(); ++k)
+            {
+                const cv::Vec3d X = c.floorToWorld(grid_floor[k]);
+                if (c.camera.toCamera(X)[2] > 0)
+                    errors.push_back(cv::norm(c.camera.project(X) - grid_image[k]));
+            }
+            s.oracle_mean_px = mean(errors);
+            s.oracle_focal = c.camera.fx;
+        }
+        catch (const cv::Exception&)
+        {
+        }
+    }
+    return s;
+}
+
+//! Frame names like "12.jpg" in numeric order.
+bool frameLess(const std::string& a, const std::string& b)
+{
+    const long na = std::strtol(a.c_str(), nullptr, 10), nb = std::strtol(b.c_str(), nullptr, 10);
+    return na != nb ? na < nb : a < b;
+}
+
+WorldCupResult evalWorldCup(const std::string& dir)
+{
+    WorldCupResult result;
+    result.pitch = readTemplate(dir + "/DERIVED_worldcup2014_template_meters.json");
+    const std::string path = dir + "/DERIVED_worldcup2014_homographies.json";
+    const json doc = readJsonFile(path);
+    cv::Size image_size(1280, 720);
+    if (doc.contains("image_size"))
+    {
+        const cv::Point2d s = jsonPoint(doc["image_size"], path + ": image_size");
+        image_size = cv::Size((int)s.x, (int)s.y);
+    }
+    sp::FloorCalibrator::Params params;
+    params.image_size = image_size;  // principal point at the image centre, square pixels: as the tool would
+    const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
+
+    for (const char* split : {"train_val", "test"})
+    {
+        if (!doc.contains(split) || !doc[split].is_object())
+            throw DataError(path + ": no \"" + split + "\" object");
+        std::vector<std::string> names;
+        for (auto it = doc[split].begin(); it != doc[split].end(); ++it)
+            names.push_back(it.key());
+        std::sort(names.begin(), names.end(), frameLess);
+        result.frames[split] = (int)names.size();
+        for (const std::string& name : names)
+        {
+            const cv::Matx33d H = jsonMatrix(doc[split][name], path + ": " + split + "/" + name);
+            for (int end = 0; end < 2; ++end)
+            {
+                bool usable = false;
+                WorldCupSample s = evalGoalArea(split, name, end, H, result.pitch, image_size, calibrator, usable);
+                if (usable)
+                    result.samples.push_back(s);
+            }
+        }
+    }
+    return result;
+}
+
+struct SplitSummary
+{
+    int frames_total = 0, frames_used = 0, samples = 0, failures = 0, behind_points = 0;
+    Summary error_px, oracle_px;
+};
+
+SplitSummary summariseSplit(const WorldCupResult& r, const std::string& split)
+{
+    SplitSummary s;
+    std::vector<std::string> used;
+    std::vector<double> errors, oracle;
+    for (const WorldCupSample& w : r.samples)
+    {
+        if (!split.empty() && w.split != split)
+            continue;
+        ++s.samples;
+        used.push_back(w.split + "/" + w.frame);
+        if (!w.failure.empty())
+        {
+            ++s.failures;
+            continue;
+        }
+        errors.push_back(w.mean_px);
+        s.behind_points += w.behind_calibrated;
+        if (std::isfinite(w.oracle_mean_px))
+            oracle.push_back(w.oracle_mean_px);
+    }
+    std::sort(used.begin(), used.end());
+    s.frames_used = (int)(std::unique(used.begin(), used.end()) - used.begin());
+    for (const auto& kv : r.frames)
+        if (split.empty() || kv.first == split)
+            s.frames_total += kv.second;
+    s.error_px = summarise(errors);
+    s.oracle_px = summarise(oracle);
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// Output
+
+void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
+{
+    std::cout << "FloorCalibrator on real data\n\n";
+    std::cout << "Chessboard (OpenCV left views, 4 outer inner corners = 0.200 x 0.125 m rectangle, undistorted; "
+                 "reference fx = "
+              << fmt(cb.reference_fx, 2) << " px, principal point (" << fmt(cb.principal_point.x, 2) << ", "
+              << fmt(cb.principal_point.y, 2) << "))\n";
+    std::cout << "  view        focal_px  error_%  focal_std_px  |err|/std  rms_px  focal_54pts_px\n";
+    for (const ChessboardView& v : cb.views)
+    {
+        std::cout << "  " << std::left << std::setw(10) << v.name << std::right;
+        if (!v.failure.empty())
+        {
+            std::cout << "  failed: " << v.failure << "\n";
+            continue;
+        }
+        std::cout << std::setw(10) << fmt(v.focal, 1) << std::setw(9) << fmt(v.error_pct, 2) << std::setw(14)
+                  << fmt(v.focal_std, 1) << std::setw(11)
+                  << fmt(std::abs(v.focal - cb.reference_fx) / v.focal_std, 2) << std::setw(8) << fmt(v.rms, 3)
+                  << std::setw(16) << fmt(v.focal_all54, 1) << "\n";
+    }
+    const Summary& e = cb.abs_error_pct;
+    std::cout << "  |focal error| %: median " << fmt(e.median, 2) << ", mean " << fmt(e.mean, 2) << ", p90 "
+              << fmt(e.p90, 2) << ", max " << fmt(e.max, 2) << " over " << e.count << " of " << cb.views.size()
+              << " views; within 2 sigma: " << cb.within_2_sigma << "\n";
+    const Summary& a = cb.abs_error_pct_all54;
+    std::cout << "  (all 54 corners per view: median " << fmt(a.median, 2) << " %, mean " << fmt(a.mean, 2)
+              << " %; the 4-corner views jointly, one focal: " << fmt(cb.joint_focal, 1) << " +- "
+              << fmt(cb.joint_focal_std, 1) << " px)\n";
+    const bool cb_met = e.median <= kChessboardTargetPct;
+    std::cout << "  target median <= " << kChessboardTargetPct << " %: " << (cb_met ? "met" : "MISSED") << "\n\n";
+
+    std::cout << "World Cup 2014 (goal areas 6 x 20 yd fully inside 1280x720, principal point at the centre; "
+                 "error = mean over the visible 1 m pitch grid, pitch "
+              << fmt(wc.pitch.length, 2) << " x " << fmt(wc.pitch.width, 2) << " m)\n";
+    std::cout << "  split      frames  used  goal_areas  failed  median_px  mean_px  p90_px   max_px  "
+                 "best_pinhole_median_px\n";
+    for (const std::string split : {"train_val", "test", ""})
+    {
+        const SplitSummary s = summariseSplit(wc, split);
+        std::cout << "  " << std::left << std::setw(9) << (split.empty() ? "all" : split) << std::right
+                  << std::setw(8) << s.frames_total << std::setw(6) << s.frames_used << std::setw(12) << s.samples
+                  << std::setw(8) << s.failures << std::setw(11) << fmt(s.error_px.median, 2) << std::setw(9)
+                  << fmt(s.error_px.mean, 2) << std::setw(8) << fmt(s.error_px.p90, 2) << std::setw(9)
+                  << fmt(s.error_px.max, 1) << std::setw(24) << fmt(s.oracle_px.median, 2) << "\n";
+    }
+    const SplitSummary all = summariseSplit(wc, "");
+    const bool wc_met = all.error_px.median <= kWorldCupTargetPx;
+    std::cout << "  target median <= " << kWorldCupTargetPx << " px (all): " << (wc_met ? "met" : "MISSED") << "\n";
+    for (const WorldCupSample& w : wc.samples)
+        if (!w.failure.empty())
+            std::cout << "  failed " << w.split << "/" << w.frame << " (goal area " << w.end << "): " << w.failure
+                      << "\n";
+}
+
+json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
+{
+    json views = json::array();
+    for (const ChessboardView& v : cb.views)
+    {
+        json j = {{"view", v.name}, {"focal_px", v.focal}, {"error_pct", v.error_pct},
+                  {"focal_std_px", v.focal_std}, {"rms_px", v.rms}, {"focal_54_points_px", v.focal_all54}};
+        if (!v.failure.empty())
+            j["failure"] = v.failure;
+        views.push_back(j);
+    }
+    json chessboard = {{"reference_fx_px", cb.reference_fx},
+                       {"principal_point", {cb.principal_point.x, cb.principal_point.y}},
+                       {"views", views},
+                       {"abs_focal_error_pct", toJson(cb.abs_error_pct)},
+                       {"abs_focal_error_pct_54_points", toJson(cb.abs_error_pct_all54)},
+                       {"within_2_sigma", cb.within_2_sigma},
+                       {"joint_focal_px", cb.joint_focal},
+                       {"joint_focal_std_px", cb.joint_focal_std},
+                       {"target_median_pct", kChessboardTargetPct},
+                       {"target_met", cb.abs_error_pct.median <= kChessboardTargetPct}};
+    json samples = json::array();
+    for (const WorldCupSample& w : wc.samples)
+    {
+        json j = {{"split", w.split}, {"frame", w.frame}, {"goal_area", w.end}, {"focal_px", w.focal},
+                  {"focal_std_px", w.focal_std}, {"mean_px", w.mean_px}, {"max_px", w.max_px},
+                  {"grid_points", w.grid_points}, {"behind_calibrated_camera", w.behind_calibrated},
+                  {"best_pinhole_mean_px", w.oracle_mean_px}, {"best_pinhole_focal_px", w.oracle_focal}};
+        if (!w.failure.empty())
+            j["failure"] = w.failure;
+        samples.push_back(j);
+    }
+    json splits;
+    for (const std::string split : {"train_val", "test", ""})
+    {
+        const SplitSummary s = summariseSplit(wc, split);
+        splits[split.empty() ? "all" : split] = {{"frames", s.frames_total},   {"frames_used", s.frames_used},
+                                                 {"goal_areas", s.samples},    {"failures", s.failures},
+                                                 {"error_px", toJson(s.error_px)},
+                                                 {"best_pinhole_px", toJson(s.oracle_px)},
+                                                 {"points_behind_calibrated_camera", s.behind_points}};
+    }
+    const SplitSummary all = summariseSplit(wc, "");
+    json worldcup = {{"pitch_m", {wc.pitch.length, wc.pitch.width}},
+                     {"goal_area_m", {wc.pitch.goal_depth, wc.pitch.goal_width}},
+                     {"splits", splits},
+                     {"samples", samples},
+                     {"target_median_px", kWorldCupTargetPx},
+                     {"target_met", all.error_px.median <= kWorldCupTargetPx}};
+    return {{"chessboard", chessboard}, {"worldcup2014", worldcup}};
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    std::string data_dir;
+    bool as_json = false;
+    for (int i = 1; i < argc; ++i)
+    {
+        const std::string a = argv[i];
+        if (a == "--help" || a == "-h")
+        {
+            std::cout << kUsage;
+            return 0;
+        }
+        if (a == "--json")
+            as_json = true;
+        else if (!a.empty() && a[0] == '-')
+        {
+            std::cerr << "error: unknown option '" << a << "' (see --help)\n";
+            return 2;
+        }
+        else if (data_dir.empty())
+            data_dir = a;
+        else
+        {
+            std::cerr << "error: more than one DATA_DIR given ('" << data_dir << "', '" << a << "')\n";
+            return 2;
+        }
+    }
+    if (data_dir.empty())
+    {
+        std::cerr << "error: DATA_DIR is required (usage: sportpose_eval_calibration DATA_DIR [--json])\n";
+        return 2;
+    }
+    try
+    {
+        const ChessboardResult cb = evalChessboard(data_dir + "/calib/chessboard");
+        const WorldCupResult wc = evalWorldCup(data_dir + "/field/worldcup2014");
+        if (as_json)
+            std::cout << toJson(cb, wc).dump(2) << "\n";
+        else
+            printTable(cb, wc);
+    }
+    catch (const DataError& e)
+    {
+        std::cerr << "error: " << e.what() << "\n";
+        return 2;
+    }
+    catch (const cv::Exception& e)
+    {
+        std::cerr << "error: " << data_dir << ": " << e.err << "\n";
+        return 2;
+    }
+    return 0;
+}
