@@ -353,9 +353,13 @@ struct WorldCupSample
     double mean_px = NAN, max_px = NAN;
     int grid_points = 0;           // visible pitch grid points compared
     int behind_calibrated = 0;     // of those, behind the calibrated camera (left out of the mean)
+    std::string failure;
+    // Diagnostics: what limits the figure above.
     double oracle_mean_px = NAN;   // best pinhole (centred principal point) fitted to the whole visible grid
     double oracle_focal = NAN;
-    std::string failure;
+    double given_focal_mean_px = NAN;  // the 4 corners again, with the focal fixed to oracle_focal
+    double focal_orthogonality = NAN;  // closed-form focal of the ground truth from h1' w h2 = 0 alone
+    double focal_equal_norms = NAN;    // ... and from h1' w h1 = h2' w h2 alone
 };
 
 struct WorldCupResult
@@ -378,15 +382,49 @@ bool insideImage(const cv::Point2d& p, const cv::Size& size)
     return p.x >= -0.5 && p.x <= size.width - 0.5 && p.y >= -0.5 && p.y <= size.height - 0.5;
 }
 
+//! The focal each image-of-the-absolute-conic constraint alone gives for H with principal point pp and square
+//! pixels (NaN when that constraint gives no positive f^2). A homography of a real pinhole gives twice the same.
+void constraintFocals(const cv::Matx33d& H, const cv::Point2d& pp, double& f_orthogonality, double& f_equal_norms)
+{
+    const cv::Matx33d Hc = cv::Matx33d(1, 0, -pp.x, 0, 1, -pp.y, 0, 0, 1) * H;
+    const double a1 = Hc(0, 0), b1 = Hc(1, 0), c1 = Hc(2, 0), a2 = Hc(0, 1), b2 = Hc(1, 1), c2 = Hc(2, 1);
+    const double f2_orth = -(a1 * a2 + b1 * b2) / (c1 * c2);
+    const double f2_eq = -(a1 * a1 + b1 * b1 - a2 * a2 - b2 * b2) / (c1 * c1 - c2 * c2);
+    f_orthogonality = f2_orth > 0 ? std::sqrt(f2_orth) : NAN;
+    f_equal_norms = f2_eq > 0 ? std::sqrt(f2_eq) : NAN;
+}
+
+//! Mean image distance between a calibrated camera's projection of floor points and their true image; points
+//! behind the camera are counted in `behind` and left out.
+double gridError(const sp::FloorCalibration& c, const std::vector<cv::Point2d>& floor,
+                 const std::vector<cv::Point2d>& image, int& behind, double& max_px, int& compared)
+{
+    std::vector<double> errors;
+    behind = 0;
+    for (size_t k = 0; k < floor.size(); ++k)
+    {
+        const cv::Vec3d X = c.floorToWorld(floor[k]);
+        if (!(c.camera.toCamera(X)[2] > 0))
+        {
+            ++behind;
+            continue;
+        }
+        errors.push_back(cv::norm(c.camera.project(X) - image[k]));
+    }
+    compared = (int)errors.size();
+    max_px = errors.empty() ? NAN : *std::max_element(errors.begin(), errors.end());
+    return mean(errors);
+}
+
 WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, int end, cv::Matx33d H,
-                            const PitchTemplate& pitch, const cv::Size& image_size,
-                            const cv::Ptr<sp::FloorCalibrator>& calibrator, bool& usable)
+                            const PitchTemplate& pitch, const sp::FloorCalibrator::Params& params, bool& usable)
 {
     WorldCupSample s;
     s.split = split;
     s.frame = frame;
     s.end = end;
     usable = false;
+    const cv::Size image_size = params.image_size;
     const std::vector<cv::Point2d> corners_m = pitch.goalArea(end);
     // Fix the homography's sign so that the goal area is in front (w > 0); a goal area that straddles the
     // horizon cannot be wholly visible.
@@ -428,50 +466,56 @@ WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, 
             grid_image.push_back(p);
         }
 
+    const cv::Size2d rect_size(pitch.goal_depth, pitch.goal_width);
+    const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
     try
     {
-        const sp::FloorCalibration c =
-            calibrator->calibrate(image_corners, cv::Size2d(pitch.goal_depth, pitch.goal_width));
+        const sp::FloorCalibration c = calibrator->calibrate(image_corners, rect_size);
         s.focal = c.camera.fx;
         s.focal_std = c.focal_std_px;
-        std::vector<double> errors;
-        for (size_t k = 0; k < grid_floor.size(); ++k)
-        {
-            const cv::Vec3d X = c.floorToWorld(grid_floor[k]);
-            if (!(c.camera.toCamera(X)[2] > 0))
-            {
-                ++s.behind_calibrated;
-                continue;
-            }
-            errors.push_back(cv::norm(c.camera.project(X) - grid_image[k]));
-        }
-        s.grid_points = (int)errors.size();
-        s.mean_px = mean(errors);
-        s.max_px = errors.empty() ? NAN : *std::max_element(errors.begin(), errors.end());
+        s.mean_px = gridError(c, grid_floor, grid_image, s.behind_calibrated, s.max_px, s.grid_points);
     }
     catch (const cv::Exception& e)
     {
         s.failure = e.err;
     }
+
+    const cv::Point2d pp((image_size.width - 1) * 0.5, (image_size.height - 1) * 0.5);
+    constraintFocals(H, pp, s.focal_orthogonality, s.focal_equal_norms);
     // What any camera with the principal point at the centre and square pixels can reach on this frame: the
     // pinhole fitted to the whole visible grid. Its residual measures how far the ground truth is from that model.
     if (grid_floor.size() >= 4)
     {
+        int behind = 0, compared = 0;
+        double max_px = 0;
         try
         {
-            const sp::FloorCalibration c = calibrator->calibrateFloorPoints(grid_image, grid_floor);
-            std::vector<double> errors;
-            for (size_t k = 0; k < grid_floor.size(); ++k)
-            {
-                const cv::Vec3d X = c.floorToWorld(grid_floor[k]);
-                if (c.camera.toCamera(X)[2] > 0)
-                    errors.push_back(cv::norm(c.camera.project(X) - grid_image[k]));
-            }
-            s.oracle_mean_px = mean(errors);
+            // The goal-area corners first: the calibrator needs its first four points in general position.
+            std::vector<cv::Point2d> fit_image = image_corners, fit_floor;
+            for (const cv::Point2d& c : corners_m)
+                fit_floor.push_back(floorCoords(c));
+            fit_image.insert(fit_image.end(), grid_image.begin(), grid_image.end());
+            fit_floor.insert(fit_floor.end(), grid_floor.begin(), grid_floor.end());
+            const sp::FloorCalibration c = calibrator->calibrateFloorPoints(fit_image, fit_floor);
+            s.oracle_mean_px = gridError(c, grid_floor, grid_image, behind, max_px, compared);
             s.oracle_focal = c.camera.fx;
         }
         catch (const cv::Exception&)
         {
+        }
+        // The same 4 corners with that focal given: how much of the error is the focal's.
+        if (s.oracle_focal > 0)
+        {
+            sp::FloorCalibrator::Params given = params;
+            given.focal = s.oracle_focal;
+            try
+            {
+                const sp::FloorCalibration c = sp::FloorCalibrator::create(given)->calibrate(image_corners, rect_size);
+                s.given_focal_mean_px = gridError(c, grid_floor, grid_image, behind, max_px, compared);
+            }
+            catch (const cv::Exception&)
+            {
+            }
         }
     }
     return s;
@@ -498,7 +542,6 @@ WorldCupResult evalWorldCup(const std::string& dir)
     }
     sp::FloorCalibrator::Params params;
     params.image_size = image_size;  // principal point at the image centre, square pixels: as the tool would
-    const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
 
     for (const char* split : {"train_val", "test"})
     {
@@ -515,7 +558,7 @@ WorldCupResult evalWorldCup(const std::string& dir)
             for (int end = 0; end < 2; ++end)
             {
                 bool usable = false;
-                WorldCupSample s = evalGoalArea(split, name, end, H, result.pitch, image_size, calibrator, usable);
+                WorldCupSample s = evalGoalArea(split, name, end, H, result.pitch, params, usable);
                 if (usable)
                     result.samples.push_back(s);
             }
@@ -527,29 +570,45 @@ WorldCupResult evalWorldCup(const std::string& dir)
 struct SplitSummary
 {
     int frames_total = 0, frames_used = 0, samples = 0, failures = 0, behind_points = 0;
-    Summary error_px, oracle_px;
+    Summary error_px;
+    double median_failures_worst_px = NAN;  // median when a refused goal area counts as the worst error
+    // Diagnostics.
+    Summary oracle_px, given_focal_px;
+    Summary focal_vs_best_pct;               // |f - f_best pinhole| / f_best, percent
+    Summary relative_focal_std_pct;          // focal_std_px / f, percent
+    Summary constraint_disagreement_pct;     // |f_orthogonality - f_equal_norms| / their mean, percent
 };
 
 SplitSummary summariseSplit(const WorldCupResult& r, const std::string& split)
 {
     SplitSummary s;
     std::vector<std::string> used;
-    std::vector<double> errors, oracle;
+    std::vector<double> errors, errors_worst, oracle, given, vs_best, rel_std, disagreement;
     for (const WorldCupSample& w : r.samples)
     {
         if (!split.empty() && w.split != split)
             continue;
         ++s.samples;
         used.push_back(w.split + "/" + w.frame);
+        if (std::isfinite(w.oracle_mean_px))
+            oracle.push_back(w.oracle_mean_px);
+        if (std::isfinite(w.given_focal_mean_px))
+            given.push_back(w.given_focal_mean_px);
+        if (std::isfinite(w.focal_orthogonality) && std::isfinite(w.focal_equal_norms))
+            disagreement.push_back(200.0 * std::abs(w.focal_orthogonality - w.focal_equal_norms) /
+                                   (w.focal_orthogonality + w.focal_equal_norms));
         if (!w.failure.empty())
         {
             ++s.failures;
+            errors_worst.push_back(std::numeric_limits<double>::infinity());
             continue;
         }
         errors.push_back(w.mean_px);
+        errors_worst.push_back(w.mean_px);
         s.behind_points += w.behind_calibrated;
-        if (std::isfinite(w.oracle_mean_px))
-            oracle.push_back(w.oracle_mean_px);
+        rel_std.push_back(100.0 * w.focal_std / w.focal);
+        if (w.oracle_focal > 0)
+            vs_best.push_back(100.0 * std::abs(w.focal - w.oracle_focal) / w.oracle_focal);
     }
     std::sort(used.begin(), used.end());
     s.frames_used = (int)(std::unique(used.begin(), used.end()) - used.begin());
@@ -557,7 +616,19 @@ SplitSummary summariseSplit(const WorldCupResult& r, const std::string& split)
         if (split.empty() || kv.first == split)
             s.frames_total += kv.second;
     s.error_px = summarise(errors);
+    if (!errors_worst.empty())
+    {
+        // The lower median with the failures at the top: no interpolation towards infinity.
+        std::sort(errors_worst.begin(), errors_worst.end());
+        s.median_failures_worst_px = quantile(errors_worst, 0.5);
+        if (!std::isfinite(s.median_failures_worst_px))
+            s.median_failures_worst_px = errors_worst[(errors_worst.size() - 1) / 2];
+    }
     s.oracle_px = summarise(oracle);
+    s.given_focal_px = summarise(given);
+    s.focal_vs_best_pct = summarise(vs_best);
+    s.relative_focal_std_pct = summarise(rel_std);
+    s.constraint_disagreement_pct = summarise(disagreement);
     return s;
 }
 
@@ -600,7 +671,7 @@ void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
                  "error = mean over the visible 1 m pitch grid, pitch "
               << fmt(wc.pitch.length, 2) << " x " << fmt(wc.pitch.width, 2) << " m)\n";
     std::cout << "  split      frames  used  goal_areas  failed  median_px  mean_px  p90_px   max_px  "
-                 "best_pinhole_median_px\n";
+                 "median_px_failed_as_worst\n";
     for (const std::string split : {"train_val", "test", ""})
     {
         const SplitSummary s = summariseSplit(wc, split);
@@ -608,11 +679,22 @@ void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
                   << std::setw(8) << s.frames_total << std::setw(6) << s.frames_used << std::setw(12) << s.samples
                   << std::setw(8) << s.failures << std::setw(11) << fmt(s.error_px.median, 2) << std::setw(9)
                   << fmt(s.error_px.mean, 2) << std::setw(8) << fmt(s.error_px.p90, 2) << std::setw(9)
-                  << fmt(s.error_px.max, 1) << std::setw(24) << fmt(s.oracle_px.median, 2) << "\n";
+                  << fmt(s.error_px.max, 1) << std::setw(27) << fmt(s.median_failures_worst_px, 2) << "\n";
     }
     const SplitSummary all = summariseSplit(wc, "");
     const bool wc_met = all.error_px.median <= kWorldCupTargetPx;
     std::cout << "  target median <= " << kWorldCupTargetPx << " px (all): " << (wc_met ? "met" : "MISSED") << "\n";
+    std::cout << "  diagnostics (medians)  best_pinhole_px  4_corners_given_best_focal_px  |f-f_best|_%  "
+                 "focal_std/f_%  constraint_focals_disagree_%\n";
+    for (const std::string split : {"train_val", "test", ""})
+    {
+        const SplitSummary s = summariseSplit(wc, split);
+        std::cout << "  " << std::left << std::setw(21) << (split.empty() ? "all" : split) << std::right
+                  << std::setw(17) << fmt(s.oracle_px.median, 2) << std::setw(31) << fmt(s.given_focal_px.median, 2)
+                  << std::setw(14) << fmt(s.focal_vs_best_pct.median, 1) << std::setw(15)
+                  << fmt(s.relative_focal_std_pct.median, 1) << std::setw(29)
+                  << fmt(s.constraint_disagreement_pct.median, 1) << "\n";
+    }
     for (const WorldCupSample& w : wc.samples)
         if (!w.failure.empty())
             std::cout << "  failed " << w.split << "/" << w.frame << " (goal area " << w.end << "): " << w.failure
@@ -646,7 +728,10 @@ json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
         json j = {{"split", w.split}, {"frame", w.frame}, {"goal_area", w.end}, {"focal_px", w.focal},
                   {"focal_std_px", w.focal_std}, {"mean_px", w.mean_px}, {"max_px", w.max_px},
                   {"grid_points", w.grid_points}, {"behind_calibrated_camera", w.behind_calibrated},
-                  {"best_pinhole_mean_px", w.oracle_mean_px}, {"best_pinhole_focal_px", w.oracle_focal}};
+                  {"best_pinhole_mean_px", w.oracle_mean_px}, {"best_pinhole_focal_px", w.oracle_focal},
+                  {"given_best_focal_mean_px", w.given_focal_mean_px},
+                  {"constraint_focal_orthogonality_px", w.focal_orthogonality},
+                  {"constraint_focal_equal_norms_px", w.focal_equal_norms}};
         if (!w.failure.empty())
             j["failure"] = w.failure;
         samples.push_back(j);
@@ -658,7 +743,13 @@ json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
         splits[split.empty() ? "all" : split] = {{"frames", s.frames_total},   {"frames_used", s.frames_used},
                                                  {"goal_areas", s.samples},    {"failures", s.failures},
                                                  {"error_px", toJson(s.error_px)},
+                                                 {"median_px_failed_as_worst", s.median_failures_worst_px},
                                                  {"best_pinhole_px", toJson(s.oracle_px)},
+                                                 {"given_best_focal_px", toJson(s.given_focal_px)},
+                                                 {"focal_vs_best_pinhole_pct", toJson(s.focal_vs_best_pct)},
+                                                 {"relative_focal_std_pct", toJson(s.relative_focal_std_pct)},
+                                                 {"constraint_focals_disagreement_pct",
+                                                  toJson(s.constraint_disagreement_pct)},
                                                  {"points_behind_calibrated_camera", s.behind_points}};
     }
     const SplitSummary all = summariseSplit(wc, "");
