@@ -11,3 +11,8 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval_calibration.cpp)
   add_executable(sportpose_eval_calibration eval_calibration.cpp)
   target_link_libraries(sportpose_eval_calibration PRIVATE opencv_sportpose opencv_calib3d nlohmann_json::nlohmann_json)
 endif()
+
+# The calibration demo of scripts/demo (a real chessboard view as the floor rectangle).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+add_executable(sportpose_demo_calibration demo_calibration.cpp)
+target_link_libraries(sportpose_demo_calibration PRIVATE opencv_sportpose opencv_imgcodecs opencv_imgproc opencv_calib3d)

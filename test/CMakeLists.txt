@@ -21,7 +21,10 @@ endif()
 gtest_discover_tests(sportpose_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # A consumer project built against the installed tree: find_package(opencv_sportpose) must work.
+# (Not in the sanitizer build: an uninstrumented consumer cannot load an instrumented library.)
+if(NOT SPORTPOSE_SANITIZE)
 add_test(NAME Sportpose_Install.consumer_project
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(Sportpose_Install.consumer_project PROPERTIES TIMEOUT 600)
+endif()

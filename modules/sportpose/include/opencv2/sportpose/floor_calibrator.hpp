@@ -73,7 +73,9 @@ public:
     @param params the options; see Params. */
     CV_WRAP static Ptr<FloorCalibrator> create(const FloorCalibrator::Params& params = FloorCalibrator::Params());
 
+    //! @brief The current options.
     CV_WRAP virtual FloorCalibrator::Params getParams() const = 0;
+    //! @brief Replaces the options; throws cv::Exception when one is out of range.
     CV_WRAP virtual void setParams(const FloorCalibrator::Params& params) = 0;
 
     /** @brief Calibrates one view from the four image corners of a floor rectangle.
