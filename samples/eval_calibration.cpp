@@ -11,11 +11,13 @@
 // Exit 0 after printing the figures (whether or not the targets are met), 2 when the data cannot be read.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <limits>
 #include <map>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -41,6 +43,11 @@ const char* kUsage =
 const double kChessboardTargetPct = 0.75;  // median |focal error|, percent
 const double kWorldCupTargetPx = 8.8;      // median whole-pitch reprojection error, pixels
 const double kMetresPerYard = 0.9144;
+// Mark-noise study: the best pinhole of each World Cup frame as the truth, its goal-area corners with Gaussian
+// noise of these standard deviations (pixels, per coordinate), this many seeded trials per goal area.
+const double kNoiseSigmasPx[] = {0.5, 1.0, 2.0};
+const int kNoiseSigmaCount = 3;
+const int kNoiseTrials = 10;
 
 struct DataError : std::runtime_error
 {
@@ -135,6 +142,8 @@ json toJson(const Summary& s)
 
 std::string fmt(double x, int precision)
 {
+    if (std::isinf(x))
+        return x > 0 ? "inf" : "-inf";
     if (!std::isfinite(x))
         return "-";
     std::ostringstream o;
@@ -171,6 +180,9 @@ ChessboardResult evalChessboard(const std::string& dir)
     cv::Mat K, dist;
     cv::Size image_size;
     {
+        // Checked first: FileStorage would also log its own error line for a missing file.
+        if (!std::ifstream(yml))
+            throw DataError(yml + ": cannot be opened");
         cv::FileStorage fs;
         try
         {
@@ -180,7 +192,7 @@ ChessboardResult evalChessboard(const std::string& dir)
         {
         }
         if (!fs.isOpened())
-            throw DataError(yml + ": cannot be opened");
+            throw DataError(yml + ": not a readable OpenCV YAML/XML file");
         fs["camera_matrix"] >> K;
         fs["distortion_coefficients"] >> dist;
         image_size = cv::Size((int)fs["image_width"], (int)fs["image_height"]);
@@ -360,6 +372,9 @@ struct WorldCupSample
     double given_focal_mean_px = NAN;  // the 4 corners again, with the focal fixed to oracle_focal
     double focal_orthogonality = NAN;  // closed-form focal of the ground truth from h1' w h2 = 0 alone
     double focal_equal_norms = NAN;    // ... and from h1' w h1 = h2' w h2 alone
+    // Mark-noise study, per kNoiseSigmasPx: whole-pitch error against the best pinhole (infinity when the
+    // calibrator refused the view) and |focal error| in percent of the successful trials.
+    std::vector<std::vector<double>> noise_error_px, noise_focal_error_pct;
 };
 
 struct WorldCupResult
@@ -414,6 +429,52 @@ double gridError(const sp::FloorCalibration& c, const std::vector<cv::Point2d>& 
     compared = (int)errors.size();
     max_px = errors.empty() ? NAN : *std::max_element(errors.begin(), errors.end());
     return mean(errors);
+}
+
+//! Calibrates from noisy marks of the goal-area corners as a pinhole camera `truth` sees them, and measures the
+//! whole-pitch error against `truth`: what a user marking real frames of the same geometry would get.
+void noiseStudy(const sp::FloorCalibration& truth, const std::vector<cv::Point2d>& corner_floor,
+                const std::vector<cv::Point2d>& grid_floor, const cv::Size2d& rect_size,
+                const cv::Ptr<sp::FloorCalibrator>& calibrator, WorldCupSample& s)
+{
+    std::vector<cv::Point2d> exact_corners, grid_image;
+    for (const cv::Point2d& f : corner_floor)
+        exact_corners.push_back(truth.camera.project(truth.floorToWorld(f)));
+    for (const cv::Point2d& f : grid_floor)
+        grid_image.push_back(truth.camera.project(truth.floorToWorld(f)));
+    // One seed per goal area, so every figure is reproducible and independent of the evaluation order.
+    std::seed_seq seed{(unsigned)(s.split == "test"), (unsigned)std::strtoul(s.frame.c_str(), nullptr, 10),
+                       (unsigned)s.end};
+    std::mt19937 rng(seed);
+    s.noise_error_px.assign(kNoiseSigmaCount, {});
+    s.noise_focal_error_pct.assign(kNoiseSigmaCount, {});
+    for (int k = 0; k < kNoiseSigmaCount; ++k)
+    {
+        std::normal_distribution<double> noise(0.0, kNoiseSigmasPx[k]);
+        for (int t = 0; t < kNoiseTrials; ++t)
+        {
+            std::vector<cv::Point2d> marked = exact_corners;
+            for (cv::Point2d& p : marked)
+            {
+                p.x += noise(rng);
+                p.y += noise(rng);
+            }
+            try
+            {
+                const sp::FloorCalibration c = calibrator->calibrate(marked, rect_size);
+                int behind = 0, compared = 0;
+                double max_px = 0;
+                const double e = gridError(c, grid_floor, grid_image, behind, max_px, compared);
+                s.noise_error_px[k].push_back(behind > 0 ? std::numeric_limits<double>::infinity() : e);
+                s.noise_focal_error_pct[k].push_back(100.0 * std::abs(c.camera.fx - truth.camera.fx) /
+                                                     truth.camera.fx);
+            }
+            catch (const cv::Exception&)
+            {
+                s.noise_error_px[k].push_back(std::numeric_limits<double>::infinity());
+            }
+        }
+    }
 }
 
 WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, int end, cv::Matx33d H,
@@ -488,17 +549,19 @@ WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, 
     {
         int behind = 0, compared = 0;
         double max_px = 0;
+        sp::FloorCalibration oracle;
+        std::vector<cv::Point2d> corner_floor;
+        for (const cv::Point2d& c : corners_m)
+            corner_floor.push_back(floorCoords(c));
         try
         {
             // The goal-area corners first: the calibrator needs its first four points in general position.
-            std::vector<cv::Point2d> fit_image = image_corners, fit_floor;
-            for (const cv::Point2d& c : corners_m)
-                fit_floor.push_back(floorCoords(c));
+            std::vector<cv::Point2d> fit_image = image_corners, fit_floor = corner_floor;
             fit_image.insert(fit_image.end(), grid_image.begin(), grid_image.end());
             fit_floor.insert(fit_floor.end(), grid_floor.begin(), grid_floor.end());
-            const sp::FloorCalibration c = calibrator->calibrateFloorPoints(fit_image, fit_floor);
-            s.oracle_mean_px = gridError(c, grid_floor, grid_image, behind, max_px, compared);
-            s.oracle_focal = c.camera.fx;
+            oracle = calibrator->calibrateFloorPoints(fit_image, fit_floor);
+            s.oracle_mean_px = gridError(oracle, grid_floor, grid_image, behind, max_px, compared);
+            s.oracle_focal = oracle.camera.fx;
         }
         catch (const cv::Exception&)
         {
@@ -506,6 +569,7 @@ WorldCupSample evalGoalArea(const std::string& split, const std::string& frame, 
         // The same 4 corners with that focal given: how much of the error is the focal's.
         if (s.oracle_focal > 0)
         {
+            noiseStudy(oracle, corner_floor, grid_floor, rect_size, calibrator, s);
             sp::FloorCalibrator::Params given = params;
             given.focal = s.oracle_focal;
             try
@@ -632,6 +696,50 @@ SplitSummary summariseSplit(const WorldCupResult& r, const std::string& split)
     return s;
 }
 
+struct NoiseSummary
+{
+    double sigma_px = 0;
+    int trials = 0, failures = 0;         // failures: refused, or part of the visible pitch put behind the camera
+    Summary error_px;                     // failures counted as infinitely bad (median and p90 stay meaningful)
+    Summary focal_error_pct;              // over the successful trials
+};
+
+std::vector<NoiseSummary> summariseNoise(const WorldCupResult& r)
+{
+    std::vector<NoiseSummary> out;
+    for (int k = 0; k < kNoiseSigmaCount; ++k)
+    {
+        NoiseSummary n;
+        n.sigma_px = kNoiseSigmasPx[k];
+        std::vector<double> errors, focal;
+        for (const WorldCupSample& w : r.samples)
+        {
+            if ((int)w.noise_error_px.size() <= k)
+                continue;
+            for (double e : w.noise_error_px[k])
+            {
+                ++n.trials;
+                if (!std::isfinite(e))
+                    ++n.failures;
+                errors.push_back(e);
+            }
+            focal.insert(focal.end(), w.noise_focal_error_pct[k].begin(), w.noise_focal_error_pct[k].end());
+        }
+        std::sort(errors.begin(), errors.end());
+        n.error_px.count = (int)errors.size();
+        if (!errors.empty())
+        {
+            // Order statistics without interpolation, so that an infinite neighbour does not leak in.
+            n.error_px.median = errors[(errors.size() - 1) / 2];
+            n.error_px.p90 = errors[(size_t)std::floor(0.9 * (errors.size() - 1))];
+            n.error_px.max = errors.back();
+        }
+        n.focal_error_pct = summarise(focal);
+        out.push_back(n);
+    }
+    return out;
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Output
 
@@ -695,6 +803,14 @@ void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
                   << fmt(s.relative_focal_std_pct.median, 1) << std::setw(29)
                   << fmt(s.constraint_disagreement_pct.median, 1) << "\n";
     }
+    std::cout << "  mark-noise study (best pinhole of each goal-area frame as truth, its 4 corners + Gaussian noise, "
+              << kNoiseTrials << " trials each; failures = refused or pitch behind the camera)\n";
+    std::cout << "  noise_px  trials  failures  median_px  p90_px  focal_error_median_%  focal_error_p90_%\n";
+    for (const NoiseSummary& n : summariseNoise(wc))
+        std::cout << std::setw(10) << fmt(n.sigma_px, 1) << std::setw(8) << n.trials << std::setw(10) << n.failures
+                  << std::setw(11) << fmt(n.error_px.median, 2) << std::setw(8) << fmt(n.error_px.p90, 2)
+                  << std::setw(22) << fmt(n.focal_error_pct.median, 2) << std::setw(19)
+                  << fmt(n.focal_error_pct.p90, 2) << "\n";
     for (const WorldCupSample& w : wc.samples)
         if (!w.failure.empty())
             std::cout << "  failed " << w.split << "/" << w.frame << " (goal area " << w.end << "): " << w.failure
@@ -752,8 +868,16 @@ json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
                                                   toJson(s.constraint_disagreement_pct)},
                                                  {"points_behind_calibrated_camera", s.behind_points}};
     }
+    json noise = json::array();
+    for (const NoiseSummary& n : summariseNoise(wc))
+        noise.push_back({{"sigma_px", n.sigma_px},
+                         {"trials", n.trials},
+                         {"failures", n.failures},
+                         {"median_px", n.error_px.median},
+                         {"p90_px", n.error_px.p90},
+                         {"focal_error_pct", toJson(n.focal_error_pct)}});
     const SplitSummary all = summariseSplit(wc, "");
-    json worldcup = {{"pitch_m", {wc.pitch.length, wc.pitch.width}},
+    json worldcup = {{"mark_noise_study", noise},{"pitch_m", {wc.pitch.length, wc.pitch.width}},
                      {"goal_area_m", {wc.pitch.goal_depth, wc.pitch.goal_width}},
                      {"splits", splits},
                      {"samples", samples},
@@ -794,6 +918,12 @@ int main(int argc, char** argv)
     if (data_dir.empty())
     {
         std::cerr << "error: DATA_DIR is required (usage: sportpose_eval_calibration DATA_DIR [--json])\n";
+        return 2;
+    }
+    std::error_code ec;
+    if (!std::filesystem::is_directory(data_dir, ec))
+    {
+        std::cerr << "error: " << data_dir << ": not a folder (expected the shared data folder, ../shared/data)\n";
         return 2;
     }
     try
