@@ -723,6 +723,22 @@ TEST(Sportpose_FloorCalibrator, horizonLineIsTheLimitOfFarFloorPoints)
     EXPECT_LT(side(cam.project(C + 1000 * ahead + Vec3d(0, 0, 500))), 0);
 }
 
+TEST(Sportpose_FloorCalibrator, horizonLineOfACameraLookingStraightDownIsRefused)
+{
+    // A camera from rvec is straight down only up to round-off: its horizon, 1e16 focal lengths away in a
+    // direction set by that round-off, must be refused, not returned.
+    for (double roll : {0.0, 0.2, 1.0, 2.5})
+    {
+        const Vec3d centre(20, 10, 0);
+        const PinholeCamera cam =
+            lookAtCamera(1000, Point2d(959.5, 539.5), centre + Vec3d(0, 0, 30), centre, roll);
+        EXPECT_THROW(horizonLine(cam), cv::Exception) << "roll " << roll;
+    }
+    // A steep but genuine tilt still has a horizon, far above the image.
+    const Vec3d l = horizonLine(overheadView(1e-3).camera);
+    EXPECT_GT(std::abs(l[2]), 1e5);
+}
+
 // ---------------------------------------------------------------------------------------------------------------
 // Bad input
 

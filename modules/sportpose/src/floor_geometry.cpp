@@ -38,10 +38,14 @@ Vec3d horizonLine(const PinholeCamera& camera)
     // to make the floor side positive.
     const Matx33d K_inv_T = camera.K().inv().t();
     const Matx33d R = camera.R();
+    // R e_z is the world's up in the camera frame; its image-plane part is the sine of the optical axis'
+    // angle to the vertical. A camera built from rvec looks straight down only up to round-off (~1e-16), so
+    // an exact zero test never fires and would return a line whose direction is that round-off: below
+    // 1e-12 (a horizon 1e12 focal lengths away) it is at infinity.
+    if (!(std::hypot(R(0, 2), R(1, 2)) > 1e-12))
+        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "horizonLine: the camera looks straight down, the horizon is at infinity");
     Vec3d l = -(K_inv_T * Vec3d(R(0, 2), R(1, 2), R(2, 2)));
     const double n = std::hypot(l[0], l[1]);
-    if (!(n > 0))
-        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "horizonLine: the camera looks straight down, the horizon is at infinity");
     return l * (1.0 / n);
 }
 
