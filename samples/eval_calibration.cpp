@@ -375,6 +375,7 @@ struct WorldCupSample
     // Mark-noise study, per kNoiseSigmasPx: whole-pitch error against the best pinhole (infinity when the
     // calibrator refused the view) and |focal error| in percent of the successful trials.
     std::vector<std::vector<double>> noise_error_px, noise_focal_error_pct;
+    std::vector<int> noise_within_2_sigma;  // successful trials with |f - f_true| <= 2 focal_std (scaled to the noise)
 };
 
 struct WorldCupResult
@@ -448,6 +449,7 @@ void noiseStudy(const sp::FloorCalibration& truth, const std::vector<cv::Point2d
     std::mt19937 rng(seed);
     s.noise_error_px.assign(kNoiseSigmaCount, {});
     s.noise_focal_error_pct.assign(kNoiseSigmaCount, {});
+    s.noise_within_2_sigma.assign(kNoiseSigmaCount, 0);
     for (int k = 0; k < kNoiseSigmaCount; ++k)
     {
         std::normal_distribution<double> noise(0.0, kNoiseSigmasPx[k]);
@@ -468,6 +470,9 @@ void noiseStudy(const sp::FloorCalibration& truth, const std::vector<cv::Point2d
                 s.noise_error_px[k].push_back(behind > 0 ? std::numeric_limits<double>::infinity() : e);
                 s.noise_focal_error_pct[k].push_back(100.0 * std::abs(c.camera.fx - truth.camera.fx) /
                                                      truth.camera.fx);
+                // focal_std_px is for Params::point_noise_px = 1 px; it scales linearly with the noise.
+                if (std::abs(c.camera.fx - truth.camera.fx) <= 2 * c.focal_std_px * kNoiseSigmasPx[k])
+                    ++s.noise_within_2_sigma[k];
             }
             catch (const cv::Exception&)
             {
@@ -634,6 +639,7 @@ WorldCupResult evalWorldCup(const std::string& dir)
 struct SplitSummary
 {
     int frames_total = 0, frames_used = 0, samples = 0, failures = 0, behind_points = 0;
+    int focal_within_2_sigma_of_best = 0;   // |f - f_best pinhole| <= 2 focal_std_px (at 1 px)
     Summary error_px;
     double median_failures_worst_px = NAN;  // median when a refused goal area counts as the worst error
     // Diagnostics.
@@ -672,7 +678,11 @@ SplitSummary summariseSplit(const WorldCupResult& r, const std::string& split)
         s.behind_points += w.behind_calibrated;
         rel_std.push_back(100.0 * w.focal_std / w.focal);
         if (w.oracle_focal > 0)
+        {
             vs_best.push_back(100.0 * std::abs(w.focal - w.oracle_focal) / w.oracle_focal);
+            if (std::abs(w.focal - w.oracle_focal) <= 2 * w.focal_std)
+                ++s.focal_within_2_sigma_of_best;
+        }
     }
     std::sort(used.begin(), used.end());
     s.frames_used = (int)(std::unique(used.begin(), used.end()) - used.begin());
@@ -700,6 +710,7 @@ struct NoiseSummary
 {
     double sigma_px = 0;
     int trials = 0, failures = 0;         // failures: refused, or part of the visible pitch put behind the camera
+    int within_2_sigma = 0;               // successful trials whose focal error is within 2 reported sigma
     Summary error_px;                     // failures counted as infinitely bad (median and p90 stay meaningful)
     Summary focal_error_pct;              // over the successful trials
 };
@@ -724,6 +735,7 @@ std::vector<NoiseSummary> summariseNoise(const WorldCupResult& r)
                 errors.push_back(e);
             }
             focal.insert(focal.end(), w.noise_focal_error_pct[k].begin(), w.noise_focal_error_pct[k].end());
+            n.within_2_sigma += w.noise_within_2_sigma[k];
         }
         std::sort(errors.begin(), errors.end());
         n.error_px.count = (int)errors.size();
@@ -793,7 +805,7 @@ void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
     const bool wc_met = all.error_px.median <= kWorldCupTargetPx;
     std::cout << "  target median <= " << kWorldCupTargetPx << " px (all): " << (wc_met ? "met" : "MISSED") << "\n";
     std::cout << "  diagnostics (medians)  best_pinhole_px  4_corners_given_best_focal_px  |f-f_best|_%  "
-                 "focal_std/f_%  constraint_focals_disagree_%\n";
+                 "focal_std/f_%  constraint_focals_disagree_%  f_within_2_sigma_of_f_best\n";
     for (const std::string split : {"train_val", "test", ""})
     {
         const SplitSummary s = summariseSplit(wc, split);
@@ -801,16 +813,19 @@ void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
                   << std::setw(17) << fmt(s.oracle_px.median, 2) << std::setw(31) << fmt(s.given_focal_px.median, 2)
                   << std::setw(14) << fmt(s.focal_vs_best_pct.median, 1) << std::setw(15)
                   << fmt(s.relative_focal_std_pct.median, 1) << std::setw(29)
-                  << fmt(s.constraint_disagreement_pct.median, 1) << "\n";
+                  << fmt(s.constraint_disagreement_pct.median, 1) << std::setw(20)
+                  << cv::format("%d / %d", s.focal_within_2_sigma_of_best, s.focal_vs_best_pct.count) << "\n";
     }
     std::cout << "  mark-noise study (best pinhole of each goal-area frame as truth, its 4 corners + Gaussian noise, "
               << kNoiseTrials << " trials each; failures = refused or pitch behind the camera)\n";
-    std::cout << "  noise_px  trials  failures  median_px  p90_px  focal_error_median_%  focal_error_p90_%\n";
+    std::cout << "  noise_px  trials  failures  median_px  p90_px  focal_error_median_%  focal_error_p90_%  "
+                 "focal_within_2_sigma_%\n";
     for (const NoiseSummary& n : summariseNoise(wc))
         std::cout << std::setw(10) << fmt(n.sigma_px, 1) << std::setw(8) << n.trials << std::setw(10) << n.failures
                   << std::setw(11) << fmt(n.error_px.median, 2) << std::setw(8) << fmt(n.error_px.p90, 2)
                   << std::setw(22) << fmt(n.focal_error_pct.median, 2) << std::setw(19)
-                  << fmt(n.focal_error_pct.p90, 2) << "\n";
+                  << fmt(n.focal_error_pct.p90, 2) << std::setw(24)
+                  << fmt(100.0 * n.within_2_sigma / std::max(1, n.trials - n.failures), 1) << "\n";
     for (const WorldCupSample& w : wc.samples)
         if (!w.failure.empty())
             std::cout << "  failed " << w.split << "/" << w.frame << " (goal area " << w.end << "): " << w.failure
@@ -862,6 +877,7 @@ json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
                                                  {"median_px_failed_as_worst", s.median_failures_worst_px},
                                                  {"best_pinhole_px", toJson(s.oracle_px)},
                                                  {"given_best_focal_px", toJson(s.given_focal_px)},
+                                                 {"focal_within_2_sigma_of_best", s.focal_within_2_sigma_of_best},
                                                  {"focal_vs_best_pinhole_pct", toJson(s.focal_vs_best_pct)},
                                                  {"relative_focal_std_pct", toJson(s.relative_focal_std_pct)},
                                                  {"constraint_focals_disagreement_pct",
@@ -875,6 +891,7 @@ json toJson(const ChessboardResult& cb, const WorldCupResult& wc)
                          {"failures", n.failures},
                          {"median_px", n.error_px.median},
                          {"p90_px", n.error_px.p90},
+                         {"focal_within_2_sigma", n.within_2_sigma},
                          {"focal_error_pct", toJson(n.focal_error_pct)}});
     const SplitSummary all = summariseSplit(wc, "");
     json worldcup = {{"mark_noise_study", noise},{"pitch_m", {wc.pitch.length, wc.pitch.width}},
