@@ -962,5 +962,11 @@ int main(int argc, char** argv)
         std::cerr << "error: " << data_dir << ": " << e.err << "\n";
         return 2;
     }
+    catch (const json::exception& e)
+    {
+        // A field of the expected name but the wrong type in one of the JSON files.
+        std::cerr << "error: " << data_dir << ": unexpected JSON content (" << e.what() << ")\n";
+        return 2;
+    }
     return 0;
 }
