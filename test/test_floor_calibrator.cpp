@@ -149,6 +149,8 @@ double expectNoiseFreeRecovery(const BroadcastRanges& ranges, int n_views, unsig
         expectSameCamera(c.camera, v.camera, 1e-7 * size, 1e-8, where);
         EXPECT_LT(c.rms_px, 1e-6) << where;
         EXPECT_GT(c.focal_std_px, 0) << where;
+        // Converged: the refinement stopped on its own, not on the iteration cap.
+        EXPECT_LT(c.iterations, p.max_iterations) << where;
         clockwise += v.floor_y_sign < 0;
     }
     // The set exercises both corner orders.
