@@ -251,6 +251,14 @@ TEST(Sportpose_CliCalibrate, principalPointOption)
     const CliRun r = runCli(args);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["fx"], j["fx"]);
+    // Without the option the principal point is the centre of the given image size.
+    std::vector<std::string> small = calibrateArgs(v);
+    small[2] = "1280";
+    small[3] = "720";
+    const nlohmann::json centred = runJson(small);
+    ASSERT_TRUE(centred.contains("cx"));
+    EXPECT_EQ(centred["cx"].get<double>(), 639.5);
+    EXPECT_EQ(centred["cy"].get<double>(), 359.5);
 }
 
 TEST(Sportpose_CliCalibrate, frontoParallelViewNeedsTheFocal)
