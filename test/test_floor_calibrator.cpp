@@ -465,6 +465,60 @@ TEST(Sportpose_FloorCalibrator, sharedFocalOverKeyframesBeatsOneView)
     EXPECT_NEAR(shared.mean_reported_std / shared_bound, 1.0, 0.2);
 }
 
+TEST(Sportpose_FloorCalibrator, sharedFocalOverManyKeyframes)
+{
+    // A long clip: many floor key-frames, one focal. Noise-free every camera comes back and the shared focal's
+    // uncertainty is the joint bound of all of them; under noise the estimate stays within it.
+    std::mt19937 rng(777);
+    BroadcastRanges r;
+    r.focal_min = r.focal_max = 2800;
+    r.max_rect_a = 30;
+    r.max_rect_b = 15;
+    r.fixed_rect = true;
+    r.floor_y_sign = -1;
+    std::vector<SyntheticView> views;
+    std::vector<std::vector<Point2d>> image, noisy, floor;
+    std::vector<PinholeCamera> cameras;
+    std::vector<std::vector<Vec3d>> world;
+    for (int k = 0; k < 40; ++k)
+    {
+        views.push_back(randomBroadcastView(rng, r));
+        image.push_back(views.back().image_corners);
+        noisy.push_back(addNoise(views.back().image_corners, 1.0, rng));
+        floor.push_back(views.back().floor_corners);
+        cameras.push_back(views.back().camera);
+        world.push_back(views.back().world_corners);
+    }
+    const Ptr<FloorCalibrator> calibrator = FloorCalibrator::create(paramsFor(views[0]));
+    const std::vector<FloorCalibration> exact = calibrator->calibrateViews(image, floor);
+    ASSERT_EQ(exact.size(), views.size());
+    const double bound = focalCramerRao(cameras, world, 1.0);
+    for (size_t k = 0; k < views.size(); ++k)
+    {
+        const std::string where = cv::format("view %d", (int)k);
+        EXPECT_EQ(exact[k].floor_y_sign, -1) << where;
+        expectSameCamera(exact[k].camera, views[k].camera, 1e-6, 1e-9, where);
+        EXPECT_LT(exact[k].rms_px, 1e-6) << where;
+        EXPECT_NEAR(exact[k].focal_std_px, bound, 1e-5 * bound) << where;
+        EXPECT_LT(exact[k].iterations, calibrator->getParams().max_iterations) << where;
+    }
+    const std::vector<FloorCalibration> fit = calibrator->calibrateViews(noisy, floor);
+    EXPECT_LT(std::abs(fit[0].camera.fx - 2800), 4 * bound);
+    EXPECT_NEAR(fit[0].focal_std_px / bound, 1.0, 0.1);
+    // Each view's rms is its own residual: the sum of their squares is the whole fit's.
+    for (size_t k = 0; k < views.size(); ++k)
+    {
+        double sq = 0;
+        for (int i = 0; i < 4; ++i)
+        {
+            const Point2d d = fit[k].camera.project(fit[k].floorToWorld(floor[k][i])) - noisy[k][i];
+            sq += d.dot(d);
+        }
+        EXPECT_NEAR(fit[k].rms_px, std::sqrt(sq / 4), 1e-9) << "view " << k;
+        EXPECT_EQ(fit[k].camera.fx, fit[0].camera.fx);
+    }
+}
+
 TEST(Sportpose_FloorCalibrator, perViewFocalFollowsTheZoom)
 {
     std::mt19937 rng(4242);

@@ -151,6 +151,86 @@ private:
     int n_residuals_ = 0;
 };
 
+// One focal shared by many views, by variable projection: the outer LM moves the focal alone; at each trial
+// focal every view's rvec and tvec are refined on their own (6 parameters each, warm-started), and the outer
+// Jacobian is the focal's column with each view's pose directions projected out, J_f - J_v (J_v'J_v)^-1 J_v' J_f
+// (Kaufman's variable projection). The minimum is the joint one, but the cost grows linearly with the number
+// of views: cv::LMSolver on all of them at once solves dense normal equations of 1 + 6 n unknowns by an
+// eigen-decomposition per iteration, which took 40 s for 100 key-frames.
+class SharedFocalCallback CV_FINAL : public LMSolver::Callback
+{
+public:
+    SharedFocalCallback(const std::vector<std::vector<Vec3d>>& world, const std::vector<std::vector<Point2d>>& image,
+                        const Point2d& pp, double focal_unit, const std::vector<Mat>& poses, int max_iterations)
+        : pp_(pp), focal_unit_(focal_unit), poses_(poses), max_iterations_(max_iterations)
+    {
+        for (size_t v = 0; v < world.size(); ++v)
+        {
+            world_.push_back({world[v]});
+            image_.push_back({image[v]});
+            n_residuals_ += 2 * (int)image[v].size();
+        }
+    }
+
+    bool compute(InputArray param_in, OutputArray err_out, OutputArray J_out) const CV_OVERRIDE
+    {
+        const Mat param = param_in.getMat();
+        CV_Assert(param.type() == CV_64F && param.total() == 1);
+        const double f = param.at<double>(0) * focal_unit_;
+        err_out.create(n_residuals_, 1, CV_64F);
+        Mat err = err_out.getMat();
+        Mat J;
+        if (J_out.needed())
+        {
+            J_out.create(n_residuals_, 1, CV_64F);
+            J = J_out.getMat();
+        }
+        int row = 0;
+        for (size_t v = 0; v < world_.size(); ++v)
+        {
+            const Ptr<FloorReprojectionCallback> inner =
+                makePtr<FloorReprojectionCallback>(world_[v], image_[v], pp_, 0, std::vector<double>{f});
+            Mat pose = poses_[v].clone();
+            LMSolver::create(inner, max_iterations_, 1e-12)->run(pose);
+            // A trial focal far off may throw the pose away: keep warm starts finite.
+            if (checkRange(pose))
+                poses_[v] = pose;
+            Mat err_v, J_v;
+            inner->compute(poses_[v], err_v, J_v);
+            const int n = err_v.rows;
+            err_v.copyTo(err.rowRange(row, row + n));
+            if (!J.empty())
+            {
+                // d(u, v)/df = (x/z, y/z) = (u - cx, v - cy) / f, in units of the focal parameter.
+                Mat J_f(n, 1, CV_64F);
+                for (int i = 0; i < n; i += 2)
+                {
+                    const Point2d& x = image_[v][0][i / 2];
+                    J_f.at<double>(i) = (err_v.at<double>(i) + x.x - pp_.x) / f * focal_unit_;
+                    J_f.at<double>(i + 1) = (err_v.at<double>(i + 1) + x.y - pp_.y) / f * focal_unit_;
+                }
+                Mat coef;
+                solve(J_v.t() * J_v, J_v.t() * J_f, coef, DECOMP_SVD);
+                Mat reduced = J_f - J_v * coef;
+                reduced.copyTo(J.rowRange(row, row + n));
+            }
+            row += n;
+        }
+        return true;
+    }
+
+    const std::vector<Mat>& poses() const { return poses_; }
+
+private:
+    std::vector<std::vector<std::vector<Vec3d>>> world_;     // per view, as a one-view problem
+    std::vector<std::vector<std::vector<Point2d>>> image_;
+    Point2d pp_;
+    double focal_unit_;
+    mutable std::vector<Mat> poses_;  // rvec, tvec of every view at the last focal seen: the warm starts
+    int max_iterations_;
+    int n_residuals_ = 0;
+};
+
 class FloorCalibratorImpl CV_FINAL : public FloorCalibrator
 {
 public:
@@ -357,7 +437,9 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         image[v] = views[v].image_points;
     }
 
-    // Joint LM refinement.
+    // LM refinement. The views are coupled only through a shared focal: views with their own (or a fixed) focal
+    // are refined one at a time, a shared focal by variable projection (SharedFocalCallback); either way the
+    // cost is linear in the number of views. Parameter layout as FloorReprojectionCallback's.
     const int n_focals = fixed_focal ? 0 : (shared ? 1 : n_views);
     std::vector<double> focal_units(std::max(n_focals, 1));
     for (int i = 0; i < (int)focal_units.size(); ++i)
@@ -373,30 +455,64 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         }
     Ptr<FloorReprojectionCallback> callback =
         makePtr<FloorReprojectionCallback>(world, image, pp, n_focals, focal_units);
-    const int iterations = LMSolver::create(callback, params_.max_iterations, 1e-12)->run(param);
+    // Focal covariance sigma^2 (J'J)^-1 with the focal in pixels: its ff element only.
+    std::vector<double> focal_std(n_views, std::numeric_limits<double>::quiet_NaN());
+    std::vector<int> iterations(n_views);
+    if (n_focals == 1 && n_views > 1)
+    {
+        std::vector<Mat> poses;
+        for (int v = 0; v < n_views; ++v)
+            poses.push_back(param.rowRange(1 + 6 * v, 7 + 6 * v).clone());
+        const Ptr<SharedFocalCallback> shared_cb =
+            makePtr<SharedFocalCallback>(world, image, pp, focal_units[0], poses, params_.max_iterations);
+        Mat focal_param(1, 1, CV_64F, Scalar(1.0));
+        const int it = LMSolver::create(shared_cb, params_.max_iterations, 1e-12)->run(focal_param);
+        // The poses of the focal LM settled on (its last call may have been a rejected trial).
+        Mat err_reduced, J_reduced;
+        shared_cb->compute(focal_param, err_reduced, J_reduced);
+        param.at<double>(0) = focal_param.at<double>(0);
+        for (int v = 0; v < n_views; ++v)
+            shared_cb->poses()[v].copyTo(param.rowRange(1 + 6 * v, 7 + 6 * v));
+        // The reduced column's squared norm is the Schur complement of the poses in J'J.
+        const double information = J_reduced.dot(J_reduced) / (focal_units[0] * focal_units[0]);
+        std::fill(focal_std.begin(), focal_std.end(), params_.point_noise_px / std::sqrt(information));
+        std::fill(iterations.begin(), iterations.end(), std::abs(it));
+    }
+    else
+    {
+        for (int v = 0; v < n_views; ++v)
+        {
+            const int nf = n_focals > 0 ? 1 : 0;
+            const int fi = callback->focalIndex(v);
+            const std::vector<double> unit{fi >= 0 ? focal_units[fi] : focal_units[0]};
+            const std::vector<std::vector<Vec3d>> world_v{world[v]};
+            const std::vector<std::vector<Point2d>> image_v{image[v]};
+            const Ptr<FloorReprojectionCallback> view_cb =
+                makePtr<FloorReprojectionCallback>(world_v, image_v, pp, nf, unit);
+            Mat p(nf + 6, 1, CV_64F);
+            if (nf)
+                p.at<double>(0) = param.at<double>(fi);
+            param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6).copyTo(p.rowRange(nf, nf + 6));
+            iterations[v] = std::abs(LMSolver::create(view_cb, params_.max_iterations, 1e-12)->run(p));
+            if (nf)
+                param.at<double>(fi) = p.at<double>(0);
+            p.rowRange(nf, nf + 6).copyTo(param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6));
+            if (nf)
+            {
+                Mat err_v, J_v, cov;
+                view_cb->compute(p, err_v, J_v);
+                J_v.col(0) *= 1.0 / unit[0];
+                invert(J_v.t() * J_v, cov, DECOMP_SVD);
+                focal_std[v] = params_.point_noise_px * std::sqrt(std::max(cov.at<double>(0, 0), 0.0));
+            }
+        }
+    }
 
-    Mat err, J;
-    callback->compute(param, err, J);
+    Mat err;
+    callback->compute(param, err, noArray());
     for (int i = 0; i < param.rows; ++i)
         if (!std::isfinite(param.at<double>(i)))
             CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("%s: the camera refinement diverged", what.c_str()));
-
-    // Focal covariance sigma^2 (J'J)^-1, with the focal columns in pixels.
-    std::vector<double> focal_std(n_views, std::numeric_limits<double>::quiet_NaN());
-    if (n_focals > 0)
-    {
-        Mat Jpx = J.clone();
-        for (int i = 0; i < n_focals; ++i)
-            Jpx.col(i) *= 1.0 / focal_units[i];
-        Mat cov;
-        invert(Jpx.t() * Jpx, cov, DECOMP_SVD);
-        for (int v = 0; v < n_views; ++v)
-        {
-            const int fi = callback->focalIndex(v);
-            const double var = cov.at<double>(fi, fi);
-            focal_std[v] = params_.point_noise_px * std::sqrt(std::max(var, 0.0));
-        }
-    }
 
     int row = 0;
     for (int v = 0; v < n_views; ++v)
@@ -422,7 +538,7 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
             sq += err.at<double>(row) * err.at<double>(row);
         r.rms_px = std::sqrt(sq / n_points);
         r.focal_std_px = focal_std[v];
-        r.iterations = std::abs(iterations);
+        r.iterations = iterations[v];
         if (n_focals > 0 && !(r.focal_std_px <= params_.max_relative_focal_std * f))
             CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                       ("%s%s: the focal length is not observable from this view (%.0f px +- %.0f px at %g px "
