@@ -1,0 +1,455 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// The trunk chain of the constrained IK: root, spine and clavicles fitted to the hips, head and shoulders.
+#include "precomp.hpp"
+
+#include "ik_solvers.hpp"
+
+#include <Eigen/Cholesky>
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+namespace {
+
+// The joints the trunk solve moves, and how strongly each resists moving (the Levenberg damping weights): the
+// root is stiffer than the spine so that a head that moves bends the spine (rule 2) rather than the pelvis.
+const int kTrunkJoints[] = {JOINT_PELVIS, JOINT_LUMBAR, JOINT_THORACIC, JOINT_NECK, JOINT_HEAD,
+                            JOINT_L_CLAVICLE, JOINT_R_CLAVICLE};
+const int kTrunkCount = 7;
+const double kTrunkStiffness[] = {8.0, 1.0, 1.0, 1.5, 3.0, 1.0, 1.0};
+const int kTrunkVars = 3 * kTrunkCount;
+const int kTrunkFeatures[] = {FEATURE_HEAD, FEATURE_L_SHOULDER, FEATURE_R_SHOULDER, FEATURE_L_HIP, FEATURE_R_HIP};
+// The joints whose world frames the trunk features depend on, in hierarchy order.
+const int kTrunkFK[] = {JOINT_PELVIS, JOINT_LUMBAR, JOINT_THORACIC, JOINT_NECK, JOINT_HEAD, JOINT_L_CLAVICLE,
+                        JOINT_L_SHOULDER, JOINT_R_CLAVICLE, JOINT_R_SHOULDER, JOINT_L_HIP, JOINT_R_HIP};
+
+// Limit rows: weight (metres of feature error per squared unit of range overuse) and where they start (a fraction
+// of the range; 1 is the boundary). Squared excess keeps the rows C1, so Gauss-Newton sees no kink.
+const double kLimitWeight = 10.0;
+const double kLimitStart = 0.98;
+// Residual (m) below which a trunk that is not exact is solved again from other starts.
+const double kRestartBelow = 0.05;
+// Joint-limit avoidance in the damping: a joint stiffens as it uses up its range.
+const double kAvoidance = 300.0;
+
+// Fixed-capacity Eigen types: no heap allocation inside the iterations.
+const int kMaxRows = 3 * 5 + 2 * 6 + 2 * 4;
+using Residual = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
+using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, kTrunkVars, 0, kMaxRows, kTrunkVars>;
+using Normal = Eigen::Matrix<double, kTrunkVars, kTrunkVars>;
+using Step = Eigen::Matrix<double, kTrunkVars, 1>;
+
+void trunkForward(const BodyTable& table, const PoseQ& pose, Kin& kin)
+{
+    for (int j : kTrunkFK)
+        forwardJoint(table, pose, j, kin);
+}
+
+bool isAncestorOrSelf(int ancestor, int joint)
+{
+    for (int k = joint; k >= 0; k = kJointParent[k])
+        if (k == ancestor)
+            return true;
+    return false;
+}
+
+// Does feature f move with the rotation of joint j? A joint centre moves with its ancestors' rotations only; the
+// head centre, an end site, also with the head joint's own.
+bool dependsOn(int feature, int joint)
+{
+    const int at = posingFeatureJoint(feature);
+    return isAncestorOrSelf(joint, feature == FEATURE_HEAD ? at : kJointParent[at]);
+}
+
+// How much of its range a rotation uses, (swing, twist): 0 at the rest direction and the middle of the twist
+// interval, 1 on the boundary.
+Eigen::Vector2d limitUse(const JointLimit& l, const Quat& q)
+{
+    if (l.type == JointLimit::FREE)
+        return Eigen::Vector2d::Zero();
+    const Vec3d c = l.decompose(fromQuat(q));
+    const double mid = 0.5 * (l.twist[0] + l.twist[1]), half = 0.5 * (l.twist[1] - l.twist[0]);
+    const double t = std::abs(c[2] - mid) / std::max(half, 1e-3);
+    if (l.type == JointLimit::HINGE)
+        return Eigen::Vector2d(c[0] / 1e-3, t);  // a hinge has no swing: any is overuse
+    const double a1 = std::max(1e-3, c[0] >= 0 ? l.swing1[1] : -l.swing1[0]);
+    const double a2 = std::max(1e-3, c[1] >= 0 ? l.swing2[1] : -l.swing2[0]);
+    return Eigen::Vector2d(std::hypot(c[0] / a1, c[1] / a2), t);
+}
+
+Eigen::Vector2d limitRows(const JointLimit& l, const Quat& q, bool with_twist)
+{
+    const Eigen::Vector2d u = limitUse(l, q);
+    const double e0 = std::max(0.0, u[0] - kLimitStart), e1 = with_twist ? std::max(0.0, u[1] - kLimitStart) : 0.0;
+    return kLimitWeight * Eigen::Vector2d(e0 * e0, e1 * e1);
+}
+
+// The world-frame rotation delta of joint j as a new local rotation: parent_R_j' = exp(R_p^T d) parent_R_j.
+Quat rotatedLocal(const Kin& kin, const PoseQ& pose, int j, const Vec3& world_delta)
+{
+    if (j == JOINT_PELVIS)
+        return (expRotation(world_delta) * pose.q[j]).normalized();
+    return (expRotation(kin.R[kJointParent[j]].transpose() * world_delta) * pose.q[j]).normalized();
+}
+
+// A limb whose three features are all marked: its root joint's world rotation is known from the targets alone,
+// so its local rotation, hence its limits, depends on the trunk. Rows for it let the trunk choose the pelvis tilt
+// and clavicle twist that leave the hips and shoulders feasible.
+struct ImpliedLimb
+{
+    int root;
+    int parent;
+    Mat3 world_R_root;
+    bool twist_defined;
+};
+
+struct TrunkProblem
+{
+    const IKModel& model;
+    const Targets& targets;
+    std::vector<int> rows;  // the trunk features that are present
+    std::vector<ImpliedLimb> limbs;
+    bool project;           // phase 2: every iterate projected into the limits
+
+    int featureRows() const { return 3 * (int)rows.size(); }
+    int size() const { return featureRows() + 2 * (kTrunkCount - 1) + 2 * (int)limbs.size(); }
+
+    Quat impliedLocal(const Kin& kin, const ImpliedLimb& l, const Vec3& world_delta) const
+    {
+        const Mat3 parent = expRotation(world_delta).toRotationMatrix() * kin.R[l.parent];
+        return Quat(parent.transpose() * l.world_R_root).normalized();
+    }
+
+    double residual(const PoseQ& pose, const Kin& kin, Residual& r) const
+    {
+        r.resize(size());
+        for (size_t i = 0; i < rows.size(); ++i)
+            r.segment<3>(3 * (int)i) = featurePosition(model.table, kin, rows[i]) - targets.p[rows[i]];
+        int row = featureRows();
+        for (int v = 1; v < kTrunkCount; ++v, row += 2)
+            r.segment<2>(row) = limitRows(model.limits[kTrunkJoints[v]], pose.q[kTrunkJoints[v]], true);
+        for (const ImpliedLimb& l : limbs)
+        {
+            r.segment<2>(row) = limitRows(model.limits[l.root], impliedLocal(kin, l, Vec3::Zero()), l.twist_defined);
+            row += 2;
+        }
+        return r.squaredNorm();
+    }
+
+    void jacobian(const PoseQ& pose, const Kin& kin, const Residual& r, Jacobian& J) const
+    {
+        J.setZero(size(), kTrunkVars);
+        // d p / d(world rotation at joint j) = -[p - p_j]x, for every joint the feature hangs from.
+        for (size_t i = 0; i < rows.size(); ++i)
+        {
+            const Vec3 p = featurePosition(model.table, kin, rows[i]);
+            for (int v = 0; v < kTrunkCount; ++v)
+            {
+                const int j = kTrunkJoints[v];
+                if (!dependsOn(rows[i], j))
+                    continue;
+                const Vec3 l = p - kin.p[j];
+                Mat3 cross;
+                cross << 0, l.z(), -l.y(), -l.z(), 0, l.x(), l.y(), -l.x(), 0;
+                J.block<3, 3>(3 * (int)i, 3 * v) = cross;
+            }
+        }
+        // Limit rows by forward differences. A trunk joint's rows depend on its own rotation only; an implied
+        // limb's on the world rotation of its parent, which a world-frame delta at any ancestor turns alike.
+        const double h = 1e-7;
+        int row = featureRows();
+        for (int v = 1; v < kTrunkCount; ++v, row += 2)
+        {
+            if (r.segment<2>(row).isZero())
+                continue;
+            const int j = kTrunkJoints[v];
+            for (int k = 0; k < 3; ++k)
+                J.block<2, 1>(row, 3 * v + k) =
+                    (limitRows(model.limits[j], rotatedLocal(kin, pose, j, h * Vec3::Unit(k)), true) -
+                     r.segment<2>(row)) / h;
+        }
+        for (const ImpliedLimb& l : limbs)
+        {
+            if (!r.segment<2>(row).isZero())
+            {
+                Eigen::Matrix<double, 2, 3> d;
+                for (int k = 0; k < 3; ++k)
+                    d.col(k) = (limitRows(model.limits[l.root], impliedLocal(kin, l, h * Vec3::Unit(k)),
+                                          l.twist_defined) - r.segment<2>(row)) / h;
+                for (int v = 0; v < kTrunkCount; ++v)
+                    if (isAncestorOrSelf(kTrunkJoints[v], l.parent))
+                        J.block<2, 3>(row, 3 * v) = d;
+            }
+            row += 2;
+        }
+    }
+
+    void apply(const Step& delta, const Kin& kin, PoseQ& pose) const
+    {
+        const PoseQ before = pose;
+        for (int v = 0; v < kTrunkCount; ++v)
+        {
+            const int j = kTrunkJoints[v];
+            pose.q[j] = rotatedLocal(kin, before, j, delta.segment<3>(3 * v));
+            if (project && j != JOINT_PELVIS)
+                pose.q[j] = toQuat(model.limits[j].project(fromQuat(pose.q[j])));
+        }
+    }
+};
+
+// Levenberg-Marquardt over the trunk's world-frame rotation increments; returns the final squared residual.
+double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ& pose, Kin& kin)
+{
+    const BodyTable& table = problem.model.table;
+    Residual r, candidate_r;
+    Step damping;
+    Jacobian J;
+    double cost = problem.residual(pose, kin, r);
+    const double tol2 = problem.model.params.trunk_tolerance * problem.model.params.trunk_tolerance;
+    double mu = 1e-3;
+    PoseQ candidate;
+    Kin candidate_kin = kin;
+    for (int it = 0; it < max_iterations && cost > tol2; ++it)
+    {
+        problem.jacobian(pose, kin, r, J);
+        // With small damping the step tends to the damping-weighted least-norm step: joints that have used up
+        // their range move least (joint-limit avoidance).
+        for (int v = 0; v < kTrunkCount; ++v)
+        {
+            const int j = kTrunkJoints[v];
+            const Eigen::Vector2d u = v == 0 ? Eigen::Vector2d::Zero() : limitUse(problem.model.limits[j], pose.q[j]);
+            damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] * (1.0 + kAvoidance * std::pow(u.maxCoeff(), 8)));
+        }
+        const Normal A = J.transpose() * J;
+        const Step g = J.transpose() * r;
+        bool accepted = false;
+        for (int attempt = 0; !accepted && attempt < 6; ++attempt)
+        {
+            Normal Ad = A;
+            Ad.diagonal() += mu * damping;
+            const Step delta = -Ad.ldlt().solve(g);
+            if (!delta.allFinite())
+            {
+                mu *= 10;
+                continue;
+            }
+            // The gain the linear model promises; next to nothing means converged (or a non-zero minimum).
+            const double predicted = -(2.0 * g.dot(delta) + delta.dot(A * delta));
+            if (!(predicted > 1e-6 * cost))
+                return cost;
+            candidate = pose;
+            problem.apply(delta, kin, candidate);
+            trunkForward(table, candidate, candidate_kin);
+            const double c = problem.residual(candidate, candidate_kin, candidate_r);
+            if (c < cost)
+            {
+                accepted = true;
+                // Stop when an accepted step gains next to nothing: converged, or at a minimum that is not zero
+                // (targets no body can match).
+                const bool stalled = cost - c < 1e-30 || cost - c < 1e-6 * cost;
+                pose = candidate;
+                kin = candidate_kin;
+                r = candidate_r;
+                cost = c;
+                mu = std::max(mu * 0.2, 1e-12);
+                if (stalled)
+                    return cost;
+            }
+            else
+                mu *= 10;
+        }
+        if (!accepted)
+            break;
+    }
+    return cost;
+}
+
+}  // namespace
+
+void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& kin)
+{
+    const BodyTable& table = model.table;
+    // Rule 1: the pelvis feature is the root. Without it, the midpoint of the hips (the pelvis by definition).
+    if (targets.has[FEATURE_PELVIS])
+        pose.root = targets.p[FEATURE_PELVIS];
+    else if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
+        pose.root = 0.5 * (targets.p[FEATURE_L_HIP] + targets.p[FEATURE_R_HIP]);
+    // The hip axis turns the pelvis (yaw and roll) in closed form, keeping the warm start's tilt about it: the
+    // least-squares iterations below then start near the answer even after a half turn.
+    if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
+    {
+        const Vec3 axis = targets.p[FEATURE_R_HIP] - targets.p[FEATURE_L_HIP];
+        if (axis.norm() > 1e-9)
+        {
+            const Vec3 current = pose.q[JOINT_PELVIS] * Vec3::UnitX();
+            pose.q[JOINT_PELVIS] = (minimalRotation(current, axis.normalized()) * pose.q[JOINT_PELVIS]).normalized();
+        }
+    }
+    for (int j = 1; j < JOINT_COUNT; ++j)
+        pose.q[j] = toQuat(model.limits[j].project(fromQuat(pose.q[j])));
+    trunkForward(table, pose, kin);
+
+    TrunkProblem problem{model, targets, {}, {}, false};
+    std::vector<ImpliedLimb> limbs;
+    for (int f : kTrunkFeatures)
+        if (targets.has[f])
+            problem.rows.push_back(f);
+    if (problem.rows.empty())
+        return;
+    for (const LimbChain& limb : kLimbs)
+    {
+        if (!targets.has[limb.f_root] || !targets.has[limb.f_mid] || !targets.has[limb.f_end])
+            continue;
+        const Vec3 upper = targets.p[limb.f_mid] - targets.p[limb.f_root];
+        const Vec3 lower = targets.p[limb.f_end] - targets.p[limb.f_mid];
+        if (upper.norm() < 1e-9 || lower.norm() < 1e-9)
+            continue;
+        const Vec3 t = upper.normalized(), s = lower.normalized();
+        const Vec3 b1 = table.offset[limb.mid].normalized(), b2 = table.offset[limb.end].normalized();
+        const Vec3 hinge = toVec(model.limits[limb.mid].axis).normalized();
+        ImpliedLimb l{limb.root, kJointParent[limb.root], Mat3::Identity(), true};
+        const double theta = std::atan2(t.cross(s).norm(), t.dot(s));
+        if (model.limits[limb.mid].type != JointLimit::HINGE ||
+            !limbRootFromDirections(b1, b2, hinge, theta, t, s, l.world_R_root))
+        {
+            l.world_R_root = minimalRotation(b1, t).toRotationMatrix();  // straight limb: the swing alone
+            l.twist_defined = false;
+        }
+        limbs.push_back(l);
+    }
+    // Starts: the warm start, and the thorax turned in closed form towards the shoulders (the spine twist and
+    // bend the warm start may lack), the turn shared by the lumbar and thoracic joints.
+    std::vector<PoseQ> starts(1, pose);
+    if (targets.has[FEATURE_L_SHOULDER] && targets.has[FEATURE_R_SHOULDER])
+    {
+        const Vec3 across = targets.p[FEATURE_R_SHOULDER] - targets.p[FEATURE_L_SHOULDER];
+        const Vec3 up = 0.5 * (targets.p[FEATURE_R_SHOULDER] + targets.p[FEATURE_L_SHOULDER]) - kin.p[JOINT_LUMBAR];
+        if (across.norm() > 1e-9)
+        {
+            const Vec3 x = across.normalized();
+            const Vec3 z = up - up.dot(x) * x;
+            if (z.norm() > 1e-9)
+            {
+                Mat3 world_R_thorax;
+                world_R_thorax.col(0) = x;
+                world_R_thorax.col(2) = z.normalized();
+                world_R_thorax.col(1) = world_R_thorax.col(2).cross(x);
+                const Quat pelvis_R_thorax0(kin.R[JOINT_PELVIS].transpose() * world_R_thorax);
+                // The clavicles move the shoulders too, so the thorax may be bent or turned from this estimate:
+                // a few bent and turned variants as further starts.
+                const Vec3 tweaks[] = {Vec3::Zero(), Vec3(0.3, 0, 0), Vec3(-0.3, 0, 0), Vec3(0, 0, 0.3), Vec3(0, 0.3, 0), Vec3(0, -0.3, 0), Vec3(-0.6, 0, 0),
+                                       Vec3(0, 0, -0.3)};
+                for (const Vec3& tweak : tweaks)
+                {
+                const Quat pelvis_R_thorax = pelvis_R_thorax0 * expRotation(tweak);
+                // Two ways to share the turn between the lumbar and thoracic joints: in proportion to their
+                // ranges (per swing-twist component), and half each.
+                for (int split = 0; split < 2; ++split)
+                {
+                    PoseQ turned = pose;
+                    Quat lumbar_q = Quat::Identity().slerp(0.5, pelvis_R_thorax);
+                    const JointLimit& ll = model.limits[JOINT_LUMBAR];
+                    const JointLimit& lt = model.limits[JOINT_THORACIC];
+                    if (split == 0 && ll.type == JointLimit::BALL && lt.type == JointLimit::BALL)
+                    {
+                        const Vec3d c = ll.decompose(fromQuat(pelvis_R_thorax));
+                        Vec3d share;
+                        for (int k = 0; k < 3; ++k)
+                        {
+                            const Vec2d& rl = k == 0 ? ll.swing1 : (k == 1 ? ll.swing2 : ll.twist);
+                            const Vec2d& rt = k == 0 ? lt.swing1 : (k == 1 ? lt.swing2 : lt.twist);
+                            const double a = std::abs(c[k] >= 0 ? rl[1] : rl[0]);
+                            const double b = std::abs(c[k] >= 0 ? rt[1] : rt[0]);
+                            share[k] = a + b > 1e-9 ? c[k] * a / (a + b) : 0.5 * c[k];
+                        }
+                        lumbar_q = toQuat(ll.compose(share));
+                    }
+                    turned.q[JOINT_LUMBAR] = toQuat(ll.project(fromQuat(lumbar_q)));
+                    turned.q[JOINT_THORACIC] =
+                        toQuat(lt.project(fromQuat(turned.q[JOINT_LUMBAR].conjugate() * pelvis_R_thorax)));
+                    turned.q[JOINT_NECK] = turned.q[JOINT_HEAD] = Quat::Identity();
+                    // Each clavicle points at its shoulder.
+                    Kin k = kin;
+                    trunkForward(table, turned, k);
+                    for (int side = 0; side < 2; ++side)
+                    {
+                        const int clav = side == 0 ? JOINT_L_CLAVICLE : JOINT_R_CLAVICLE;
+                        const Vec3 to = targets.p[side == 0 ? FEATURE_L_SHOULDER : FEATURE_R_SHOULDER] - k.p[clav];
+                        if (to.norm() < 1e-9)
+                            continue;
+                        const Vec3 local = k.R[JOINT_THORACIC].transpose() * to.normalized();
+                        turned.q[clav] = toQuat(model.limits[clav].project(
+                            fromQuat(minimalRotation(table.offset[clav + 1].normalized(), local))));
+                    }
+                    starts.push_back(turned);
+                    if (!tweak.isZero())
+                        break;
+                }
+                }
+            }
+        }
+    }
+    const double tol2 = model.params.trunk_tolerance * model.params.trunk_tolerance;
+    // The three phases from one start; returns the final squared residual.
+    auto solveFrom = [&](PoseQ& p, Kin& k, int iterations) {
+        trunkForward(table, p, k);
+        problem.project = false;
+        problem.limbs.clear();
+        // Phase 1: limits as rows, so that the iterates may cross a limit on the way to a feasible answer
+        // (projecting every iterate stalls on the boundary).
+        levenbergMarquardt(problem, iterations, p, k);
+        // Phase 2: the limbs' roots join in: from a trunk that fits, the iterations slide along the trunk's
+        // redundancy (pelvis tilt, spine, clavicle twist) to where the hips and shoulders the limbs imply are
+        // feasible.
+        if (!limbs.empty())
+        {
+            problem.limbs = limbs;
+            levenbergMarquardt(problem, iterations, p, k);
+        }
+        // Phase 3: projected into the limits and polished.
+        for (int v = 1; v < kTrunkCount; ++v)
+            p.q[kTrunkJoints[v]] = toQuat(model.limits[kTrunkJoints[v]].project(fromQuat(p.q[kTrunkJoints[v]])));
+        trunkForward(table, p, k);
+        problem.project = true;
+        return levenbergMarquardt(problem, iterations, p, k);
+    };
+    const int iterations = model.params.max_trunk_iterations;
+    Kin k0 = kin;
+    PoseQ p0 = starts[0];
+    double best = solveFrom(p0, k0, iterations);
+    if (best > tol2 && best < kRestartBelow * kRestartBelow && starts.size() > 1)
+    {
+        // The warm start ended close to the targets but not on them: likely a local minimum on a limit. Screen
+        // the other starts with a few iterations and finish the most promising one. (Far from the targets they
+        // cannot be matched anyway, and the extra starts would only cost time.)
+        const int screening = std::min(iterations, 8);
+        double best_screen = std::numeric_limits<double>::infinity();
+        PoseQ chosen;
+        for (size_t i = 1; i < starts.size(); ++i)
+        {
+            PoseQ p = starts[i];
+            Kin k = kin;
+            const double c = solveFrom(p, k, screening);
+            if (c < best_screen)
+            {
+                best_screen = c;
+                chosen = p;
+            }
+        }
+        Kin k = kin;
+        const double c = solveFrom(chosen, k, iterations);
+        if (c < best)
+        {
+            best = c;
+            p0 = chosen;
+            k0 = k;
+        }
+    }
+    pose = p0;
+    kin = k0;
+}
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv
