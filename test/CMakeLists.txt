@@ -28,3 +28,14 @@ add_test(NAME Sportpose_Install.consumer_project
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(Sportpose_Install.consumer_project PROPERTIES TIMEOUT 600)
 endif()
+
+# The scene fuzz target, replayed over its corpus in every build (scripts/fuzz runs it under libFuzzer).
+add_executable(sportpose_fuzz_scene_replay fuzz_scene.cpp fuzz_replay_main.cpp)
+target_link_libraries(sportpose_fuzz_scene_replay PRIVATE opencv_sportpose)
+add_test(NAME Sportpose_Fuzz.scene_corpus_replay
+         COMMAND sportpose_fuzz_scene_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus/scene)
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND SPORTPOSE_FUZZ)
+  add_executable(sportpose_fuzz_scene fuzz_scene.cpp)
+  target_compile_options(sportpose_fuzz_scene PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(sportpose_fuzz_scene PRIVATE opencv_sportpose -fsanitize=fuzzer)
+endif()

@@ -2,12 +2,20 @@
 if(COMMAND ocv_define_module)
   set(the_description "3D posing of sports players from uncalibrated monocular footage")
   ocv_define_module(sportpose opencv_core opencv_imgproc opencv_calib3d WRAP python)
-  find_package(Eigen3 3.3 QUIET NO_MODULE)
-  if(TARGET Eigen3::Eigen)
-    ocv_target_link_libraries(${the_module} PRIVATE Eigen3::Eigen)
-  endif()
+  find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+  find_package(nlohmann_json 3 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
+  pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
+  ocv_target_link_libraries(${the_module} PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json PkgConfig::YAML
+                                                  PkgConfig::NLOPT)
   return()
 endif()
+
+# nlohmann-json (header-only) parses scene files; it is a build-time dependency only.
+find_package(nlohmann_json 3 REQUIRED)
+# libyaml reads YAML scenes: an event parser that survives any input (OpenCV 4.6's YAML reader hangs on some).
+pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
 file(GLOB sportpose_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 file(GLOB sportpose_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/opencv2/sportpose/*.hpp)
@@ -23,7 +31,8 @@ target_include_directories(opencv_sportpose PUBLIC
   $<INSTALL_INTERFACE:include/opencv4>)
 target_include_directories(opencv_sportpose PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(opencv_sportpose PUBLIC opencv_core opencv_imgproc opencv_calib3d
-                                       PRIVATE Eigen3::Eigen PkgConfig::NLOPT)
+                                       PRIVATE Eigen3::Eigen PkgConfig::NLOPT PkgConfig::YAML
+                                               nlohmann_json::nlohmann_json)
 # OpenCV's CV_EXPORTS marks symbols visible only while CVAPI_EXPORTS is defined, as in its own modules.
 target_compile_definitions(opencv_sportpose PRIVATE CVAPI_EXPORTS)
 target_compile_options(opencv_sportpose PRIVATE -Werror=return-type)

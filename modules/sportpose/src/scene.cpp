@@ -1,0 +1,481 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// The scene file (CONTRACT section 4): from the parsed tree to a validated Scene.
+#include "precomp.hpp"
+#include "scene_tree.hpp"
+
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "opencv2/sportpose/scene.hpp"
+
+namespace cv {
+namespace sportpose {
+
+using nlohmann::json;
+
+ScenePlayerKeyframe::ScenePlayerKeyframe()
+    : keypoints(FEATURE_COUNT), marked(FEATURE_COUNT, 0), depth_hints(FEATURE_COUNT, 0), contacts(FEATURE_COUNT, 0)
+{
+}
+
+int ScenePlayerKeyframe::markedCount() const
+{
+    int n = 0;
+    for (uchar m : marked)
+        n += m ? 1 : 0;
+    return n;
+}
+
+int depthHintParent(int feature)
+{
+    switch (feature)
+    {
+    case FEATURE_L_ELBOW: return FEATURE_L_SHOULDER;
+    case FEATURE_R_ELBOW: return FEATURE_R_SHOULDER;
+    case FEATURE_L_WRIST: return FEATURE_L_ELBOW;
+    case FEATURE_R_WRIST: return FEATURE_R_ELBOW;
+    case FEATURE_L_KNEE: return FEATURE_L_HIP;
+    case FEATURE_R_KNEE: return FEATURE_R_HIP;
+    case FEATURE_L_ANKLE: return FEATURE_L_KNEE;
+    case FEATURE_R_ANKLE: return FEATURE_R_KNEE;
+    default: return -1;
+    }
+}
+
+namespace {
+
+// Frame numbers beyond this are a typo, not a clip (over a year at 25 fps).
+const double kMaxFrame = 1e9;
+
+std::string allFeatureNames()
+{
+    std::string s;
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+        s += (f ? ", " : "") + posingFeatureName(f);
+    return s;
+}
+
+// A node of the tree with its path, so that every error names the field: "players[0].keyframes[2].frame".
+class Node
+{
+public:
+    Node(const json* value, std::string path, const std::string& file) : v_(value), path_(std::move(path)), file_(file) {}
+
+    [[noreturn]] void fail(const std::string& problem) const
+    {
+        CV_Error(Error::StsBadArg, file_ + ": " + (path_.empty() ? std::string("top level") : path_) + ": " + problem);
+    }
+
+    bool exists() const { return v_ != nullptr && !v_->is_null(); }
+    const std::string& path() const { return path_; }
+
+    Node operator[](const char* key) const
+    {
+        const std::string p = path_.empty() ? key : path_ + "." + key;
+        if (!v_ || !v_->is_object())
+            return Node(nullptr, p, file_);
+        const auto it = v_->find(key);
+        return Node(it == v_->end() ? nullptr : &*it, p, file_);
+    }
+    Node at(size_t i) const { return Node(&(*v_)[i], path_ + "[" + std::to_string(i) + "]", file_); }
+
+    const Node& required() const
+    {
+        if (!exists())
+            fail("is required");
+        return *this;
+    }
+    const json& object() const
+    {
+        required();
+        if (!v_->is_object())
+            fail("must be an object");
+        return *v_;
+    }
+    size_t arraySize() const
+    {
+        required();
+        if (!v_->is_array())
+            fail("must be an array");
+        return v_->size();
+    }
+    double number() const
+    {
+        required();
+        if (!v_->is_number())
+            fail(std::string("must be a number, not ") + v_->type_name());
+        const double x = v_->get<double>();
+        if (!std::isfinite(x))
+            fail("must be a finite number");
+        return x;
+    }
+    double positive() const
+    {
+        const double x = number();
+        if (!(x > 0))
+            fail("must be positive, got " + format("%g", x));
+        return x;
+    }
+    int integer(double lo, double hi) const
+    {
+        const double x = number();
+        if (x != std::floor(x))
+            fail("must be a whole number, got " + format("%g", x));
+        if (x < lo || x > hi)
+            fail(format("must be between %.0f and %.0f, got %.0f", lo, hi, x));
+        return (int)x;
+    }
+    std::string string() const
+    {
+        required();
+        if (!v_->is_string())
+            fail(std::string("must be a string, not ") + v_->type_name());
+        return v_->get<std::string>();
+    }
+    std::vector<double> numbers(size_t n) const
+    {
+        if (arraySize() != n)
+            fail(format("must hold %d numbers, got %d", (int)n, (int)v_->size()));
+        std::vector<double> out;
+        for (size_t i = 0; i < n; ++i)
+            out.push_back(at(i).number());
+        return out;
+    }
+
+private:
+    const json* v_;
+    std::string path_;
+    const std::string& file_;
+};
+
+class SceneBuilder
+{
+public:
+    SceneBuilder(const json& root, const std::string& file) : root_(&root, "", file) {}
+
+    Scene build()
+    {
+        root_.object();
+        checkHeader();
+        const std::vector<double> size = root_["image_size"].numbers(2);
+        for (int i = 0; i < 2; ++i)
+            if (!(size[i] >= 1) || size[i] != std::floor(size[i]) || size[i] > 100000)
+                root_["image_size"].fail(format("must be two positive whole numbers of pixels, got [%g, %g]",
+                                                size[0], size[1]));
+        scene_.image_size = Size((int)size[0], (int)size[1]);
+        if (root_["fps"].exists())
+        {
+            scene_.fps = root_["fps"].positive();
+            if (scene_.fps > 10000)
+                root_["fps"].fail(format("%g frames per second is not a video", scene_.fps));
+        }
+        if (root_["video"].exists())
+            scene_.video = root_["video"].string();
+        readCamera();
+        readFloor();
+        readPlayers();
+        readBalls();
+        if (scene_.floor_keyframes.empty() && scene_.camera_keyframes.empty())
+            root_.fail("no camera source: give floor key-frames (floor.keyframes) or cameras (camera.keyframes)");
+        if (scene_.players.empty() && scene_.balls.empty())
+            root_.fail("nothing to solve: no players and no balls");
+        readFrameRange();
+        return scene_;
+    }
+
+private:
+    void checkHeader()
+    {
+        if (root_["format"].exists() && root_["format"].string() != "sportpose-scene")
+            root_["format"].fail("must be \"sportpose-scene\", got \"" + root_["format"].string() + "\"");
+        if (root_["version"].exists() && root_["version"].integer(1, 1e9) != 1)
+            root_["version"].fail("version " + std::to_string(root_["version"].integer(1, 1e9)) +
+                                  " is newer than this program reads (1)");
+    }
+
+    Point2d imagePoint(const Node& n) const
+    {
+        const std::vector<double> p = n.numbers(2);
+        const double W = scene_.image_size.width, H = scene_.image_size.height;
+        // Marks a little outside the picture happen (a corner just off-screen); far outside is a mistake.
+        if (p[0] < -2 * W || p[0] > 3 * W || p[1] < -2 * H || p[1] > 3 * H)
+            n.fail(format("(%g, %g) is far outside the %dx%d image", p[0], p[1], (int)W, (int)H));
+        return Point2d(p[0], p[1]);
+    }
+
+    int frame(const Node& keyframe, std::set<int>& seen) const
+    {
+        const Node f = keyframe["frame"];
+        const int value = f.integer(0, kMaxFrame);
+        if (!seen.insert(value).second)
+            f.fail("key-frame " + std::to_string(value) + " is given twice");
+        return value;
+    }
+
+    void readCamera()
+    {
+        const Node camera = root_["camera"];
+        if (!camera.exists())
+            return;
+        camera.object();
+        if (camera["intrinsics"].exists())
+        {
+            const std::string mode = camera["intrinsics"].string();
+            if (mode == "fixed")
+                scene_.intrinsics = Scene::INTRINSICS_FIXED;
+            else if (mode == "per_keyframe")
+                scene_.intrinsics = Scene::INTRINSICS_PER_KEYFRAME;
+            else
+                camera["intrinsics"].fail("must be \"fixed\" or \"per_keyframe\", got \"" + mode + "\"");
+        }
+        if (camera["principal_point"].exists())
+        {
+            scene_.has_principal_point = true;
+            scene_.principal_point = imagePoint(camera["principal_point"]);
+        }
+        if (camera["focal"].exists())
+            scene_.focal = camera["focal"].positive();
+        const Node keyframes = camera["keyframes"];
+        if (!keyframes.exists())
+            return;
+        std::set<int> seen;
+        for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
+        {
+            const Node k = keyframes.at(i);
+            k.object();
+            SceneCameraKeyframe c;
+            c.frame = frame(k, seen);
+            c.camera.fx = k["fx"].positive();
+            c.camera.fy = k["fy"].positive();
+            c.camera.cx = k["cx"].number();
+            c.camera.cy = k["cy"].number();
+            const std::vector<double> r = k["rvec"].numbers(3), t = k["tvec"].numbers(3);
+            c.camera.rvec = Vec3d(r[0], r[1], r[2]);
+            c.camera.tvec = Vec3d(t[0], t[1], t[2]);
+            scene_.camera_keyframes.push_back(c);
+        }
+        sortByFrame(scene_.camera_keyframes);
+    }
+
+    void readFloor()
+    {
+        const Node floor = root_["floor"];
+        if (!floor.exists())
+            return;
+        floor.object();
+        const Node keyframes = floor["keyframes"];
+        if (!keyframes.exists() || keyframes.arraySize() == 0)
+            return;
+        const std::vector<double> rect = floor["rectangle"].numbers(2);
+        for (int i = 0; i < 2; ++i)
+            if (!(rect[i] > 0))
+                floor["rectangle"].fail(format("both sides must be positive (metres), got [%g, %g]", rect[0], rect[1]));
+        scene_.rectangle = Size2d(rect[0], rect[1]);
+        std::set<int> seen;
+        for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
+        {
+            const Node k = keyframes.at(i);
+            k.object();
+            SceneFloorKeyframe f;
+            f.frame = frame(k, seen);
+            const Node corners = k["corners"];
+            if (corners.arraySize() != 4)
+                corners.fail(format("a rectangle has 4 corners, got %d", (int)corners.arraySize()));
+            for (size_t c = 0; c < 4; ++c)
+                f.corners.push_back(imagePoint(corners.at(c)));
+            scene_.floor_keyframes.push_back(f);
+        }
+        sortByFrame(scene_.floor_keyframes);
+    }
+
+    int featureIndex(const Node& where, const std::string& name) const
+    {
+        const int f = posingFeatureIndex(name);
+        if (f < 0)
+            where.fail("unknown key-point name \"" + name + "\" (the names are " + allFeatureNames() + ")");
+        return f;
+    }
+
+    void readPlayers()
+    {
+        const Node players = root_["players"];
+        if (!players.exists())
+            return;
+        std::set<std::string> ids;
+        for (size_t p = 0, np = players.arraySize(); p < np; ++p)
+        {
+            const Node pn = players.at(p);
+            pn.object();
+            ScenePlayer player;
+            player.id = pn["id"].string();
+            if (player.id.empty())
+                pn["id"].fail("must not be empty");
+            if (!ids.insert(player.id).second)
+                pn["id"].fail("player id \"" + player.id + "\" is used twice");
+            if (pn["stature"].exists())
+            {
+                player.stature = pn["stature"].positive();
+                if (player.stature < 0.3 || player.stature > 3.0)
+                    pn["stature"].fail(format("%g m is not a human stature (metres)", player.stature));
+            }
+            const Node keyframes = pn["keyframes"];
+            if (keyframes.arraySize() == 0)
+                keyframes.fail("player \"" + player.id + "\" has no key-frames");
+            std::set<int> seen;
+            for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
+                player.keyframes.push_back(readPlayerKeyframe(keyframes.at(i), seen));
+            sortByFrame(player.keyframes);
+            scene_.players.push_back(player);
+        }
+    }
+
+    ScenePlayerKeyframe readPlayerKeyframe(const Node& k, std::set<int>& seen) const
+    {
+        k.object();
+        ScenePlayerKeyframe kf;
+        kf.frame = frame(k, seen);
+        const Node keypoints = k["keypoints"];
+        for (const auto& item : keypoints.object().items())
+        {
+            const Node point = keypoints[item.key().c_str()];
+            const int f = featureIndex(point, item.key());
+            kf.keypoints[f] = imagePoint(point);
+            kf.marked[f] = 1;
+        }
+        if (kf.markedCount() == 0)
+            keypoints.fail("no key-point is marked");
+        const Node hints = k["depth_hints"];
+        if (hints.exists())
+            for (const auto& item : hints.object().items())
+            {
+                const Node hint = hints[item.key().c_str()];
+                const int f = featureIndex(hint, item.key());
+                const double value = hint.number();
+                if (value != 1 && value != -1)
+                    hint.fail(format("a depth hint is +1 (nearer than its parent) or -1 (farther), got %g", value));
+                if (depthHintParent(f) < 0)
+                    hint.fail("\"" + item.key() + "\" has no parent to be nearer or farther than (hints go on elbows, "
+                              "wrists, knees and ankles)");
+                if (!kf.marked[f])
+                    hint.fail("\"" + item.key() + "\" carries a depth hint but is not marked");
+                kf.depth_hints[f] = (int)value;
+            }
+        const Node contacts = k["contacts"];
+        if (contacts.exists())
+            for (size_t i = 0, n = contacts.arraySize(); i < n; ++i)
+            {
+                const Node c = contacts.at(i);
+                const int f = featureIndex(c, c.string());
+                if (kf.contacts[f])
+                    c.fail("\"" + c.string() + "\" is listed twice");
+                kf.contacts[f] = 1;
+            }
+        return kf;
+    }
+
+    void readBalls()
+    {
+        const Node balls = root_["balls"];
+        if (!balls.exists())
+            return;
+        std::set<std::string> ids;
+        for (size_t b = 0, nb = balls.arraySize(); b < nb; ++b)
+        {
+            const Node bn = balls.at(b);
+            bn.object();
+            SceneBall ball;
+            ball.id = bn["id"].string();
+            if (ball.id.empty())
+                bn["id"].fail("must not be empty");
+            if (!ids.insert(ball.id).second)
+                bn["id"].fail("ball id \"" + ball.id + "\" is used twice");
+            const Node keyframes = bn["keyframes"];
+            if (keyframes.arraySize() == 0)
+                keyframes.fail("ball \"" + ball.id + "\" has no key-frames");
+            std::set<int> seen;
+            for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
+            {
+                const Node k = keyframes.at(i);
+                k.object();
+                SceneBallKeyframe kf;
+                kf.frame = frame(k, seen);
+                kf.image = imagePoint(k["image"]);
+                if (k["ground"].exists())
+                {
+                    kf.has_ground = true;
+                    kf.ground = imagePoint(k["ground"]);
+                }
+                ball.keyframes.push_back(kf);
+            }
+            sortByFrame(ball.keyframes);
+            scene_.balls.push_back(ball);
+        }
+    }
+
+    void readFrameRange()
+    {
+        const Node range = root_["frame_range"];
+        if (range.exists())
+        {
+            if (range.arraySize() != 2)
+                range.fail("must be [first, last]");
+            const int first = range.at(0).integer(0, kMaxFrame), last = range.at(1).integer(0, kMaxFrame);
+            if (first > last)
+                range.fail(format("first frame %d is after last frame %d", first, last));
+            scene_.frame_range = Vec2i(first, last);
+            return;
+        }
+        int first = INT_MAX, last = INT_MIN;
+        auto extend = [&](int f) { first = std::min(first, f); last = std::max(last, f); };
+        for (const auto& k : scene_.camera_keyframes) extend(k.frame);
+        for (const auto& k : scene_.floor_keyframes) extend(k.frame);
+        for (const auto& p : scene_.players)
+            for (const auto& k : p.keyframes) extend(k.frame);
+        for (const auto& b : scene_.balls)
+            for (const auto& k : b.keyframes) extend(k.frame);
+        scene_.frame_range = Vec2i(first, last);
+    }
+
+    template <typename T>
+    static void sortByFrame(std::vector<T>& v)
+    {
+        std::sort(v.begin(), v.end(), [](const T& a, const T& b) { return a.frame < b.frame; });
+    }
+
+    Node root_;
+    Scene scene_;
+};
+
+bool endsWith(const std::string& s, const std::string& suffix)
+{
+    if (s.size() < suffix.size())
+        return false;
+    std::string tail = s.substr(s.size() - suffix.size());
+    std::transform(tail.begin(), tail.end(), tail.begin(), [](unsigned char c) { return (char)std::tolower(c); });
+    return tail == suffix;
+}
+
+}  // namespace
+
+Scene parseScene(const String& text, bool yaml, const String& name)
+{
+    const json tree = detail::parseSceneTree(text, yaml, name);
+    return SceneBuilder(tree, name).build();
+}
+
+Scene readScene(const String& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        CV_Error(Error::StsObjectNotFound, path + ": cannot open the scene file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        CV_Error(Error::StsError, path + ": cannot read the scene file");
+    const bool yaml = endsWith(path, ".yml") || endsWith(path, ".yaml");
+    return parseScene(text.str(), yaml, path);
+}
+
+}  // namespace sportpose
+}  // namespace cv
