@@ -38,6 +38,18 @@ Vec3d PinholeCamera::rayDirection(const Point2d& image_point) const
     return normalize(R().t() * ray_in_camera);
 }
 
+Vec3d PinholeCamera::floorPoint(const Point2d& image_point) const
+{
+    const Vec3d centre = position();
+    const Vec3d d = rayDirection(image_point);
+    // centre_z + s d_z = 0 with s > 0: the ray must descend from a camera above the floor.
+    if (!(centre[2] > 0) || !(d[2] < -1e-12))
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                  ("image point (%g, %g) is on or above the horizon: its ray never meets the floor", image_point.x,
+                   image_point.y));
+    return centre + (-centre[2] / d[2]) * d;
+}
+
 void PinholeCamera::write(FileStorage& fs) const
 {
     fs << "fx" << fx << "fy" << fy << "cx" << cx << "cy" << cy << "rvec" << rvec << "tvec" << tvec;

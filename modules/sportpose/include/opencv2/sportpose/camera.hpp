@@ -39,6 +39,10 @@ struct CV_EXPORTS_W_SIMPLE PinholeCamera
     Point2d project(const Vec3d& world_point) const;
     //! The unit direction, in the world frame, of the camera ray through an image point.
     Vec3d rayDirection(const Point2d& image_point) const;
+    /** @brief The floor point (Z = 0) seen at an image point: where its camera ray meets the floor.
+    Throws cv::Exception (ERROR_UNSOLVABLE_GEOMETRY) when the ray does not go down to the floor in front of the
+    camera (the point is on or above the horizon). */
+    Vec3d floorPoint(const Point2d& image_point) const;
 
     //! Writes the camera (fx, fy, cx, cy, rvec, tvec) into an open FileStorage node.
     void write(FileStorage& fs) const;
