@@ -73,7 +73,7 @@ struct CV_EXPORTS_W_SIMPLE JointLimit
 /** @brief The joint limits of the whole body, one JointLimit per Joint (JOINT_PELVIS is FREE).
 
 Default values (defaults()) are the ranges of motion of the American Academy of Orthopaedic Surgeons
-@cite AAOS1965 for the limb joints, of @cite Kapandji2007 for the sterno-clavicular joints and of White & Panjabi
+@cite AAOS1965 for the limb joints, of Neumann @cite Neumann2010 for the sterno-clavicular joints and of White & Panjabi
 @cite White1990 for the spine, split between our spine joints; doc/skeleton.md lists every value.
 */
 struct CV_EXPORTS_W_SIMPLE JointLimits
