@@ -5,6 +5,15 @@
 #include "opencv2/sportpose/errors.hpp"
 #include "opencv2/sportpose/camera.hpp"
 #include "opencv2/sportpose/floor_calibrator.hpp"
+#include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/joint_limits.hpp"
+#include "opencv2/sportpose/skeleton.hpp"
+#include "opencv2/sportpose/scene.hpp"
+#include "opencv2/sportpose/keyframe_cameras.hpp"
+#include "opencv2/sportpose/ball.hpp"
+#include "opencv2/sportpose/trunk_fitter.hpp"
+#include "opencv2/sportpose/player_fitter.hpp"
+#include "opencv2/sportpose/reconstruction.hpp"
 
 /**
 @defgroup sportpose 3D posing of sports players from uncalibrated monocular footage
@@ -22,7 +31,12 @@ Conventions (the same in every class and file):
 - quaternions are written [w, x, y, z].
 
 The main classes:
-- cv::sportpose::FloorCalibrator — camera from the image of a floor rectangle (paper section 3.2).
+- cv::sportpose::FloorCalibrator — camera from the image of a floor rectangle (paper section 3.2);
+- cv::sportpose::ConstrainedIKSkeleton — the body model, joint limits and the sequential constrained IK driven by
+  the 14 posing features (paper section 3.1);
+- cv::sportpose::TrunkEPnPFitter and cv::sportpose::PlayerFitter — the multibody fit of a player over its
+  key-frames, body dimensions included (paper section 3.3);
+- cv::sportpose::readScene() — what a user marked, validated.
 */
 
 #endif

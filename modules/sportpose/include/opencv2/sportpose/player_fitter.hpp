@@ -1,0 +1,101 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#ifndef OPENCV_SPORTPOSE_PLAYER_FITTER_HPP
+#define OPENCV_SPORTPOSE_PLAYER_FITTER_HPP
+
+#include <opencv2/core.hpp>
+
+#include <vector>
+
+#include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/joint_limits.hpp"
+#include "opencv2/sportpose/keyframe_cameras.hpp"
+#include "opencv2/sportpose/scene.hpp"
+
+namespace cv {
+namespace sportpose {
+
+//! @addtogroup sportpose
+//! @{
+
+//! @brief One key-frame of a player, fitted.
+struct CV_EXPORTS_W_SIMPLE PlayerKeyframeFit
+{
+    CV_PROP_RW int frame = 0;                 //!< frame number
+    CV_PROP_RW bool ok = false;               //!< false: the key-frame could not be solved (see `failure`)
+    CV_PROP_RW String failure;                //!< why it failed, one line
+    CV_PROP_RW BodyPose pose;                 //!< the body pose (when ok)
+    CV_PROP_RW std::vector<Vec3d> features;   //!< FEATURE_COUNT posing features of `pose`, world, metres
+    /** FEATURE_COUNT distances between marked and reprojected key-points, pixels; NaN where not marked. */
+    CV_PROP_RW std::vector<double> residuals_px;
+    CV_PROP_RW double reprojection_px = 0;    //!< mean of the marked residuals, pixels
+};
+
+//! @brief A player fitted over all its key-frames: its body dimensions and a pose per key-frame.
+struct CV_EXPORTS_W_SIMPLE PlayerFit
+{
+    CV_PROP_RW String id;                               //!< the player's id
+    CV_PROP_RW BodyDimensions body;                     //!< the estimated body dimensions
+    CV_PROP_RW std::vector<PlayerKeyframeFit> keyframes;  //!< one per key-frame of the player, frame order
+    CV_PROP_RW std::vector<int> failed_keyframes;       //!< frames of the key-frames that could not be solved
+};
+
+/** @brief The multibody fit of one player over its key-frames (paper section 3.3, @cite Unzueta2014).
+
+At each key-frame, with the camera known: the trunk as a rigid body (TrunkEPnPFitter); each limb joint on the
+camera ray of its marked point at one bone length from its parent (ray–sphere roots, chosen by the depth hint,
+then by the joint limits; a foot in contact with the floor is where its ray meets the sole height); then the
+constrained IK (ConstrainedIKSkeleton) with those 3D targets. The body dimensions are estimated with
+cv::LMSolver over all key-frames, the key-frame fits inside the residual, with a weak prior towards
+anthropometric proportions and the stature when given, so that a single photo still works.
+*/
+class CV_EXPORTS_W PlayerFitter : public Algorithm
+{
+public:
+    //! Options of the fit.
+    struct CV_EXPORTS_W_SIMPLE Params
+    {
+        CV_WRAP Params() {}
+        CV_PROP_RW bool fit_body = true;             //!< estimate the body dimensions (else keep them)
+        CV_PROP_RW int max_body_iterations = 20;     //!< LM iterations of the body-dimension fit at most
+        CV_PROP_RW double stature_prior = 1.75;      //!< metres, used when the player's stature is not given
+        CV_PROP_RW double stature_sigma = 0.10;      //!< relative spread of an unknown stature
+        CV_PROP_RW double given_stature_sigma = 0.01;  //!< relative spread of a given stature
+        CV_PROP_RW double proportion_sigma = 0.08;   //!< relative spread of a segment around its share of the stature
+        CV_PROP_RW double point_sigma_px = 2.0;      //!< assumed key-point noise, weighs marks against the priors
+    };
+
+    /** @brief Creates a fitter.
+    @param params the options
+    @param limits the joint limits of the body model */
+    CV_WRAP static Ptr<PlayerFitter> create(const PlayerFitter::Params& params = PlayerFitter::Params(),
+                                            const JointLimits& limits = JointLimits());
+
+    //! @brief The options.
+    CV_WRAP virtual PlayerFitter::Params getParams() const = 0;
+    //! @brief Sets the options.
+    CV_WRAP virtual void setParams(const PlayerFitter::Params& params) = 0;
+
+    /** @brief Fits a player over all its key-frames.
+    @param player what the user marked
+    @param cameras the key-frame cameras; a player key-frame without a camera of its own uses the nearest one
+    @return the fit; key-frames that cannot be solved are listed in PlayerFit::failed_keyframes and the others
+    still solved. Throws cv::Exception (ERROR_UNSOLVABLE_GEOMETRY) when no key-frame at all can be solved. */
+    CV_WRAP virtual PlayerFit fit(const ScenePlayer& player, const KeyframeCameras& cameras) const = 0;
+
+    /** @brief Fits one key-frame with given body dimensions (the inner step of fit()).
+    @param keyframe what the user marked
+    @param camera the camera of that frame
+    @param body the body dimensions
+    @param initial a warm start (e.g. the previous key-frame's pose); empty for none
+    @return the key-frame fit (PlayerKeyframeFit::ok false with a reason when it cannot be solved) */
+    CV_WRAP virtual PlayerKeyframeFit fitKeyframe(const ScenePlayerKeyframe& keyframe, const PinholeCamera& camera,
+                                                  const BodyDimensions& body,
+                                                  const BodyPose& initial = BodyPose()) const = 0;
+};
+
+//! @}
+
+}  // namespace sportpose
+}  // namespace cv
+
+#endif

@@ -1,0 +1,525 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// The multibody fit of one player (paper section 3.3): trunk, limbs on their rays, constrained IK, and the body
+// dimensions by LM over all key-frames.
+#include "precomp.hpp"
+#include "limb_rays.hpp"
+
+#include <array>
+
+#include "opencv2/sportpose/player_fitter.hpp"
+#include "opencv2/sportpose/skeleton.hpp"
+#include "opencv2/sportpose/trunk_fitter.hpp"
+
+namespace cv {
+namespace sportpose {
+
+namespace {
+
+struct LimbSpec
+{
+    int root, mid, end;               // posing features
+    double BodyDimensions::*upper;    // root -> mid
+    double BodyDimensions::*lower;    // mid -> end
+    bool leg;
+};
+
+const std::array<LimbSpec, 4> kLimbs = {{
+    {FEATURE_L_HIP, FEATURE_L_KNEE, FEATURE_L_ANKLE, &BodyDimensions::thigh, &BodyDimensions::shank, true},
+    {FEATURE_L_SHOULDER, FEATURE_L_ELBOW, FEATURE_L_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
+    {FEATURE_R_HIP, FEATURE_R_KNEE, FEATURE_R_ANKLE, &BodyDimensions::thigh, &BodyDimensions::shank, true},
+    {FEATURE_R_SHOULDER, FEATURE_R_ELBOW, FEATURE_R_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
+}};
+
+// Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
+double contactHeight(int feature, const BodyDimensions& body)
+{
+    return (feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE) ? body.ankle_height : 0.05;
+}
+
+// Which ray-sphere root each limb joint took (0 nearer, 1 farther), and the trunk's branch: fixed while the body
+// dimensions are fitted, so that the residual is a smooth function of them.
+struct KeyframeChoices
+{
+    std::array<int, FEATURE_COUNT> root{};
+    TrunkFit trunk;
+};
+
+class PlayerFitterImpl CV_FINAL : public PlayerFitter
+{
+public:
+    PlayerFitterImpl(const Params& p, const JointLimits& limits) : limits_(limits), trunk_(TrunkEPnPFitter::create())
+    {
+        setParams(p);
+    }
+
+    Params getParams() const CV_OVERRIDE { return params_; }
+    void setParams(const Params& p) CV_OVERRIDE
+    {
+        CV_CheckGT(p.point_sigma_px, 0.0, "PlayerFitter: point_sigma_px must be positive");
+        CV_CheckGT(p.stature_prior, 0.0, "PlayerFitter: stature_prior must be positive");
+        CV_CheckGT(p.stature_sigma, 0.0, "PlayerFitter: stature_sigma must be positive");
+        CV_CheckGT(p.given_stature_sigma, 0.0, "PlayerFitter: given_stature_sigma must be positive");
+        CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
+        CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
+        params_ = p;
+    }
+
+    PlayerKeyframeFit fitKeyframe(const ScenePlayerKeyframe& keyframe, const PinholeCamera& camera,
+                                  const BodyDimensions& body, const BodyPose& initial) const CV_OVERRIDE
+    {
+        KeyframeChoices choices;
+        return solveKeyframe(keyframe, camera, body, initial, nullptr, &choices);
+    }
+
+    PlayerFit fit(const ScenePlayer& player, const KeyframeCameras& cameras) const CV_OVERRIDE;
+
+    // One key-frame. With `fixed`, the trunk is refined from its stored pose and the roots are those stored;
+    // otherwise everything is chosen afresh and written to `chosen`. Never throws: a failure is reported in
+    // the result.
+    PlayerKeyframeFit solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                    const BodyDimensions& body, const BodyPose& initial, const KeyframeChoices* fixed,
+                                    KeyframeChoices* chosen) const;
+
+private:
+    // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
+    // wrong scale can trap the LM: a golden-section search over the stature, every key-frame solved afresh at
+    // each, starts it near the right scale (the floor contacts are what make the scale observable).
+    double searchStature(const ScenePlayer& player, const KeyframeCameras& cameras) const
+    {
+        const double log_prior = std::log(params_.stature_prior);
+        auto cost = [&](double log_stature) {
+            const BodyDimensions body(std::exp(log_stature));
+            double c = std::pow((log_stature - log_prior) / params_.stature_sigma, 2);
+            for (const ScenePlayerKeyframe& kf : player.keyframes)
+            {
+                KeyframeChoices unused;
+                const PlayerKeyframeFit f =
+                    solveKeyframe(kf, cameras.nearest(kf.frame), body, BodyPose(), nullptr, &unused);
+                if (!f.ok)
+                    continue;
+                for (int i = 0; i < FEATURE_COUNT; ++i)
+                    if (kf.marked[i])
+                        c += std::pow(f.residuals_px[i] / params_.point_sigma_px, 2);
+            }
+            return c;
+        };
+        const double golden = 0.5 * (std::sqrt(5.0) - 1);
+        double lo = std::log(1.2), hi = std::log(2.3);
+        double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+        double ca = cost(a), cb = cost(b);
+        for (int i = 0; i < 10; ++i)  // the bracket shrinks to 0.5 % of the stature; LM does the rest
+        {
+            if (ca < cb)
+            {
+                hi = b, b = a, cb = ca;
+                a = hi - golden * (hi - lo);
+                ca = cost(a);
+            }
+            else
+            {
+                lo = a, a = b, ca = cb;
+                b = lo + golden * (hi - lo);
+                cb = cost(b);
+            }
+        }
+        return std::exp(ca < cb ? a : b);
+    }
+
+    Params params_;
+    JointLimits limits_;
+    Ptr<TrunkEPnPFitter> trunk_;
+};
+
+PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                                  const BodyDimensions& body, const BodyPose& initial,
+                                                  const KeyframeChoices* fixed, KeyframeChoices* chosen) const
+{
+    PlayerKeyframeFit out;
+    out.frame = kf.frame;
+    out.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
+    try
+    {
+        const TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
+                                     : trunk_->fit(camera, kf.keypoints, kf.marked, body);
+        if (chosen)
+            chosen->trunk = trunk;
+
+        // The rigid trunk fixes pelvis, hips, shoulders and head, marked or not.
+        std::vector<Vec3d> targets(FEATURE_COUNT);
+        std::vector<uchar> present(FEATURE_COUNT, 0);
+        const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
+        for (int f : trunkFeatures())
+        {
+            targets[f] = trunk.world_R_pelvis * rest[f] + trunk.world_t_pelvis;
+            present[f] = 1;
+        }
+        const Vec3d eye = camera.position();
+        const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits_);
+        BodyPose start = initial;
+        if (start.rotations.empty())
+        {
+            start = BodyPose::rest(body);
+            start.root_position = targets[FEATURE_PELVIS];
+        }
+
+        for (const LimbSpec& limb : kLimbs)
+        {
+            const double upper = body.*limb.upper, lower = body.*limb.lower;
+            // The candidate positions of mid and end for a choice of roots.
+            auto place = [&](int mid_root, int end_root, Vec3d& mid, Vec3d& end, bool& has_mid, bool& has_end) {
+                has_mid = kf.marked[limb.mid] != 0;
+                has_end = kf.marked[limb.end] != 0;
+                const Vec3d& root = targets[limb.root];
+                if (has_mid)
+                {
+                    const Vec3d d = camera.rayDirection(kf.keypoints[limb.mid]);
+                    if (!(kf.contacts[limb.mid] && detail::rayAtHeight(eye, d, contactHeight(limb.mid, body), mid)))
+                    {
+                        const detail::RaySphereRoots r = detail::raySphere(eye, d, root, upper);
+                        mid = mid_root ? r.farther : r.nearer;
+                    }
+                }
+                if (has_end)
+                {
+                    const Vec3d d = camera.rayDirection(kf.keypoints[limb.end]);
+                    if (!(kf.contacts[limb.end] && detail::rayAtHeight(eye, d, contactHeight(limb.end, body), end)))
+                    {
+                        // Without its middle joint the end is only known to be within reach of the root.
+                        const detail::RaySphereRoots r =
+                            has_mid ? detail::raySphere(eye, d, mid, lower) : detail::raySphere(eye, d, root, upper + lower);
+                        end = has_mid ? (end_root ? r.farther : r.nearer) : r.nearer;
+                        if (!has_mid)
+                        {
+                            // The ray point nearest the root, when within reach, is the least committal choice.
+                            const double s = std::max(d.dot(root - eye), 0.0);
+                            const Vec3d closest = eye + s * d;
+                            if (norm(closest - root) <= upper + lower)
+                                end = closest;
+                        }
+                    }
+                }
+            };
+            // Candidate root choices: a depth hint decides (+1 the nearer root, -1 the farther: "nearer than its
+            // parent" read along the joint's own line of sight); without one both roots are tried and the one the
+            // joint limits accept best is kept.
+            std::vector<int> mid_options = {0}, end_options = {0};
+            auto options = [&](int feature) {
+                const int hint = kf.depth_hints[feature];
+                return hint > 0 ? std::vector<int>{0} : hint < 0 ? std::vector<int>{1} : std::vector<int>{0, 1};
+            };
+            if (fixed)
+            {
+                mid_options = {fixed->root[limb.mid]};
+                end_options = {fixed->root[limb.end]};
+            }
+            else
+            {
+                if (kf.marked[limb.mid] && !kf.contacts[limb.mid])
+                    mid_options = options(limb.mid);
+                if (kf.marked[limb.end] && kf.marked[limb.mid] && !kf.contacts[limb.end])
+                    end_options = options(limb.end);
+            }
+            double best_cost = std::numeric_limits<double>::infinity();
+            int best_mid = mid_options[0], best_end = end_options[0];
+            if (mid_options.size() * end_options.size() > 1)
+            {
+                for (int m : mid_options)
+                    for (int e : end_options)
+                    {
+                        Vec3d mid, end;
+                        bool has_mid, has_end;
+                        place(m, e, mid, end, has_mid, has_end);
+                        std::vector<Vec3d> t = targets;
+                        std::vector<uchar> p = present;
+                        if (has_mid)
+                            t[limb.mid] = mid, p[limb.mid] = 1;
+                        if (has_end)
+                            t[limb.end] = end, p[limb.end] = 1;
+                        // How far the feasible pose must stay from the targets: zero when the limits allow them.
+                        const std::vector<Vec3d> achieved = posingFeatures(body, ik->solve(t, p, start));
+                        double cost = 0;
+                        if (has_mid)
+                            cost += norm(achieved[limb.mid] - mid);
+                        if (has_end)
+                            cost += norm(achieved[limb.end] - end);
+                        if (cost < best_cost - 1e-9)
+                        {
+                            best_cost = cost;
+                            best_mid = m;
+                            best_end = e;
+                        }
+                    }
+            }
+            Vec3d mid, end;
+            bool has_mid, has_end;
+            place(best_mid, best_end, mid, end, has_mid, has_end);
+            if (has_mid)
+                targets[limb.mid] = mid, present[limb.mid] = 1;
+            if (has_end)
+                targets[limb.end] = end, present[limb.end] = 1;
+            if (chosen)
+            {
+                chosen->root[limb.mid] = best_mid;
+                chosen->root[limb.end] = best_end;
+            }
+        }
+
+        out.pose = ik->solve(targets, present, start);
+        out.features = posingFeatures(body, out.pose);
+        double sum = 0;
+        int n = 0;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (!kf.marked[f])
+                continue;
+            const Vec3d in_camera = camera.toCamera(out.features[f]);
+            if (!(in_camera[2] > 0))
+                CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("key-point %s ends up behind the camera", posingFeatureName(f).c_str()));
+            out.residuals_px[f] = norm(camera.project(out.features[f]) - kf.keypoints[f]);
+            sum += out.residuals_px[f];
+            ++n;
+        }
+        out.reprojection_px = n ? sum / n : 0.0;
+        out.ok = std::isfinite(out.reprojection_px);
+        if (!out.ok)
+            out.failure = "the fit is not finite";
+    }
+    catch (const cv::Exception& e)
+    {
+        out.ok = false;
+        out.failure = e.err;
+        out.pose = BodyPose();
+        out.features.clear();
+    }
+    return out;
+}
+
+// Residuals of the body fit: reprojection of every marked key-point of every solvable key-frame (in units of
+// the point noise), the segments' proportions (log ratio to their share of the stature) and the stature.
+// Parameters: the log-lengths of the segments the posing features see, then the log-stature; the hand and foot
+// segments, which no feature sees, follow the stature by their share.
+class BodyFitCallback CV_FINAL : public LMSolver::Callback
+{
+public:
+    BodyFitCallback(const PlayerFitterImpl& fitter, const PlayerFitter::Params& params, const ScenePlayer& player,
+                    const std::vector<int>& keyframes, const std::vector<PinholeCamera>& cameras,
+                    const std::vector<KeyframeChoices>& choices, const std::vector<BodyPose>& poses)
+        : fitter_(fitter), params_(params), player_(player), keyframes_(keyframes), cameras_(cameras),
+          choices_(choices), poses_(poses)
+    {
+        const BodyDimensions unit(1.0);
+        const double unit_stature = unit.stature();
+        const std::vector<String> names = BodyDimensions::segmentNames();
+        const std::vector<double> lengths = unit.toVector();
+        for (size_t i = 0; i < names.size(); ++i)
+        {
+            log_share_.push_back(std::log(lengths[i] / unit_stature));
+            if (names[i] != "hand" && names[i] != "foot_length" && names[i] != "heel")
+                free_.push_back((int)i);
+        }
+        const bool given = player.stature > 0;
+        log_stature_prior_ = std::log(given ? player.stature : params.stature_prior);
+        stature_sigma_ = given ? params.given_stature_sigma : params.stature_sigma;
+        n_residuals_ = (int)free_.size() + 2;
+        for (int k : keyframes_)
+            n_residuals_ += 2 * player_.keyframes[k].markedCount();
+    }
+
+    int parameterCount() const { return (int)free_.size() + 1; }
+
+    //! The LM start of a body.
+    Mat parametersOf(const BodyDimensions& body) const
+    {
+        const std::vector<double> lengths = body.toVector();
+        Mat param(parameterCount(), 1, CV_64F);
+        for (size_t i = 0; i < free_.size(); ++i)
+            param.at<double>((int)i) = std::log(lengths[free_[i]]);
+        param.at<double>((int)free_.size()) = std::log(body.stature());
+        return param;
+    }
+
+    BodyDimensions bodyOf(const Mat& param) const
+    {
+        const double log_stature = param.at<double>((int)free_.size());
+        std::vector<double> lengths(log_share_.size());
+        for (size_t i = 0; i < log_share_.size(); ++i)
+            lengths[i] = std::exp(log_share_[i] + log_stature);
+        for (size_t i = 0; i < free_.size(); ++i)
+            lengths[free_[i]] = std::exp(param.at<double>((int)i));
+        return BodyDimensions::fromVector(lengths);
+    }
+
+    bool residuals(const Mat& param, double* r) const
+    {
+        BodyDimensions body;
+        try
+        {
+            body = bodyOf(param);
+        }
+        catch (const cv::Exception&)
+        {
+            return false;
+        }
+        int row = 0;
+        for (size_t i = 0; i < keyframes_.size(); ++i)
+        {
+            const ScenePlayerKeyframe& kf = player_.keyframes[keyframes_[i]];
+            const PlayerKeyframeFit fit =
+                fitter_.solveKeyframe(kf, cameras_[i], body, poses_[i], &choices_[i], nullptr);
+            if (!fit.ok)
+                return false;
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+            {
+                if (!kf.marked[f])
+                    continue;
+                const Point2d d = cameras_[i].project(fit.features[f]) - kf.keypoints[f];
+                r[row++] = d.x / params_.point_sigma_px;
+                r[row++] = d.y / params_.point_sigma_px;
+            }
+        }
+        const double log_stature = param.at<double>((int)free_.size());
+        for (size_t i = 0; i < free_.size(); ++i)
+            r[row++] = (param.at<double>((int)i) - log_share_[free_[i]] - log_stature) / params_.proportion_sigma;
+        // The stature parameter is the body's own stature, and near the given (or typical) one.
+        r[row++] = (std::log(body.stature()) - log_stature) / 0.005;
+        r[row++] = (log_stature - log_stature_prior_) / stature_sigma_;
+        return true;
+    }
+
+    bool compute(InputArray param_in, OutputArray err_out, OutputArray J_out) const CV_OVERRIDE
+    {
+        const Mat param = param_in.getMat().clone();
+        err_out.create(n_residuals_, 1, CV_64F);
+        Mat err = err_out.getMat();
+        if (!residuals(param, err.ptr<double>()))
+            return false;
+        if (!J_out.needed())
+            return true;
+        // The key-frame fits (PnP refinement, IK) have no closed-form derivatives: forward differences in the
+        // log-lengths, with the root choices fixed so that the residual is smooth.
+        J_out.create(n_residuals_, param.rows, CV_64F);
+        Mat J = J_out.getMat();
+        std::vector<double> shifted(n_residuals_);
+        const double h = 1e-5;
+        for (int j = 0; j < param.rows; ++j)
+        {
+            Mat p = param.clone();
+            p.at<double>(j) += h;
+            if (!residuals(p, shifted.data()))
+                return false;
+            for (int i = 0; i < n_residuals_; ++i)
+                J.at<double>(i, j) = (shifted[i] - err.at<double>(i)) / h;
+        }
+        return true;
+    }
+
+private:
+    const PlayerFitterImpl& fitter_;
+    PlayerFitter::Params params_;
+    const ScenePlayer& player_;
+    const std::vector<int>& keyframes_;
+    const std::vector<PinholeCamera>& cameras_;
+    const std::vector<KeyframeChoices>& choices_;
+    const std::vector<BodyPose>& poses_;
+    std::vector<double> log_share_;
+    std::vector<int> free_;
+    double log_stature_prior_ = 0, stature_sigma_ = 1;
+    int n_residuals_ = 0;
+};
+
+PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
+{
+    CV_Assert(!cameras.cameras.empty());
+    PlayerFit out;
+    out.id = player.id;
+    out.body = BodyDimensions(player.stature > 0 ? player.stature : params_.stature_prior);
+    if (!(player.stature > 0) && params_.fit_body)
+        out.body = BodyDimensions(searchStature(player, cameras));
+
+    // First pass with the prior body: chooses trunk branches and limb roots, and finds the failures.
+    std::vector<PinholeCamera> kf_cameras;
+    std::vector<KeyframeChoices> choices(player.keyframes.size());
+    std::vector<PlayerKeyframeFit> fits;
+    BodyPose previous;
+    for (size_t k = 0; k < player.keyframes.size(); ++k)
+    {
+        kf_cameras.push_back(cameras.nearest(player.keyframes[k].frame));
+        fits.push_back(solveKeyframe(player.keyframes[k], kf_cameras[k], out.body, previous, nullptr, &choices[k]));
+        if (fits.back().ok)
+            previous = fits.back().pose;
+    }
+    std::vector<int> solvable;
+    for (size_t k = 0; k < fits.size(); ++k)
+        if (fits[k].ok)
+            solvable.push_back((int)k);
+    if (solvable.empty())
+    {
+        std::string why = fits.empty() ? "no key-frames" : fits[0].failure;
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("player \"%s\": no key-frame could be solved (key-frame %d: %s)",
+                                             player.id.c_str(), fits.empty() ? -1 : fits[0].frame, why.c_str()));
+    }
+
+    if (params_.fit_body && params_.max_body_iterations > 0)
+    {
+        std::vector<PinholeCamera> lm_cameras;
+        std::vector<KeyframeChoices> lm_choices;
+        std::vector<BodyPose> lm_poses;
+        for (int k : solvable)
+        {
+            lm_cameras.push_back(kf_cameras[k]);
+            lm_choices.push_back(choices[k]);
+            lm_poses.push_back(fits[k].pose);
+        }
+        Ptr<BodyFitCallback> callback =
+            makePtr<BodyFitCallback>(*this, params_, player, solvable, lm_cameras, lm_choices, lm_poses);
+        Mat param = callback->parametersOf(out.body);
+        const Mat start = param.clone();
+        const int iterations = LMSolver::create(callback, params_.max_body_iterations, 1e-6)->run(param);
+        // A callback failure (-1) leaves the parameters wherever LM stood: start over from the prior then.
+        bool usable = iterations != -1;
+        for (int i = 0; i < param.rows && usable; ++i)
+            usable = std::isfinite(param.at<double>(i));
+        if (usable)
+        {
+            try
+            {
+                out.body = callback->bodyOf(param);
+            }
+            catch (const cv::Exception&)
+            {
+                out.body = callback->bodyOf(start);
+            }
+        }
+    }
+
+    // Final pass with the fitted body: the solvable key-frames keep the trunk branch and roots the body was
+    // fitted with; the others are tried afresh.
+    previous = BodyPose();
+    for (size_t k = 0; k < player.keyframes.size(); ++k)
+    {
+        KeyframeChoices unused;
+        const bool was_solved = fits[k].ok;
+        PlayerKeyframeFit f = solveKeyframe(player.keyframes[k], kf_cameras[k], out.body,
+                                            was_solved ? fits[k].pose : previous, was_solved ? &choices[k] : nullptr,
+                                            &unused);
+        if (f.ok)
+            previous = f.pose;
+        else
+            out.failed_keyframes.push_back(f.frame);
+        out.keyframes.push_back(f);
+    }
+    if (out.failed_keyframes.size() == out.keyframes.size())
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("player \"%s\": no key-frame could be solved with the fitted body (%s)",
+                                             player.id.c_str(), out.keyframes[0].failure.c_str()));
+    return out;
+}
+
+}  // namespace
+
+Ptr<PlayerFitter> PlayerFitter::create(const PlayerFitter::Params& params, const JointLimits& limits)
+{
+    return makePtr<PlayerFitterImpl>(params, limits);
+}
+
+}  // namespace sportpose
+}  // namespace cv

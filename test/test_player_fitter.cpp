@@ -1,0 +1,211 @@
+// This file is part of sportpose. Tests of the multibody fit of a player (paper section 3.3) on synthetic truth.
+#include <gtest/gtest.h>
+
+#include <opencv2/sportpose/player_fitter.hpp>
+
+#include "synthetic_players.hpp"
+
+using namespace cv;
+using namespace cv::sportpose;
+using namespace sportpose_test;
+
+namespace {
+
+struct SyntheticPlayer
+{
+    BodyDimensions body;
+    std::vector<BodyPose> poses;
+    KeyframeCameras cameras;
+    ScenePlayer player;
+};
+
+// `n` key-frames of one player seen by one broadcast camera (given, not calibrated here).
+SyntheticPlayer makePlayer(std::mt19937& rng, int n, double noise_px, double fraction, bool stature_given)
+{
+    SyntheticPlayer s;
+    const double stature = uniform(rng, 1.6, 1.95);
+    s.body = BodyDimensions(stature);
+    const JointLimits limits;
+    s.player.id = "p";
+    s.player.stature = stature_given ? stature : 0.0;
+    PinholeCamera camera;
+    for (int k = 0; k < n; ++k)
+    {
+        s.poses.push_back(rigidTrunkPose(s.body, limits, rng, fraction, 8 * CV_PI / 180));
+        if (k == 0)
+            camera = cameraOnPlayer(s.poses[0].root_position, stature, uniform(rng, 180, 350), rng);
+        s.player.keyframes.push_back(markPlayer(s.body, s.poses[k], camera, 10 * k, noise_px, 1e-6, 1e-6, rng));
+    }
+    KeyframeCamera kc;
+    kc.camera = camera;
+    s.cameras.cameras.push_back(kc);
+    return s;
+}
+
+double maxJointError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
+{
+    double e = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        e = std::max(e, norm(a[i] - b[i]));
+    return e;
+}
+
+}  // namespace
+
+TEST(Sportpose_PlayerFitter, noiseFreeWithHintsRecoversEveryJoint)
+{
+    std::mt19937 rng(21);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    int checked = 0;
+    for (int trial = 0; trial < 8; ++trial)
+    {
+        const SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.6, true);
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        ASSERT_EQ(fit.keyframes.size(), s.poses.size());
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            const PlayerKeyframeFit& f = fit.keyframes[k];
+            ASSERT_TRUE(f.ok) << f.failure;
+            EXPECT_LT(maxJointError(f.features, posingFeatures(s.body, s.poses[k])), 1e-3)
+                << "trial " << trial << " key-frame " << k;
+            EXPECT_LT(f.reprojection_px, 1e-6) << "trial " << trial << " key-frame " << k;
+            ++checked;
+        }
+        EXPECT_NEAR(fit.body.thigh, s.body.thigh, 1e-4);
+    }
+    EXPECT_EQ(checked, 24);
+}
+
+
+TEST(Sportpose_PlayerFitter, noiseKeepsStatisticsBounded)
+{
+    // 1 px on players 180-350 px tall, hints where a joint is 3 cm nearer or farther than its parent, contacts
+    // where an ankle is within 1 cm of its sole height; the stature is not given.
+    std::mt19937 rng(22);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    std::vector<double> joint_mm, reprojection, bone_pct;
+    for (int trial = 0; trial < 3; ++trial)
+    {
+        SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.5, false);
+        for (size_t k = 0; k < s.poses.size(); ++k)
+            s.player.keyframes[k] =
+                markPlayer(s.body, s.poses[k], s.cameras.cameras[0].camera, (int)(10 * k), 1.0, 0.03, 0.01, rng);
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[k]);
+            // Root-relative: the absolute depth of a telephoto view is weakly observed.
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+                joint_mm.push_back(1000 * norm((fit.keyframes[k].features[f] - fit.keyframes[k].features[FEATURE_PELVIS]) -
+                                               (truth[f] - truth[FEATURE_PELVIS])));
+            reprojection.push_back(fit.keyframes[k].reprojection_px);
+        }
+        bone_pct.push_back(100 * std::abs(fit.body.thigh / s.body.thigh - 1));
+        bone_pct.push_back(100 * std::abs(fit.body.upper_arm / s.body.upper_arm - 1));
+    }
+    auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+    };
+    std::printf("player fit at 1 px: median root-relative joint error %.1f mm, median reprojection %.2f px, "
+                "median bone error %.1f %%\n", median(joint_mm), median(reprojection), median(bone_pct));
+    EXPECT_LT(median(joint_mm), 80.0);
+    EXPECT_LT(median(reprojection), 2.0);
+    EXPECT_LT(median(bone_pct), 10.0);
+}
+
+TEST(Sportpose_PlayerFitter, onePhotoWithoutStature)
+{
+    std::mt19937 rng(23);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    for (int trial = 0; trial < 4; ++trial)
+    {
+        const SyntheticPlayer s = makePlayer(rng, 1, 0.5, 0.5, false);
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        ASSERT_EQ(fit.keyframes.size(), 1u);
+        ASSERT_TRUE(fit.keyframes[0].ok);
+        EXPECT_LT(fit.keyframes[0].reprojection_px, 3.0);
+        // The prior keeps an unobservable body human: within a fifth of the typical stature.
+        EXPECT_GT(fit.body.stature(), 1.4);
+        EXPECT_LT(fit.body.stature(), 2.1);
+    }
+}
+
+TEST(Sportpose_PlayerFitter, occludedPointsAndFailedKeyframes)
+{
+    std::mt19937 rng(24);
+    SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.5, true);
+    // Key-frame 0: a hand and a knee occluded. Key-frame 1: only two trunk points, it cannot be solved.
+    s.player.keyframes[0].marked[FEATURE_L_WRIST] = 0;
+    s.player.keyframes[0].depth_hints[FEATURE_L_WRIST] = 0;
+    s.player.keyframes[0].marked[FEATURE_R_KNEE] = 0;
+    s.player.keyframes[0].depth_hints[FEATURE_R_KNEE] = 0;
+    for (int f : {FEATURE_PELVIS, FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_HEAD})
+        s.player.keyframes[1].marked[f] = 0;
+    const PlayerFit fit = PlayerFitter::create()->fit(s.player, s.cameras);
+    ASSERT_EQ(fit.keyframes.size(), 3u);
+    EXPECT_EQ(fit.failed_keyframes, std::vector<int>{10});
+    EXPECT_FALSE(fit.keyframes[1].ok);
+    EXPECT_NE(fit.keyframes[1].failure.find("trunk"), std::string::npos) << fit.keyframes[1].failure;
+    ASSERT_TRUE(fit.keyframes[0].ok);
+    EXPECT_TRUE(std::isnan(fit.keyframes[0].residuals_px[FEATURE_L_WRIST]));
+    const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[0]);
+    for (int f : {FEATURE_PELVIS, FEATURE_L_ELBOW, FEATURE_L_ANKLE, FEATURE_HEAD})
+        EXPECT_LT(norm(fit.keyframes[0].features[f] - truth[f]), 1e-3) << posingFeatureName(f);
+    // With its knee occluded the ankle's depth is a guess, but it stays on its line of sight.
+    EXPECT_LT(fit.keyframes[0].residuals_px[FEATURE_R_ANKLE], 1e-6);
+    for (const Vec3d& p : fit.keyframes[0].features)
+        EXPECT_TRUE(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));
+    ASSERT_TRUE(fit.keyframes[2].ok);
+
+    // With no solvable key-frame at all the player cannot be fitted.
+    for (auto& k : s.player.keyframes)
+        k.marked[FEATURE_HEAD] = k.marked[FEATURE_L_SHOULDER] = k.marked[FEATURE_R_SHOULDER] = 0;
+    try
+    {
+        PlayerFitter::create()->fit(s.player, s.cameras);
+        FAIL() << "a player without any trunk was fitted";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_TRUE(isUnsolvableGeometry(e)) << e.err;
+        EXPECT_NE(e.err.find("\"p\""), std::string::npos) << e.err;
+    }
+}
+
+TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
+{
+    // A body whose limbs are 5-6 % off the anthropometric table, seen noise-free in four key-frames. Monocular
+    // marks leave bone lengths only partly observable (through rays that a short bone cannot reach, the floor and
+    // the joint limits), so the test is what the fit is for: the fitted body must explain the marks that the
+    // table body of the same stature cannot, and keep the given stature.
+    std::mt19937 rng(25);
+    SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.6, true);
+    s.body.thigh *= 1.06;
+    s.body.shank *= 0.95;
+    s.body.upper_arm *= 0.94;
+    s.body.forearm *= 1.05;
+    const JointLimits limits;
+    const PinholeCamera camera = s.cameras.cameras[0].camera;
+    for (size_t k = 0; k < s.poses.size(); ++k)
+    {
+        s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.6, 8 * CV_PI / 180);
+        s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 0.0, 1e-6, 1e-6, rng);
+    }
+    s.player.stature = s.body.stature();
+    const PlayerFit fit = PlayerFitter::create()->fit(s.player, s.cameras);
+    PlayerFitter::Params table_only;
+    table_only.fit_body = false;
+    const PlayerFit table = PlayerFitter::create(table_only)->fit(s.player, s.cameras);
+    double fitted_max = 0, table_max = 0;
+    for (size_t k = 0; k < fit.keyframes.size(); ++k)
+    {
+        fitted_max = std::max(fitted_max, fit.keyframes[k].reprojection_px);
+        table_max = std::max(table_max, table.keyframes[k].reprojection_px);
+    }
+    // Measured: 0.06 px fitted, 4.5 px with the table.
+    EXPECT_LT(fitted_max, 0.2);
+    EXPECT_GT(table_max, 1.0);
+    EXPECT_NEAR(fit.body.stature(), s.player.stature, 0.02 * s.player.stature);
+}
