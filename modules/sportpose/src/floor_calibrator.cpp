@@ -2,6 +2,8 @@
 #include "precomp.hpp"
 #include "floor_homography.hpp"
 
+#include <Eigen/Dense>
+
 namespace cv {
 namespace sportpose {
 
@@ -34,6 +36,29 @@ std::vector<Point2d> readPoints(InputArray points, const std::string& what)
             CV_Error_(Error::StsBadArg, ("%s: point %d is not finite (%g, %g)", what.c_str(), (int)i + 1,
                                          out[i].x, out[i].y));
     return out;
+}
+
+// LM stops when no parameter moves by more than this: the focal is a factor near 1, rotations are radians and
+// translations metres, so this is far below any noise; a tighter value only buys iterations (each one costs a
+// 7 x 7 eigen-decomposition inside cv::LMSolver, the bulk of a calibration's time).
+const double kStepTolerance = 1e-9;
+
+// [(J'J)^-1]_00 by an LDLT of the small normal matrix (an SVD inverse costs more than the rest of the
+// calibration); infinite when J'J is singular, i.e. the first parameter is not observed.
+double focalVariance(const Mat& J)
+{
+    const int n = J.cols;
+    Eigen::MatrixXd JtJ(n, n);
+    for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b)
+            JtJ(a, b) = JtJ(b, a) = J.col(a).dot(J.col(b));
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(JtJ);
+    if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+        return std::numeric_limits<double>::infinity();
+    Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+    e(0) = 1;
+    const double var = ldlt.solve(e)(0);
+    return var > 0 && std::isfinite(var) ? var : std::numeric_limits<double>::infinity();
 }
 
 // Twice the signed area of the triangle p q r.
@@ -317,13 +342,14 @@ int extrinsicsFromHomography(const Matx33d& H, const Matx33d& K, const std::vect
     t = lambda * m3;
     const Vec3d r3 = r1.cross(r2);
     const Matx33d approx(r1[0], r2[0], r3[0], r1[1], r2[1], r3[1], r1[2], r2[2], r3[2]);
-    SVD svd(approx, SVD::FULL_UV);
-    Matx33d U, Vt;
-    Mat(svd.u).copyTo(U);
-    Mat(svd.vt).copyTo(Vt);
-    camera_R_world = U * Vt;
-    if (determinant(camera_R_world) < 0)
-        camera_R_world = U * Matx33d::diag(Vec3d(1, 1, -1)) * Vt;
+    // The nearest rotation (SVD), by Eigen's fixed-size 3 x 3 Jacobi SVD: cv::SVD's allocations cost more.
+    const Eigen::Matrix3d approx_e = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(approx.val);
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(approx_e, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d U = svd.matrixU();
+    if ((U * svd.matrixV().transpose()).determinant() < 0)
+        U.col(2) = -U.col(2);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> nearest = U * svd.matrixV().transpose();
+    camera_R_world = Matx33d(nearest.data());
     // Camera centre in the (a, b, a x b) frame; on the negative side the corners turn clockwise seen from
     // above: then world Y = -b and Z = -(a x b) keep the frame right-handed with the camera above the floor.
     const Vec3d centre = -(camera_R_world.t() * t);
@@ -493,17 +519,15 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
             if (nf)
                 p.at<double>(0) = param.at<double>(fi);
             param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6).copyTo(p.rowRange(nf, nf + 6));
-            iterations[v] = std::abs(LMSolver::create(view_cb, params_.max_iterations, 1e-12)->run(p));
+            iterations[v] = std::abs(LMSolver::create(view_cb, params_.max_iterations, kStepTolerance)->run(p));
             if (nf)
                 param.at<double>(fi) = p.at<double>(0);
             p.rowRange(nf, nf + 6).copyTo(param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6));
             if (nf)
             {
-                Mat err_v, J_v, cov;
+                Mat err_v, J_v;
                 view_cb->compute(p, err_v, J_v);
-                J_v.col(0) *= 1.0 / unit[0];
-                invert(J_v.t() * J_v, cov, DECOMP_SVD);
-                focal_std[v] = params_.point_noise_px * std::sqrt(std::max(cov.at<double>(0, 0), 0.0));
+                focal_std[v] = params_.point_noise_px * std::sqrt(focalVariance(J_v)) * unit[0];
             }
         }
     }

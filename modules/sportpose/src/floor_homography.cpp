@@ -52,19 +52,35 @@ Matx33d floorHomographyDLT(const std::vector<Point2d>& floor_points, const std::
         A.row(2 * i) << 0, 0, 0, -X.x, -X.y, -1, x.y * X.x, x.y * X.y, x.y;
         A.row(2 * i + 1) << X.x, X.y, 1, 0, 0, 0, -x.x * X.x, -x.x * X.y, -x.x;
     }
-    // The null vector of A is the last right singular vector. With 4 points A is 8 x 9: pad it to 9 x 9 so
-    // that the thin SVD still returns all nine right singular vectors.
-    Eigen::Matrix<double, 9, 9> AtA = A.transpose() * A;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
-    const Eigen::Matrix<double, 9, 1> lambdas = eig.eigenvalues();  // ascending
-    // A well-posed system has one (numerically) zero eigenvalue; a second small one means the points do not
-    // pin the homography down: three or more of them lie on a line, or two coincide.
-    const double second = std::max(lambdas(1), 0.0), largest = lambdas(8);
-    if (!(second > 1e-14 * largest))
-        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
-                  ("%s: the points do not determine the floor homography (three of them are collinear or two "
-                   "coincide)", what));
-    const Eigen::Matrix<double, 9, 1> h = eig.eigenvectors().col(0);
+    Eigen::Matrix<double, 9, 1> h;
+    if (n == 4)
+    {
+        // Four points fix H exactly. In normalised coordinates the floor centroid (the origin) is imaged at a
+        // finite point, so h9 != 0 and the 8 x 8 system with h9 = 1 is well posed; it is an order of magnitude
+        // cheaper than the eigen-decomposition below, which matters on the interactive path.
+        const Eigen::Matrix<double, 8, 8> A8 = A.leftCols<8>();
+        const Eigen::FullPivLU<Eigen::Matrix<double, 8, 8>> lu(A8);
+        if (!(lu.rank() == 8 && std::abs(lu.determinant()) > 1e-12))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                      ("%s: the points do not determine the floor homography (three of them are collinear or two "
+                       "coincide)", what));
+        h.head<8>() = lu.solve(-A.col(8));
+        h(8) = 1;
+    }
+    else
+    {
+        // The null vector of A, from the eigenvectors of A'A (A is 2n x 9).
+        const Eigen::Matrix<double, 9, 9> AtA = A.transpose() * A;
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eig(AtA);
+        const Eigen::Matrix<double, 9, 1> lambdas = eig.eigenvalues();  // ascending
+        // A well-posed system has one (numerically) zero eigenvalue; a second small one means the points do
+        // not pin the homography down: they lie on a line, or coincide.
+        if (!(std::max(lambdas(1), 0.0) > 1e-14 * lambdas(8)))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                      ("%s: the points do not determine the floor homography (they are collinear or coincide)",
+                       what));
+        h = eig.eigenvectors().col(0);
+    }
     const Matx33d Hn(h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8));
     Matx33d H = T_image.inv() * Hn * T_floor;
     const double scale = norm(H, NORM_L2);
