@@ -1,0 +1,43 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#ifndef OPENCV_SPORTPOSE_SCENE_SOLVER_HPP
+#define OPENCV_SPORTPOSE_SCENE_SOLVER_HPP
+
+#include <opencv2/core.hpp>
+
+#include "opencv2/sportpose/player_fitter.hpp"
+#include "opencv2/sportpose/reconstruction.hpp"
+#include "opencv2/sportpose/scene.hpp"
+
+namespace cv {
+namespace sportpose {
+
+//! @addtogroup sportpose
+//! @{
+
+/** @brief Solves a whole scene: the key-frame cameras, every player and every ball (what `sportpose fit` does).
+
+The cameras come from solveKeyframeCameras(); floor key-frames that cannot be calibrated are listed in
+Reconstruction::failed_camera_keyframes and the others kept. Every player is fitted on its own with PlayerFitter
+(@cite Unzueta2014, section 3.3); a player none of whose key-frames can be solved is kept, with no frames, every
+key-frame listed in ReconstructionPlayer::failed_keyframes and the reason of each in `failures`. A ball key-frame
+is placed with ballPosition() and the camera nearest in time; one whose ray misses the floor is left out and
+listed in ReconstructionBall::failed_keyframes. `world_corners` are set when the scene has a floor rectangle.
+
+Until frames between key-frames are interpolated, the frame lists hold key-frames only: one camera per camera
+key-frame, one frame per solved key-frame of each player and of each ball, all marked `keyframe`. Key-frames
+outside Scene::frame_range take part in the solve (a camera, the body dimensions) but are not listed.
+
+@param scene a validated scene (readScene())
+@param params the options of the player fit
+@return the reconstruction. Throws cv::Exception with code ERROR_UNSOLVABLE_GEOMETRY when no camera can be had
+or when not a single player key-frame nor ball key-frame can be solved; other codes for malformed input.
+*/
+CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene,
+                                             const PlayerFitter::Params& params = PlayerFitter::Params());
+
+//! @}
+
+}  // namespace sportpose
+}  // namespace cv
+
+#endif

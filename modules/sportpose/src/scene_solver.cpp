@@ -1,0 +1,195 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// A whole scene: cameras, then every player and every ball independently of one another.
+#include "precomp.hpp"
+
+#include "opencv2/sportpose/ball.hpp"
+#include "opencv2/sportpose/errors.hpp"
+#include "opencv2/sportpose/keyframe_cameras.hpp"
+#include "opencv2/sportpose/scene_solver.hpp"
+
+namespace cv {
+namespace sportpose {
+
+namespace {
+
+// Failure reasons end up on one line of stderr: no line breaks inside.
+String oneLine(String s)
+{
+    for (char& c : s)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    return s;
+}
+
+ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCameras& cameras,
+                                 const PlayerFitter& fitter, const PlayerFitter::Params& params)
+{
+    ReconstructionPlayer out;
+    out.id = player.id;
+    try
+    {
+        const PlayerFit fit = fitter.fit(player, cameras);
+        out.body = fit.body;
+        for (const PlayerKeyframeFit& k : fit.keyframes)
+        {
+            if (!k.ok)
+            {
+                out.failed_keyframes.push_back(k.frame);
+                out.failures.push_back(oneLine(k.failure));
+                continue;
+            }
+            ReconstructionPlayerFrame f;
+            f.frame = k.frame;
+            f.keyframe = true;
+            f.joints = k.features;
+            f.pose = k.pose;
+            f.reprojection_px = k.reprojection_px;
+            out.frames.push_back(f);
+        }
+        return out;
+    }
+    catch (const cv::Exception& e)
+    {
+        if (!isUnsolvableGeometry(e))
+            throw;
+        // Not fatal for the scene: the player is kept with every key-frame failed. The fit reports only the first
+        // reason, so each key-frame is tried alone with the prior body to name its own.
+        out = ReconstructionPlayer();
+        out.id = player.id;
+        out.body = BodyDimensions(player.stature > 0 ? player.stature : params.stature_prior);
+        for (const ScenePlayerKeyframe& kf : player.keyframes)
+        {
+            String why;
+            try
+            {
+                const PlayerKeyframeFit k = fitter.fitKeyframe(kf, cameras.nearest(kf.frame), out.body);
+                why = k.ok ? String(e.err) : k.failure;
+            }
+            catch (const cv::Exception& inner)
+            {
+                why = inner.err;
+            }
+            out.failed_keyframes.push_back(kf.frame);
+            out.failures.push_back(oneLine(why));
+        }
+        return out;
+    }
+}
+
+ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& cameras)
+{
+    ReconstructionBall out;
+    out.id = ball.id;
+    for (const SceneBallKeyframe& kf : ball.keyframes)
+    {
+        try
+        {
+            ReconstructionBallFrame f;
+            f.frame = kf.frame;
+            f.keyframe = true;
+            f.position = ballPosition(cameras.nearest(kf.frame), kf.image, kf.has_ground, kf.ground);
+            out.frames.push_back(f);
+        }
+        catch (const cv::Exception& e)
+        {
+            if (!isUnsolvableGeometry(e))
+                throw;
+            out.failed_keyframes.push_back(kf.frame);
+            out.failures.push_back(oneLine(e.err));
+        }
+    }
+    return out;
+}
+
+// A reconstruction covers the scene's frame range only (CONTRACT 5); key-frames outside it still help the solve
+// (a camera, the body dimensions) but are not listed.
+void keepFrameRange(Reconstruction& r)
+{
+    const auto outside = [&](int frame) { return frame < r.frame_range[0] || frame > r.frame_range[1]; };
+    const auto dropFrames = [&](auto& frames) {
+        frames.erase(std::remove_if(frames.begin(), frames.end(), [&](const auto& f) { return outside(f.frame); }),
+                     frames.end());
+    };
+    const auto dropFailures = [&](std::vector<int>& frames, std::vector<String>& why) {
+        std::vector<int> kept_frames;
+        std::vector<String> kept_why;
+        for (size_t i = 0; i < frames.size(); ++i)
+            if (!outside(frames[i]))
+            {
+                kept_frames.push_back(frames[i]);
+                kept_why.push_back(i < why.size() ? why[i] : String());
+            }
+        frames.swap(kept_frames);
+        why.swap(kept_why);
+    };
+    dropFrames(r.cameras);
+    dropFailures(r.failed_camera_keyframes, r.camera_failures);
+    for (ReconstructionPlayer& p : r.players)
+    {
+        dropFrames(p.frames);
+        dropFailures(p.failed_keyframes, p.failures);
+    }
+    for (ReconstructionBall& b : r.balls)
+    {
+        dropFrames(b.frames);
+        dropFailures(b.failed_keyframes, b.failures);
+    }
+}
+
+}  // namespace
+
+Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& params)
+{
+    const KeyframeCameras cameras = solveKeyframeCameras(scene);
+    CV_Assert(!cameras.cameras.empty());
+
+    Reconstruction out;
+    out.image_size = scene.image_size;
+    out.fps = scene.fps;
+    out.frame_range = scene.frame_range;
+    if (scene.rectangle.width > 0 && scene.rectangle.height > 0)
+        out.world_corners = cameras.worldCorners(scene.rectangle);
+    for (const KeyframeCamera& k : cameras.cameras)
+    {
+        ReconstructionCamera c;
+        c.frame = k.frame;
+        c.keyframe = true;
+        c.camera = k.camera;
+        out.cameras.push_back(c);
+    }
+    out.failed_camera_keyframes = cameras.failed_frames;
+    for (const String& why : cameras.failures)
+        out.camera_failures.push_back(oneLine(why));
+
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    size_t solved = 0;
+    std::vector<String> reasons;
+    for (const ScenePlayer& player : scene.players)
+    {
+        out.players.push_back(solvePlayer(player, cameras, *fitter, params));
+        solved += out.players.back().frames.size();
+        if (out.players.back().frames.empty() && !out.players.back().failures.empty())
+            reasons.push_back(format("player \"%s\", key-frame %d: %s", player.id.c_str(),
+                                     out.players.back().failed_keyframes[0], out.players.back().failures[0].c_str()));
+    }
+    for (const SceneBall& ball : scene.balls)
+    {
+        out.balls.push_back(solveBall(ball, cameras));
+        solved += out.balls.back().frames.size();
+        if (out.balls.back().frames.empty() && !out.balls.back().failures.empty())
+            reasons.push_back(format("ball \"%s\", key-frame %d: %s", ball.id.c_str(),
+                                     out.balls.back().failed_keyframes[0], out.balls.back().failures[0].c_str()));
+    }
+    if (solved == 0)
+    {
+        String why;
+        for (size_t i = 0; i < reasons.size(); ++i)
+            why += (i ? "; " : "") + reasons[i];
+        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "nothing in the scene could be solved" + (why.empty() ? String() : ": " + why));
+    }
+    keepFrameRange(out);
+    return out;
+}
+
+}  // namespace sportpose
+}  // namespace cv
