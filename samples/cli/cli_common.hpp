@@ -63,6 +63,7 @@ nlohmann::json jsonArray(const T& values, int n)
 }
 
 int runCalibrate(Args& args);
+int runFit(Args& args);
 
 }  // namespace sportpose_cli
 

@@ -21,6 +21,7 @@ const std::map<std::string, Command>& commands()
 {
     static const std::map<std::string, Command> table = {
         {"calibrate", {runCalibrate, "camera from one image of a floor rectangle"}},
+        {"fit", {runFit, "scene in, reconstruction of cameras, players and balls out"}},
     };
     return table;
 }

@@ -1,0 +1,182 @@
+// This file is part of sportpose. `sportpose fit`: scene in, reconstruction out (CONTRACT 3.2).
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <set>
+
+#include <opencv2/sportpose/errors.hpp>
+#include <opencv2/sportpose/reconstruction_io.hpp>
+#include <opencv2/sportpose/scene.hpp>
+#include <opencv2/sportpose/scene_solver.hpp>
+
+#include "cli_common.hpp"
+
+namespace sportpose_cli {
+
+namespace {
+
+const char* kUsage =
+    "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json]\n\n"
+    "Reads a scene (what a user marked: floor rectangles or cameras, player key-points, balls; JSON, or YAML\n"
+    "when the name ends in .yml/.yaml), solves the camera of every camera key-frame, fits every player and\n"
+    "places every ball, and writes the reconstruction RECON (JSON). For now RECON holds the key-frames only:\n"
+    "frames between key-frames are not interpolated yet.\n"
+    "A key-frame that cannot be solved is named on stderr (`warning: player p1, key-frame 12: why`) and in\n"
+    "RECON (failed_keyframes); the rest is still solved. Exit 3 only when nothing at all could be solved.\n\n"
+    "  -o, --output RECON  the reconstruction file to write (replaced atomically; untouched on failure)\n"
+    "  --bvh DIR           BVH export: not available yet (rejected)\n"
+    "  --json              print one JSON object on stdout:\n"
+    "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"
+    "                       \"keyframes\": distinct frame numbers that are a key-frame of any track (floor,\n"
+    "                                    given camera, player or ball),\n"
+    "                       \"players\": [{\"id\", \"reprojection_px_mean\", \"reprojection_px_max\" (over the\n"
+    "                                    solved key-frames; null when none), \"failed_keyframes\": [frames]}],\n"
+    "                       \"seconds\": wall time from reading the scene to writing RECON}\n\n"
+    "exit codes: 0 success, 2 bad usage or bad scene, 3 nothing could be solved\n";
+
+struct FitOptions
+{
+    std::string scene, output;
+    bool json = false;
+};
+
+FitOptions parse(Args& args)
+{
+    FitOptions o;
+    while (!args.empty())
+    {
+        const std::string a = args.next();
+        if (a == "--help" || a == "-h")
+        {
+            std::cout << kUsage;
+            std::exit(EXIT_OK);
+        }
+        else if (a == "-o" || a == "--output")
+            o.output = args.value(a);
+        else if (a == "--bvh")
+            throw CliError("--bvh: BVH export is not available yet");
+        else if (a == "--json")
+            o.json = true;
+        else if (a.size() > 1 && a[0] == '-')
+            throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
+        else if (o.scene.empty())
+            o.scene = a;
+        else
+            throw CliError("fit: more than one scene given ('" + o.scene + "' and '" + a + "')");
+    }
+    if (o.scene.empty())
+        throw CliError("fit: the SCENE file is required (see sportpose fit --help)");
+    if (o.output.empty())
+        throw CliError("fit: -o RECON is required");
+    // Fail before the (slow) solve rather than after it.
+    const size_t slash = o.output.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : o.output.substr(0, slash));
+    if (::access(dir.c_str(), W_OK) != 0)
+        throw CliError("-o: " + o.output + ": the folder " + dir + " does not exist or is not writable");
+    return o;
+}
+
+int countKeyframes(const cv::sportpose::Scene& scene)
+{
+    std::set<int> frames;
+    for (const auto& k : scene.floor_keyframes)
+        frames.insert(k.frame);
+    for (const auto& k : scene.camera_keyframes)
+        frames.insert(k.frame);
+    for (const auto& p : scene.players)
+        for (const auto& k : p.keyframes)
+            frames.insert(k.frame);
+    for (const auto& b : scene.balls)
+        for (const auto& k : b.keyframes)
+            frames.insert(k.frame);
+    return (int)frames.size();
+}
+
+}  // namespace
+
+int runFit(Args& args)
+{
+    const FitOptions o = parse(args);
+    using namespace cv::sportpose;
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = readScene(o.scene);
+    const Reconstruction recon = reconstructScene(scene);
+    writeReconstruction(o.output, recon);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    for (const std::string& why : recon.camera_failures)
+        std::cerr << "warning: " << why << "\n";
+    for (const ReconstructionPlayer& p : recon.players)
+        for (size_t i = 0; i < p.failed_keyframes.size(); ++i)
+            std::cerr << "warning: player " << p.id << ", key-frame " << p.failed_keyframes[i] << ": "
+                      << (i < p.failures.size() ? p.failures[i] : std::string("not solved")) << "\n";
+    for (const ReconstructionBall& b : recon.balls)
+        for (size_t i = 0; i < b.failed_keyframes.size(); ++i)
+            std::cerr << "warning: ball " << b.id << ", key-frame " << b.failed_keyframes[i] << ": "
+                      << (i < b.failures.size() ? b.failures[i] : std::string("not solved")) << "\n";
+
+    const int frames = scene.frame_range[1] - scene.frame_range[0] + 1;
+    const int keyframes = countKeyframes(scene);
+    if (o.json)
+    {
+        nlohmann::json j;
+        j["frames"] = frames;
+        j["keyframes"] = keyframes;
+        j["players"] = nlohmann::json::array();
+        for (const ReconstructionPlayer& p : recon.players)
+        {
+            nlohmann::json pj;
+            pj["id"] = p.id;
+            double sum = 0, max = 0;
+            for (const ReconstructionPlayerFrame& f : p.frames)
+                if (f.keyframe)
+                {
+                    sum += f.reprojection_px;
+                    max = std::max(max, f.reprojection_px);
+                }
+            const bool any = !p.frames.empty();
+            pj["reprojection_px_mean"] = any ? nlohmann::json(sum / p.frames.size()) : nlohmann::json();
+            pj["reprojection_px_max"] = any ? nlohmann::json(max) : nlohmann::json();
+            pj["failed_keyframes"] = p.failed_keyframes;
+            j["players"].push_back(pj);
+        }
+        j["seconds"] = seconds;
+        printJson(j);
+        return EXIT_OK;
+    }
+
+    std::cout << std::fixed << std::setprecision(2);
+    std::cout << "scene        " << o.scene << ": frames " << scene.frame_range[0] << ".." << scene.frame_range[1]
+              << " (" << frames << "), " << keyframes << " key-frames\n";
+    std::cout << "cameras      " << recon.cameras.size() << " of "
+              << recon.cameras.size() + recon.failed_camera_keyframes.size() << " key-frames solved; focal " << recon.cameras[0].camera.fx << " px at frame " << recon.cameras[0].frame << "\n";
+    for (const ReconstructionPlayer& p : recon.players)
+    {
+        std::cout << "player " << std::left << std::setw(6) << p.id << std::right << " " << p.frames.size()
+                  << " of " << p.frames.size() + p.failed_keyframes.size() << " key-frames solved";
+        if (!p.frames.empty())
+        {
+            double sum = 0, max = 0;
+            for (const ReconstructionPlayerFrame& f : p.frames)
+            {
+                sum += f.reprojection_px;
+                max = std::max(max, f.reprojection_px);
+            }
+            std::cout << ", reprojection mean " << sum / p.frames.size() << " px, max " << max << " px, stature "
+                      << p.body.stature() << " m";
+        }
+        std::cout << "\n";
+    }
+    for (const ReconstructionBall& b : recon.balls)
+        std::cout << "ball " << std::left << std::setw(8) << b.id << std::right << " " << b.frames.size() << " of "
+                  << b.frames.size() + b.failed_keyframes.size() << " key-frames placed\n";
+    std::cout << "wrote        " << o.output << " in " << seconds << " s\n";
+    return EXIT_OK;
+}
+
+}  // namespace sportpose_cli

@@ -1,0 +1,396 @@
+// This file is part of sportpose. End-to-end tests of `sportpose fit` (CONTRACT 3 and 3.2): synthetic scenes
+// written as a user's scene file, the tool run as a user runs it, its outputs, stderr and exit code checked.
+#include <gtest/gtest.h>
+
+#ifdef SPORTPOSE_CLI
+
+#include <dirent.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/sportpose/reconstruction_io.hpp>
+
+#include "synthetic_players.hpp"
+
+using namespace cv;
+using namespace cv::sportpose;
+using namespace sportpose_test;
+using nlohmann::json;
+
+namespace {
+
+struct CliRun
+{
+    int exit_code = -1;
+    std::string out, err;
+};
+
+std::string readFile(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+bool exists(const std::string& path)
+{
+    struct stat st;
+    return ::stat(path.c_str(), &st) == 0;
+}
+
+std::vector<std::string> listDir(const std::string& dir)
+{
+    std::vector<std::string> names;
+    if (DIR* d = ::opendir(dir.c_str()))
+    {
+        while (dirent* e = ::readdir(d))
+            if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
+                names.push_back(e->d_name);
+        ::closedir(d);
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+std::string shellQuote(const std::string& word)
+{
+    std::string q = "'";
+    for (char c : word)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+// A fresh folder for one test's files.
+std::string tempDir()
+{
+    static int counter = 0;
+    const std::string dir = ::testing::TempDir() + "sportpose_cli_fit_" + std::to_string(::getpid()) + "_" +
+                            std::to_string(counter++);
+    ::mkdir(dir.c_str(), 0700);
+    return dir;
+}
+
+// Runs `sportpose <args>` with no standard input, stdout and stderr into temporary files.
+CliRun runCli(const std::vector<std::string>& args)
+{
+    static int counter = 0;
+    const std::string base = ::testing::TempDir() + "sportpose_cli_fit_run_" + std::to_string(::getpid()) + "_" +
+                             std::to_string(counter++);
+    const std::string out_path = base + ".out", err_path = base + ".err";
+    std::string command = shellQuote(SPORTPOSE_CLI);
+    for (const std::string& a : args)
+        command += " " + shellQuote(a);
+    command += " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
+    const int status = std::system(command.c_str());
+    CliRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out_path);
+    r.err = readFile(err_path);
+    std::remove(out_path.c_str());
+    std::remove(err_path.c_str());
+    return r;
+}
+
+std::vector<std::string> lines(const std::string& text)
+{
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+        out.push_back(line);
+    return out;
+}
+
+// The error contract: exactly one line on stderr, beginning `error:`, nothing on stdout.
+void expectOneErrorLine(const CliRun& r, const std::string& context)
+{
+    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
+    const std::vector<std::string> l = lines(r.err);
+    ASSERT_EQ(l.size(), 1u) << context << ": stderr: " << r.err;
+    EXPECT_EQ(l[0].rfind("error: ", 0), 0u) << context << ": " << l[0];
+}
+
+json point(const Point2d& p)
+{
+    return json::array({p.x, p.y});
+}
+
+// What was filmed, and the scene file a user would have marked on it.
+struct SyntheticScene
+{
+    PinholeCamera camera;
+    std::vector<Vec3d> world_corners;
+    std::vector<BodyDimensions> bodies;
+    std::vector<std::vector<BodyPose>> poses;  //!< per player, per key-frame
+    std::vector<Vec3d> ball;                   //!< per ball key-frame (frames 0 and 20)
+    json file;
+};
+
+/* A 10 m x 6 m floor rectangle (corners clockwise seen from above) marked noise-free at frame 0 by a camera 30 m
+away; players with the given key-frames, stature given, marked noise-free with depth hints and contacts; a ball
+0.8 m above the floor at frame 0 (ground marked), on the floor at frame 20. */
+SyntheticScene makeScene(std::mt19937& rng, const std::vector<std::vector<int>>& player_frames)
+{
+    SyntheticScene s;
+    const Size image_size(1920, 1080);
+    const SyntheticView view = makeView(lookAtCamera(4000, Point2d(959.5, 539.5), Vec3d(5, -25, 12),
+                                                     Vec3d(5, -3, 0), -0.01),
+                                        image_size, Size2d(10, 6), -1);
+    s.camera = view.camera;
+    s.world_corners = view.world_corners;
+    CV_Assert(insideImage(view.image_corners, image_size, 0.0));
+    json& j = s.file;
+    j["format"] = "sportpose-scene";
+    j["version"] = 1;
+    j["image_size"] = {image_size.width, image_size.height};
+    j["fps"] = 25;
+    j["floor"]["rectangle"] = {view.rect_size.width, view.rect_size.height};
+    json corners = json::array();
+    for (const Point2d& c : view.image_corners)
+        corners.push_back(point(c));
+    j["floor"]["keyframes"] = json::array({{{"frame", 0}, {"corners", corners}}});
+    j["players"] = json::array();
+    const JointLimits limits;
+    const Vec2d places[] = {Vec2d(3, -2), Vec2d(7, -4)};
+    for (size_t p = 0; p < player_frames.size(); ++p)
+    {
+        const double stature = uniform(rng, 1.65, 1.95);
+        s.bodies.push_back(BodyDimensions(stature));
+        s.poses.emplace_back();
+        json player = {{"id", "p" + std::to_string(p + 1)}, {"stature", stature}, {"keyframes", json::array()}};
+        for (int frame : player_frames[p])
+        {
+            BodyPose pose = rigidTrunkPose(s.bodies[p], limits, rng, 0.6, 8 * CV_PI / 180);
+            pose.root_position[0] = places[p % 2][0] + uniform(rng, -0.5, 0.5);
+            pose.root_position[1] = places[p % 2][1] + uniform(rng, -0.5, 0.5);
+            s.poses[p].push_back(pose);
+            const ScenePlayerKeyframe k = markPlayer(s.bodies[p], pose, s.camera, frame, 0.0, 1e-6, 1e-6, rng);
+            json kj = {{"frame", frame}, {"keypoints", json::object()}, {"depth_hints", json::object()},
+                       {"contacts", json::array()}};
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+            {
+                kj["keypoints"][posingFeatureName(f)] = point(k.keypoints[f]);
+                if (k.depth_hints[f])
+                    kj["depth_hints"][posingFeatureName(f)] = k.depth_hints[f];
+                if (k.contacts[f])
+                    kj["contacts"].push_back(posingFeatureName(f));
+            }
+            player["keyframes"].push_back(kj);
+        }
+        j["players"].push_back(player);
+    }
+    s.ball = {Vec3d(4, -3, 0.8), Vec3d(6.5, -2.5, 0)};
+    j["balls"] = json::array({{{"id", "ball"},
+                               {"keyframes", json::array({{{"frame", 0},
+                                                           {"image", point(s.camera.project(s.ball[0]))},
+                                                           {"ground", point(s.camera.project(Vec3d(4, -3, 0)))}},
+                                                          {{"frame", 20},
+                                                           {"image", point(s.camera.project(s.ball[1]))}}})}}});
+    return s;
+}
+
+// Unmarks a key-frame's trunk so that it cannot be solved.
+void removeTrunk(json& keyframe)
+{
+    for (const char* name : {"pelvis", "l_hip", "r_hip", "head"})
+        keyframe["keypoints"].erase(name);
+}
+
+double maxError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
+{
+    double e = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        e = std::max(e, norm(a[i] - b[i]));
+    return e;
+}
+
+}  // namespace
+
+TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
+{
+    std::mt19937 rng(61);
+    const SyntheticScene s = makeScene(rng, {{0}, {5}});
+    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    writeFile(scene, s.file.dump(2));
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    // One JSON object and nothing else: the whole of stdout parses as one value.
+    json summary;
+    ASSERT_NO_THROW(summary = json::parse(r.out)) << r.out;
+    ASSERT_TRUE(summary.is_object());
+    EXPECT_EQ(lines(r.out).size(), 1u);
+    std::set<std::string> keys;
+    for (auto it = summary.begin(); it != summary.end(); ++it)
+        keys.insert(it.key());
+    EXPECT_EQ(keys, (std::set<std::string>{"frames", "keyframes", "players", "seconds"}));
+    EXPECT_EQ(summary["frames"], 21);    // frame range 0..20 by default: first to last key-frame
+    EXPECT_EQ(summary["keyframes"], 3);  // frames 0 (floor, p1, ball), 5 (p2), 20 (ball)
+    EXPECT_GT(summary["seconds"].get<double>(), 0.0);
+    ASSERT_EQ(summary["players"].size(), 2u);
+    for (int p = 0; p < 2; ++p)
+    {
+        const json& pj = summary["players"][p];
+        EXPECT_EQ(pj.at("id"), "p" + std::to_string(p + 1));
+        EXPECT_LT(pj.at("reprojection_px_mean").get<double>(), 1e-3);
+        EXPECT_LE(pj.at("reprojection_px_mean").get<double>(), pj.at("reprojection_px_max").get<double>());
+        EXPECT_EQ(pj.at("failed_keyframes"), json::array());
+    }
+
+    // The reconstruction: the truth within a millimetre.
+    const Reconstruction rec = readReconstruction(recon);
+    EXPECT_EQ(rec.frame_range, Vec2i(0, 20));
+    EXPECT_LT(maxError(rec.world_corners, s.world_corners), 1e-9);
+    ASSERT_EQ(rec.cameras.size(), 1u);
+    EXPECT_LT(norm(rec.cameras[0].camera.position() - s.camera.position()), 1e-6);
+    ASSERT_EQ(rec.players.size(), 2u);
+    for (int p = 0; p < 2; ++p)
+    {
+        ASSERT_EQ(rec.players[p].frames.size(), 1u);
+        EXPECT_LT(maxError(rec.players[p].frames[0].joints, posingFeatures(s.bodies[p], s.poses[p][0])), 1e-3);
+    }
+    ASSERT_EQ(rec.balls.size(), 1u);
+    ASSERT_EQ(rec.balls[0].frames.size(), 2u);
+    for (int k = 0; k < 2; ++k)
+        EXPECT_LT(norm(rec.balls[0].frames[k].position - s.ball[k]), 1e-3);
+    EXPECT_EQ(listDir(dir), (std::vector<std::string>{"recon.json", "scene.json"}));
+}
+
+TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
+{
+    std::mt19937 rng(62);
+    SyntheticScene s = makeScene(rng, {{0, 12}});
+    removeTrunk(s.file["players"][0]["keyframes"][1]);
+    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    writeFile(scene, s.file.dump());
+
+    const CliRun r = runCli({"fit", scene, "-o", recon});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::vector<std::string> warnings = lines(r.err);
+    ASSERT_EQ(warnings.size(), 1u) << r.err;
+    EXPECT_EQ(warnings[0].rfind("warning: player p1, key-frame 12: ", 0), 0u) << warnings[0];
+    EXPECT_NE(warnings[0].find("trunk"), std::string::npos) << warnings[0];
+    // A human summary, not JSON.
+    EXPECT_NE(r.out.find("p1"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(recon), std::string::npos) << r.out;
+    EXPECT_NE(r.out[0], '{');
+    const Reconstruction rec = readReconstruction(recon);
+    ASSERT_EQ(rec.players.size(), 1u);
+    EXPECT_EQ(rec.players[0].failed_keyframes, std::vector<int>{12});
+    ASSERT_EQ(rec.players[0].frames.size(), 1u);
+    EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 1e-3);
+
+    const CliRun j = runCli({"fit", scene, "-o", recon, "--json"});
+    ASSERT_EQ(j.exit_code, 0) << j.err;
+    EXPECT_EQ(lines(j.err), warnings);
+    const json summary = json::parse(j.out);
+    EXPECT_EQ(summary["players"][0]["failed_keyframes"], json::array({12}));
+    EXPECT_EQ(summary["keyframes"], 3);  // 0, 12, 20
+}
+
+TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
+{
+    std::mt19937 rng(63);
+    const SyntheticScene s = makeScene(rng, {{0}});
+    const std::string dir = tempDir(), good = dir + "/good.json", recon = dir + "/recon.json";
+    writeFile(good, s.file.dump());
+    struct Case
+    {
+        std::string name;
+        std::string text;                // the scene file ("" : none written)
+        std::vector<std::string> args;   // after "fit"; SCENE stands for the scene's path
+        std::string message;             // what the error line must name
+    };
+    json typo = s.file, no_camera = s.file, nothing = s.file, bad_size = s.file, bad_hint = s.file;
+    typo["players"][0]["keyframes"][0]["keypoints"]["l_wirst"] = {900, 500};
+    no_camera.erase("floor");
+    nothing.erase("players");
+    nothing.erase("balls");
+    bad_size["image_size"] = {1920, "1080"};
+    bad_hint["players"][0]["keyframes"][0]["depth_hints"]["l_elbow"] = 2;
+    const std::vector<Case> cases = {
+        {"no arguments", "", {}, "SCENE"},
+        {"no -o", s.file.dump(), {"SCENE"}, "-o"},
+        {"-o without a value", s.file.dump(), {"SCENE", "-o"}, "-o"},
+        {"unknown option", s.file.dump(), {"SCENE", "-o", recon, "--fast"}, "--fast"},
+        {"two scenes", s.file.dump(), {"SCENE", good, "-o", recon}, "more than one"},
+        {"--bvh", s.file.dump(), {"SCENE", "-o", recon, "--bvh", dir}, "--bvh: BVH export is not available yet"},
+        {"missing scene", "", {dir + "/none.json", "-o", recon}, "none.json"},
+        {"not JSON", "{\"format\": ", {"SCENE", "-o", recon}, "scene.json"},
+        {"unknown key-point", typo.dump(), {"SCENE", "-o", recon}, "l_wirst"},
+        {"no camera source", no_camera.dump(), {"SCENE", "-o", recon}, "camera"},
+        {"nothing to solve", nothing.dump(), {"SCENE", "-o", recon}, "nothing to solve"},
+        {"string for a number", bad_size.dump(), {"SCENE", "-o", recon}, "image_size"},
+        {"bad depth hint", bad_hint.dump(), {"SCENE", "-o", recon}, "l_elbow"},
+        {"output folder missing", s.file.dump(), {"SCENE", "-o", dir + "/missing/recon.json"}, "missing"},
+    };
+    const std::string scene = dir + "/scene.json";
+    for (const Case& c : cases)
+    {
+        std::remove(scene.c_str());
+        if (!c.text.empty())
+            writeFile(scene, c.text);
+        std::vector<std::string> args = {"fit"};
+        for (const std::string& a : c.args)
+            args.push_back(a == "SCENE" ? scene : a);
+        const CliRun r = runCli(args);
+        EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+        expectOneErrorLine(r, c.name);
+        EXPECT_NE(r.err.find(c.message), std::string::npos) << c.name << ": " << r.err;
+        EXPECT_FALSE(exists(recon)) << c.name;
+    }
+    EXPECT_EQ(listDir(dir), (std::vector<std::string>{"good.json", "scene.json"}));
+}
+
+TEST(Sportpose_CliFit, nothingSolvableExitsThreeAndLeavesTheOutputAlone)
+{
+    std::mt19937 rng(64);
+    SyntheticScene s = makeScene(rng, {{0}});
+    removeTrunk(s.file["players"][0]["keyframes"][0]);
+    s.file.erase("balls");
+    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    writeFile(scene, s.file.dump());
+    writeFile(recon, "an older reconstruction");
+    for (const bool as_json : {false, true})
+    {
+        std::vector<std::string> args = {"fit", scene, "-o", recon};
+        if (as_json)
+            args.push_back("--json");
+        const CliRun r = runCli(args);
+        EXPECT_EQ(r.exit_code, 3) << r.err;
+        expectOneErrorLine(r, as_json ? "--json" : "plain");
+        EXPECT_NE(r.err.find("p1"), std::string::npos) << r.err;
+        EXPECT_EQ(readFile(recon), "an older reconstruction");
+        EXPECT_EQ(listDir(dir), (std::vector<std::string>{"recon.json", "scene.json"}));
+    }
+}
+
+TEST(Sportpose_CliFit, helpDescribesTheCommand)
+{
+    const CliRun r = runCli({"fit", "--help"});
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_TRUE(r.err.empty()) << r.err;
+    for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
+                             "reprojection_px_mean", "failed_keyframes", "seconds", "exit codes"})
+        EXPECT_NE(r.out.find(word), std::string::npos) << word;
+    const CliRun top = runCli({"--help"});
+    EXPECT_EQ(top.exit_code, 0);
+    EXPECT_NE(top.out.find("  fit "), std::string::npos) << top.out;
+}
+
+#endif  // SPORTPOSE_CLI
