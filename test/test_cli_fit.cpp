@@ -76,13 +76,28 @@ std::string shellQuote(const std::string& word)
     return q + "'";
 }
 
-// A fresh folder for one test's files.
+// Fresh folders for one test's files, removed (with the files in them) when the program ends.
+struct TempFolders
+{
+    std::vector<std::string> dirs;
+    ~TempFolders()
+    {
+        for (const std::string& dir : dirs)
+        {
+            for (const std::string& name : listDir(dir))
+                std::remove((dir + "/" + name).c_str());
+            ::rmdir(dir.c_str());
+        }
+    }
+};
+
 std::string tempDir()
 {
-    static int counter = 0;
+    static TempFolders folders;
     const std::string dir = ::testing::TempDir() + "sportpose_cli_fit_" + std::to_string(::getpid()) + "_" +
-                            std::to_string(counter++);
+                            std::to_string(folders.dirs.size());
     ::mkdir(dir.c_str(), 0700);
+    folders.dirs.push_back(dir);
     return dir;
 }
 

@@ -21,15 +21,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string tempDir()
-{
-    static int counter = 0;
-    const std::string dir = ::testing::TempDir() + "sportpose_recon_" + std::to_string(::getpid()) + "_" +
-                            std::to_string(counter++);
-    ::mkdir(dir.c_str(), 0700);
-    return dir;
-}
-
 std::vector<std::string> listDir(const std::string& dir)
 {
     std::vector<std::string> names;
@@ -43,6 +34,32 @@ std::vector<std::string> listDir(const std::string& dir)
     std::sort(names.begin(), names.end());
     return names;
 }
+
+// Fresh folders for one test's files, removed (with the files in them) when the program ends.
+struct TempFolders
+{
+    std::vector<std::string> dirs;
+    ~TempFolders()
+    {
+        for (const std::string& dir : dirs)
+        {
+            for (const std::string& name : listDir(dir))
+                std::remove((dir + "/" + name).c_str());
+            ::rmdir(dir.c_str());
+        }
+    }
+};
+
+std::string tempDir()
+{
+    static TempFolders folders;
+    const std::string dir = ::testing::TempDir() + "sportpose_recon_" + std::to_string(::getpid()) + "_" +
+                            std::to_string(folders.dirs.size());
+    ::mkdir(dir.c_str(), 0700);
+    folders.dirs.push_back(dir);
+    return dir;
+}
+
 
 std::string readText(const std::string& path)
 {
