@@ -71,15 +71,57 @@ double levelFoot(const IKModel& model, const LimbChain& limb, PoseQ& pose, Kin& 
         forwardJoint(table, pose, limb.end, kin);
         return lowestPoint(table, kin, limb.mid, limb.end);
     };
+    Quat goal = flat;
     if (lowestAt(1.0) < 0)
-        return lowestAt(1.0);  // flat is not enough: the leg has to move
+    {
+        // Flat is not always the highest a foot can be (a foot on its toes or heel near its limits is higher
+        // than a flat one that the ankle can hardly reach): the highest foot over a grid of the ankle's range.
+        double best = lowestAt(1.0);
+        if (limit.type == JointLimit::BALL)
+        {
+            const double mid = 0.5 * (limit.twist[0] + limit.twist[1]), half = 0.5 * (limit.twist[1] - limit.twist[0]);
+            for (int ir = 1; ir <= 4; ++ir)
+                for (int ia = 0; ia < 16; ++ia)
+                    for (int it = -2; it <= 2; ++it)
+                    {
+                        const double r = 0.25 * ir, a = 2 * CV_PI * ia / 16;
+                        const double c = std::cos(a), s = std::sin(a);
+                        const double a1 = c >= 0 ? limit.swing1[1] : -limit.swing1[0];
+                        const double a2 = s >= 0 ? limit.swing2[1] : -limit.swing2[0];
+                        const Quat q = toQuat(limit.compose(Vec3d(r * a1 * c, r * a2 * s, mid + 0.5 * it * half)));
+                        pose.q[limb.end] = q;
+                        forwardJoint(table, pose, limb.end, kin);
+                        const double z = lowestPoint(table, kin, limb.mid, limb.end);
+                        if (z > best)
+                        {
+                            best = z;
+                            goal = q;
+                        }
+                    }
+        }
+        if (best < 0)
+        {
+            // No foot is high enough: the leg has to move (the highest foot found, so that it moves least).
+            pose.q[limb.end] = toQuat(limit.project(fromQuat(goal)));
+            forwardJoint(table, pose, limb.end, kin);
+            return lowestPoint(table, kin, limb.mid, limb.end);
+        }
+    }
+    // As little turn from the warm start as is needed towards the goal.
+    auto lowestTowards = [&](double t) {
+        pose.q[limb.end] = toQuat(limit.project(fromQuat(warm.slerp(t, goal))));
+        forwardJoint(table, pose, limb.end, kin);
+        return lowestPoint(table, kin, limb.mid, limb.end);
+    };
+    if (lowestTowards(1.0) < 0)
+        return lowestTowards(1.0);
     double in = 1.0, out = 0.0;
     for (int b = 0; b < 20; ++b)
     {
         const double mid = 0.5 * (in + out);
-        (lowestAt(mid) >= 0 ? in : out) = mid;
+        (lowestTowards(mid) >= 0 ? in : out) = mid;
     }
-    return lowestAt(in);
+    return lowestTowards(in);
 }
 
 }  // namespace
