@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // The reconstruction file (CONTRACT section 5): writer and validating reader.
 #include "precomp.hpp"
+#include "json_node.hpp"
 
 #include <atomic>
 #include <cstdio>
@@ -181,126 +182,15 @@ ojson ballJson(const ReconstructionBall& b, const std::string& field)
 // ---------------------------------------------------------------------------------------------------------------
 // Reader: a node of the tree with its path, so that every error names the file and the field.
 
-class Node
+// The JSON tree read field by field; every error names the file and the field.
+class Node : public detail::JsonNode
 {
 public:
-    Node(const json* value, std::string path, const std::string& file) : v_(value), path_(std::move(path)), file_(file) {}
-
-    [[noreturn]] void fail(const std::string& problem) const
+    Node(const json* value, std::string path, const std::string& file)
+        : detail::JsonNode(value, std::move(path), file, Error::StsParseError)
     {
-        CV_Error(Error::StsParseError,
-                 file_ + ": " + (path_.empty() ? std::string("top level") : path_) + ": " + problem);
     }
-
-    bool exists() const { return v_ != nullptr && !v_->is_null(); }
-
-    Node operator[](const std::string& key) const
-    {
-        const std::string p = path_.empty() ? key : path_ + "." + key;
-        if (!v_ || !v_->is_object())
-            return Node(nullptr, p, file_);
-        const auto it = v_->find(key);
-        return Node(it == v_->end() ? nullptr : &*it, p, file_);
-    }
-    Node at(size_t i) const { return Node(&(*v_)[i], path_ + "[" + std::to_string(i) + "]", file_); }
-
-    const Node& required() const
-    {
-        if (!exists())
-            fail("is required");
-        return *this;
-    }
-    void object() const
-    {
-        required();
-        if (!v_->is_object())
-            fail(std::string("must be an object, not ") + v_->type_name());
-    }
-    size_t arraySize() const
-    {
-        required();
-        if (!v_->is_array())
-            fail(std::string("must be an array, not ") + v_->type_name());
-        return v_->size();
-    }
-    double number() const
-    {
-        required();
-        if (!v_->is_number())
-            fail(std::string("must be a number, not ") + v_->type_name());
-        const double x = v_->get<double>();
-        if (!std::isfinite(x))
-            fail("must be a finite number");
-        return x;
-    }
-    double positive() const
-    {
-        const double x = number();
-        if (!(x > 0))
-            fail("must be positive, got " + format("%g", x));
-        return x;
-    }
-    int integer(double lo = -1e9, double hi = 1e9) const
-    {
-        const double x = number();
-        if (x != std::floor(x))
-            fail("must be a whole number, got " + format("%g", x));
-        if (x < lo || x > hi)
-            fail(format("must be between %.0f and %.0f, got %.0f", lo, hi, x));
-        return (int)x;
-    }
-    bool boolean() const
-    {
-        required();
-        if (!v_->is_boolean())
-            fail(std::string("must be true or false, not ") + v_->type_name());
-        return v_->get<bool>();
-    }
-    std::string string() const
-    {
-        required();
-        if (!v_->is_string())
-            fail(std::string("must be a string, not ") + v_->type_name());
-        return v_->get<std::string>();
-    }
-    template <int n>
-    Vec<double, n> vec() const
-    {
-        if (arraySize() != (size_t)n)
-            fail(format("must hold %d numbers, got %d", n, (int)v_->size()));
-        Vec<double, n> out;
-        for (int i = 0; i < n; ++i)
-            out[i] = at(i).number();
-        return out;
-    }
-    Vec4d quaternion() const
-    {
-        const Vec4d q = vec<4>();
-        if (std::abs(norm(q) - 1.0) > 1e-6)
-            fail(format("must be a unit quaternion [w, x, y, z], its norm is %g", norm(q)));
-        return q;
-    }
-    std::vector<int> integers() const
-    {
-        std::vector<int> out;
-        const size_t n = arraySize();
-        for (size_t i = 0; i < n; ++i)
-            out.push_back(at(i).integer());
-        return out;
-    }
-    std::vector<String> strings() const
-    {
-        std::vector<String> out;
-        const size_t n = arraySize();
-        for (size_t i = 0; i < n; ++i)
-            out.push_back(at(i).string());
-        return out;
-    }
-
-private:
-    const json* v_;
-    std::string path_;
-    const std::string& file_;
+    Node(const detail::JsonNode& n) : detail::JsonNode(n) {}
 };
 
 class ReconstructionReader

@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // The scene file (CONTRACT section 4): from the parsed tree to a validated Scene.
 #include "precomp.hpp"
+#include "json_node.hpp"
 #include "scene_tree.hpp"
 
 #include <fstream>
@@ -56,97 +57,15 @@ std::string allFeatureNames()
     return s;
 }
 
-// A node of the tree with its path, so that every error names the field: "players[0].keyframes[2].frame".
-class Node
+// The tree read field by field; every error names the file and the field ("players[0].keyframes[2].frame").
+class Node : public detail::JsonNode
 {
 public:
-    Node(const json* value, std::string path, const std::string& file) : v_(value), path_(std::move(path)), file_(file) {}
-
-    [[noreturn]] void fail(const std::string& problem) const
+    Node(const json* value, std::string path, const std::string& file)
+        : detail::JsonNode(value, std::move(path), file, Error::StsBadArg)
     {
-        CV_Error(Error::StsBadArg, file_ + ": " + (path_.empty() ? std::string("top level") : path_) + ": " + problem);
     }
-
-    bool exists() const { return v_ != nullptr && !v_->is_null(); }
-    const std::string& path() const { return path_; }
-
-    Node operator[](const char* key) const
-    {
-        const std::string p = path_.empty() ? key : path_ + "." + key;
-        if (!v_ || !v_->is_object())
-            return Node(nullptr, p, file_);
-        const auto it = v_->find(key);
-        return Node(it == v_->end() ? nullptr : &*it, p, file_);
-    }
-    Node at(size_t i) const { return Node(&(*v_)[i], path_ + "[" + std::to_string(i) + "]", file_); }
-
-    const Node& required() const
-    {
-        if (!exists())
-            fail("is required");
-        return *this;
-    }
-    const json& object() const
-    {
-        required();
-        if (!v_->is_object())
-            fail("must be an object");
-        return *v_;
-    }
-    size_t arraySize() const
-    {
-        required();
-        if (!v_->is_array())
-            fail("must be an array");
-        return v_->size();
-    }
-    double number() const
-    {
-        required();
-        if (!v_->is_number())
-            fail(std::string("must be a number, not ") + v_->type_name());
-        const double x = v_->get<double>();
-        if (!std::isfinite(x))
-            fail("must be a finite number");
-        return x;
-    }
-    double positive() const
-    {
-        const double x = number();
-        if (!(x > 0))
-            fail("must be positive, got " + format("%g", x));
-        return x;
-    }
-    int integer(double lo, double hi) const
-    {
-        const double x = number();
-        if (x != std::floor(x))
-            fail("must be a whole number, got " + format("%g", x));
-        if (x < lo || x > hi)
-            fail(format("must be between %.0f and %.0f, got %.0f", lo, hi, x));
-        return (int)x;
-    }
-    std::string string() const
-    {
-        required();
-        if (!v_->is_string())
-            fail(std::string("must be a string, not ") + v_->type_name());
-        return v_->get<std::string>();
-    }
-    std::vector<double> numbers(size_t n) const
-    {
-        if (arraySize() != n)
-            fail(format("must hold %d numbers, got %d", (int)n, (int)v_->size()));
-        std::vector<double> out;
-        for (size_t i = 0; i < n; ++i)
-            out.push_back(at(i).number());
-        return out;
-    }
-
-private:
-    const json* v_;
-    std::string path_;
-    const std::string& file_;
+    Node(const detail::JsonNode& n) : detail::JsonNode(n) {}
 };
 
 class SceneBuilder
