@@ -348,11 +348,11 @@ TEST(Sportpose_CliCalibrate, badUsageExits2)
     };
     for (const Case& c : cases)
         expectFailure(c.args, 2, c.mentions);
-    // No command at all: usage on stderr (main's, not one error line), nothing on stdout.
+    // No command at all: one error line too, nothing on stdout.
     const CliRun none = runCli({});
     EXPECT_EQ(none.exit_code, 2);
     EXPECT_EQ(none.out, "");
-    EXPECT_NE(none.err.find("usage"), std::string::npos);
+    EXPECT_EQ(none.err, "error: no command given (see sportpose --help)\n");
     // With --json the failure is the same: no JSON on stdout.
     expectFailure(with({"--json", "--focal", "abc"}), 2, "--focal");
 }

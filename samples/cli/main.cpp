@@ -26,6 +26,17 @@ const std::map<std::string, Command>& commands()
     return table;
 }
 
+// CV_Check* messages span several lines; an error is one line (CONTRACT section 3).
+std::string oneLine(std::string message)
+{
+    for (char& c : message)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    while (!message.empty() && message.back() == ' ')
+        message.pop_back();
+    return message;
+}
+
 void printUsage(std::ostream& out)
 {
     out << "usage: sportpose <command> [options]\n\n"
@@ -44,7 +55,7 @@ int main(int argc, char** argv)
     cv::redirectError([](int, const char*, const char*, const char*, int, void*) { return 0; });
     if (argc < 2)
     {
-        printUsage(std::cerr);
+        std::cerr << "error: no command given (see sportpose --help)\n";
         return EXIT_BAD_INPUT;
     }
     const std::string name = argv[1];
@@ -71,7 +82,7 @@ int main(int argc, char** argv)
     }
     catch (const cv::Exception& e)
     {
-        std::cerr << "error: " << e.err << "\n";
+        std::cerr << "error: " << oneLine(e.err) << "\n";
         return cv::sportpose::isUnsolvableGeometry(e) ? EXIT_UNSOLVABLE : EXIT_BAD_INPUT;
     }
     catch (const std::exception& e)

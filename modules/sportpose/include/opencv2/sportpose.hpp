@@ -14,6 +14,8 @@
 #include "opencv2/sportpose/trunk_fitter.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
 #include "opencv2/sportpose/reconstruction.hpp"
+#include "opencv2/sportpose/reconstruction_io.hpp"
+#include "opencv2/sportpose/scene_solver.hpp"
 
 /**
 @defgroup sportpose 3D posing of sports players from uncalibrated monocular footage
@@ -36,7 +38,9 @@ The main classes:
   the 14 posing features (paper section 3.1);
 - cv::sportpose::TrunkEPnPFitter and cv::sportpose::PlayerFitter — the multibody fit of a player over its
   key-frames, body dimensions included (paper section 3.3);
-- cv::sportpose::readScene() — what a user marked, validated.
+- cv::sportpose::readScene() — what a user marked, validated; cv::sportpose::reconstructScene() — the whole solve
+  of a scene (what `sportpose fit` runs), written and read by cv::sportpose::writeReconstruction() and
+  cv::sportpose::readReconstruction().
 */
 
 #endif
