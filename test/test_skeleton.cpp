@@ -237,29 +237,47 @@ TEST(Sportpose_ConstrainedIK, roundTripOfRandomFeasiblePoses)
     EXPECT_EQ(failures, 0) << "worst feature error " << worst << " m";
 }
 
-TEST(Sportpose_ConstrainedIK, roundTripNearTheLimitsIsMostlyExact)
+// Cold-start round trips (random feasible pose -> FK -> features -> IK from the rest pose): how many end on the
+// features to 1e-9 m and how many more than 5 cm off; every solution must be feasible.
+void coldRoundTrips(double fraction, unsigned seed, int n, int& exact, int& far)
 {
-    // Poses using up to 90 % of every range: the trunk's least squares can end in a local minimum (a clavicle or
-    // the lumbar twist on its limit); measured 98.4 % exact over 3000 poses, 0.8 % off by more than 5 cm. All must
-    // be feasible.
     const BodyDimensions body(1.70);
     const JointLimits limits;
     const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits);
-    std::mt19937 rng(17);
-    int exact = 0, far = 0;
-    const int n = 200;
+    std::mt19937 rng(seed);
+    exact = far = 0;
     for (int i = 0; i < n; ++i)
     {
-        const BodyPose truth = randomFeasiblePose(body, limits, rng, 0.9);
+        const BodyPose truth = randomFeasiblePose(body, limits, rng, fraction);
         const std::vector<Vec3d> features = posingFeatures(body, truth);
         const BodyPose solved = ik->solve(features, noArray(), BodyPose::rest(body));
-        EXPECT_TRUE(limits.isFeasible(solved, 1e-9));
+        EXPECT_TRUE(limits.isFeasible(solved, 1e-9)) << "fraction " << fraction << " pose " << i;
         const double e = maxFeatureError(posingFeatures(body, solved), features);
         far += e > 0.05 ? 1 : 0;
         exact += e < 1e-9 ? 1 : 0;
     }
-    EXPECT_GE(exact, n * 95 / 100);
-    EXPECT_LE(far, n * 3 / 100);
+}
+
+TEST(Sportpose_ConstrainedIK, roundTripNearTheLimitsIsMostlyExact)
+{
+    // Poses using up to 90 % of every range: measured 99.8-100 % exact over 1000-3000 poses (seeds 5, 17), at
+    // most 0.03 % more than 5 cm off; the rare misses are local minima of the trunk least squares.
+    int exact = 0, far = 0;
+    const int n = 200;
+    coldRoundTrips(0.9, 17, n, exact, far);
+    EXPECT_GE(exact, n * 995 / 1000);
+    EXPECT_EQ(far, 0);
+}
+
+TEST(Sportpose_ConstrainedIK, roundTripOnTheWholeRangesIsMostlyExact)
+{
+    // Poses using all of every range (targets on the boundary of the feasible set included): measured 98.5-98.8 %
+    // exact over 1000-3000 poses, about 1 % more than 5 cm off (a spine bent against a neck on its limits).
+    int exact = 0, far = 0;
+    const int n = 200;
+    coldRoundTrips(1.0, 29, n, exact, far);
+    EXPECT_GE(exact, n * 98 / 100);
+    EXPECT_LE(far, n * 2 / 100);
 }
 
 TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryIsExact)

@@ -6,6 +6,9 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
+#include <utility>
+
 namespace cv {
 namespace sportpose {
 namespace detail {
@@ -30,6 +33,10 @@ const double kLimitWeight = 10.0;
 const double kLimitStart = 0.98;
 // Residual (m) below which a trunk that is not exact is solved again from other starts.
 const double kRestartBelow = 0.05;
+// Hip width and pelvis (m) within which targets look like a body (see bodyLike).
+const double kBodyLike = 0.03;
+// How many of the screened starts are finished at most.
+const size_t kFinishedStarts = 3;
 // Joint-limit avoidance in the damping: a joint stiffens as it uses up its range.
 const double kAvoidance = 300.0;
 
@@ -78,10 +85,10 @@ Eigen::Vector2d limitUse(const JointLimit& l, const Quat& q)
     return Eigen::Vector2d(std::hypot(c[0] / a1, c[1] / a2), t);
 }
 
-Eigen::Vector2d limitRows(const JointLimit& l, const Quat& q, bool with_twist)
+Eigen::Vector2d limitRows(const JointLimit& l, const Quat& q, bool with_twist, double start)
 {
     const Eigen::Vector2d u = limitUse(l, q);
-    const double e0 = std::max(0.0, u[0] - kLimitStart), e1 = with_twist ? std::max(0.0, u[1] - kLimitStart) : 0.0;
+    const double e0 = std::max(0.0, u[0] - start), e1 = with_twist ? std::max(0.0, u[1] - start) : 0.0;
     return kLimitWeight * Eigen::Vector2d(e0 * e0, e1 * e1);
 }
 
@@ -110,7 +117,12 @@ struct TrunkProblem
     const Targets& targets;
     std::vector<int> rows;  // the trunk features that are present
     std::vector<ImpliedLimb> limbs;
-    bool project;           // phase 2: every iterate projected into the limits
+    bool project;           // phase 3: every iterate projected into the limits
+
+    // Where the limit rows start. Before the projection a margin inside the boundary steers the iterates away
+    // from it; once projected only a true overuse counts, so that a pose that uses all of a range (a target on
+    // the boundary of the feasible set) is still reached exactly.
+    double limitStart() const { return project ? 1.0 : kLimitStart; }
 
     int featureRows() const { return 3 * (int)rows.size(); }
     int size() const { return featureRows() + 2 * (kTrunkCount - 1) + 2 * (int)limbs.size(); }
@@ -128,10 +140,12 @@ struct TrunkProblem
             r.segment<3>(3 * (int)i) = featurePosition(model.table, kin, rows[i]) - targets.p[rows[i]];
         int row = featureRows();
         for (int v = 1; v < kTrunkCount; ++v, row += 2)
-            r.segment<2>(row) = limitRows(model.limits[kTrunkJoints[v]], pose.q[kTrunkJoints[v]], true);
+            r.segment<2>(row) =
+                limitRows(model.limits[kTrunkJoints[v]], pose.q[kTrunkJoints[v]], true, limitStart());
         for (const ImpliedLimb& l : limbs)
         {
-            r.segment<2>(row) = limitRows(model.limits[l.root], impliedLocal(kin, l, Vec3::Zero()), l.twist_defined);
+            r.segment<2>(row) =
+                limitRows(model.limits[l.root], impliedLocal(kin, l, Vec3::Zero()), l.twist_defined, limitStart());
             row += 2;
         }
         return r.squaredNorm();
@@ -166,8 +180,8 @@ struct TrunkProblem
             const int j = kTrunkJoints[v];
             for (int k = 0; k < 3; ++k)
                 J.block<2, 1>(row, 3 * v + k) =
-                    (limitRows(model.limits[j], rotatedLocal(kin, pose, j, h * Vec3::Unit(k)), true) -
-                     r.segment<2>(row)) / h;
+                    (limitRows(model.limits[j], rotatedLocal(kin, pose, j, h * Vec3::Unit(k)), true,
+                               limitStart()) - r.segment<2>(row)) / h;
         }
         for (const ImpliedLimb& l : limbs)
         {
@@ -176,7 +190,7 @@ struct TrunkProblem
                 Eigen::Matrix<double, 2, 3> d;
                 for (int k = 0; k < 3; ++k)
                     d.col(k) = (limitRows(model.limits[l.root], impliedLocal(kin, l, h * Vec3::Unit(k)),
-                                          l.twist_defined) - r.segment<2>(row)) / h;
+                                          l.twist_defined, limitStart()) - r.segment<2>(row)) / h;
                 for (int v = 0; v < kTrunkCount; ++v)
                     if (isAncestorOrSelf(kTrunkJoints[v], l.parent))
                         J.block<2, 3>(row, 3 * v) = d;
@@ -321,71 +335,111 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
     // Starts: the warm start, and the thorax turned in closed form towards the shoulders (the spine twist and
     // bend the warm start may lack), the turn shared by the lumbar and thoracic joints.
     std::vector<PoseQ> starts(1, pose);
-    if (targets.has[FEATURE_L_SHOULDER] && targets.has[FEATURE_R_SHOULDER])
+    // The same from the pelvis tilted forwards and backwards about the hip axis (the tilt the hips leave free and
+    // a cold start knows nothing of): a lean of the trunk may be the pelvis's rather than the spine's.
+    // And the thorax raised towards the head rather than the shoulders' midpoint (which raised clavicles lift).
+    const std::pair<double, bool> variants[] = {{0.0, false}, {0.4, false}, {-0.4, false}, {0.0, true}};
+    for (const auto& variant : variants)
     {
-        const Vec3 across = targets.p[FEATURE_R_SHOULDER] - targets.p[FEATURE_L_SHOULDER];
-        const Vec3 up = 0.5 * (targets.p[FEATURE_R_SHOULDER] + targets.p[FEATURE_L_SHOULDER]) - kin.p[JOINT_LUMBAR];
-        if (across.norm() > 1e-9)
+        const double tilt = variant.first;
+        const bool towards_head = variant.second;
+        if (towards_head && !targets.has[FEATURE_HEAD])
+            continue;
+        PoseQ base = pose;
+        Kin base_kin = kin;
+        if (tilt != 0.0)
         {
-            const Vec3 x = across.normalized();
-            const Vec3 z = up - up.dot(x) * x;
-            if (z.norm() > 1e-9)
+            if (!targets.has[FEATURE_L_HIP] || !targets.has[FEATURE_R_HIP])
+                continue;
+            const Vec3 axis = targets.p[FEATURE_R_HIP] - targets.p[FEATURE_L_HIP];
+            if (axis.norm() < 1e-9)
+                continue;
+            base.q[JOINT_PELVIS] = (expRotation(tilt * axis.normalized()) * base.q[JOINT_PELVIS]).normalized();
+            trunkForward(table, base, base_kin);
+        }
+        if (targets.has[FEATURE_L_SHOULDER] && targets.has[FEATURE_R_SHOULDER])
+        {
+            const Vec3 across = targets.p[FEATURE_R_SHOULDER] - targets.p[FEATURE_L_SHOULDER];
+            const Vec3 up = (towards_head ? targets.p[FEATURE_HEAD]
+                                      : Vec3(0.5 * (targets.p[FEATURE_R_SHOULDER] + targets.p[FEATURE_L_SHOULDER]))) -
+                        base_kin.p[JOINT_LUMBAR];
+            if (across.norm() > 1e-9)
             {
-                Mat3 world_R_thorax;
-                world_R_thorax.col(0) = x;
-                world_R_thorax.col(2) = z.normalized();
-                world_R_thorax.col(1) = world_R_thorax.col(2).cross(x);
-                const Quat pelvis_R_thorax0(kin.R[JOINT_PELVIS].transpose() * world_R_thorax);
-                // The clavicles move the shoulders too, so the thorax may be bent or turned from this estimate:
-                // a few bent and turned variants as further starts.
-                const Vec3 tweaks[] = {Vec3::Zero(), Vec3(0.3, 0, 0), Vec3(-0.3, 0, 0), Vec3(0, 0, 0.3), Vec3(0, 0.3, 0), Vec3(0, -0.3, 0), Vec3(-0.6, 0, 0),
-                                       Vec3(0, 0, -0.3)};
-                for (const Vec3& tweak : tweaks)
+                const Vec3 x = across.normalized();
+                const Vec3 z = up - up.dot(x) * x;
+                if (z.norm() > 1e-9)
                 {
-                const Quat pelvis_R_thorax = pelvis_R_thorax0 * expRotation(tweak);
-                // Two ways to share the turn between the lumbar and thoracic joints: in proportion to their
-                // ranges (per swing-twist component), and half each.
-                for (int split = 0; split < 2; ++split)
-                {
-                    PoseQ turned = pose;
-                    Quat lumbar_q = Quat::Identity().slerp(0.5, pelvis_R_thorax);
-                    const JointLimit& ll = model.limits[JOINT_LUMBAR];
-                    const JointLimit& lt = model.limits[JOINT_THORACIC];
-                    if (split == 0 && ll.type == JointLimit::BALL && lt.type == JointLimit::BALL)
+                    Mat3 world_R_thorax;
+                    world_R_thorax.col(0) = x;
+                    world_R_thorax.col(2) = z.normalized();
+                    world_R_thorax.col(1) = world_R_thorax.col(2).cross(x);
+                    const Quat pelvis_R_thorax0(base_kin.R[JOINT_PELVIS].transpose() * world_R_thorax);
+                    // The clavicles move the shoulders too, so the thorax may be bent or turned from this estimate:
+                    // a few bent and turned variants as further starts.
+                    const Vec3 tweaks[] = {Vec3::Zero(),     Vec3(0.3, 0, 0),  Vec3(-0.3, 0, 0), Vec3(0, 0, 0.3),
+                                           Vec3(0, 0.3, 0),  Vec3(0, -0.3, 0), Vec3(-0.6, 0, 0), Vec3(0, 0, -0.3)};
+                    for (const Vec3& tweak : tweaks)
                     {
-                        const Vec3d c = ll.decompose(fromQuat(pelvis_R_thorax));
-                        Vec3d share;
-                        for (int k = 0; k < 3; ++k)
-                        {
-                            const Vec2d& rl = k == 0 ? ll.swing1 : (k == 1 ? ll.swing2 : ll.twist);
-                            const Vec2d& rt = k == 0 ? lt.swing1 : (k == 1 ? lt.swing2 : lt.twist);
-                            const double a = std::abs(c[k] >= 0 ? rl[1] : rl[0]);
-                            const double b = std::abs(c[k] >= 0 ? rt[1] : rt[0]);
-                            share[k] = a + b > 1e-9 ? c[k] * a / (a + b) : 0.5 * c[k];
-                        }
-                        lumbar_q = toQuat(ll.compose(share));
-                    }
-                    turned.q[JOINT_LUMBAR] = toQuat(ll.project(fromQuat(lumbar_q)));
-                    turned.q[JOINT_THORACIC] =
-                        toQuat(lt.project(fromQuat(turned.q[JOINT_LUMBAR].conjugate() * pelvis_R_thorax)));
-                    turned.q[JOINT_NECK] = turned.q[JOINT_HEAD] = Quat::Identity();
-                    // Each clavicle points at its shoulder.
-                    Kin k = kin;
-                    trunkForward(table, turned, k);
-                    for (int side = 0; side < 2; ++side)
-                    {
-                        const int clav = side == 0 ? JOINT_L_CLAVICLE : JOINT_R_CLAVICLE;
-                        const Vec3 to = targets.p[side == 0 ? FEATURE_L_SHOULDER : FEATURE_R_SHOULDER] - k.p[clav];
-                        if (to.norm() < 1e-9)
-                            continue;
-                        const Vec3 local = k.R[JOINT_THORACIC].transpose() * to.normalized();
-                        turned.q[clav] = toQuat(model.limits[clav].project(
-                            fromQuat(minimalRotation(table.offset[clav + 1].normalized(), local))));
-                    }
-                    starts.push_back(turned);
-                    if (!tweak.isZero())
+                    if ((tilt != 0.0 || towards_head) && !tweak.isZero())
                         break;
-                }
+                    const Quat pelvis_R_thorax = pelvis_R_thorax0 * expRotation(tweak);
+                    // Two ways to share the turn between the lumbar and thoracic joints: in proportion to their
+                    // ranges (per swing-twist component), and half each.
+                    for (int split = 0; split < 2; ++split)
+                    {
+                        PoseQ turned = base;
+                        Quat lumbar_q = Quat::Identity().slerp(0.5, pelvis_R_thorax);
+                        const JointLimit& ll = model.limits[JOINT_LUMBAR];
+                        const JointLimit& lt = model.limits[JOINT_THORACIC];
+                        if (split == 0 && ll.type == JointLimit::BALL && lt.type == JointLimit::BALL)
+                        {
+                            const Vec3d c = ll.decompose(fromQuat(pelvis_R_thorax));
+                            Vec3d share;
+                            for (int k = 0; k < 3; ++k)
+                            {
+                                const Vec2d& rl = k == 0 ? ll.swing1 : (k == 1 ? ll.swing2 : ll.twist);
+                                const Vec2d& rt = k == 0 ? lt.swing1 : (k == 1 ? lt.swing2 : lt.twist);
+                                const double a = std::abs(c[k] >= 0 ? rl[1] : rl[0]);
+                                const double b = std::abs(c[k] >= 0 ? rt[1] : rt[0]);
+                                share[k] = a + b > 1e-9 ? c[k] * a / (a + b) : 0.5 * c[k];
+                            }
+                            lumbar_q = toQuat(ll.compose(share));
+                        }
+                        turned.q[JOINT_LUMBAR] = toQuat(ll.project(fromQuat(lumbar_q)));
+                        turned.q[JOINT_THORACIC] =
+                            toQuat(lt.project(fromQuat(turned.q[JOINT_LUMBAR].conjugate() * pelvis_R_thorax)));
+                        turned.q[JOINT_NECK] = turned.q[JOINT_HEAD] = Quat::Identity();
+                        // Each clavicle points at its shoulder.
+                        Kin k = base_kin;
+                        trunkForward(table, turned, k);
+                        for (int side = 0; side < 2; ++side)
+                        {
+                            const int clav = side == 0 ? JOINT_L_CLAVICLE : JOINT_R_CLAVICLE;
+                            const Vec3 to = targets.p[side == 0 ? FEATURE_L_SHOULDER : FEATURE_R_SHOULDER] - k.p[clav];
+                            if (to.norm() < 1e-9)
+                                continue;
+                            const Vec3 local = k.R[JOINT_THORACIC].transpose() * to.normalized();
+                            turned.q[clav] = toQuat(model.limits[clav].project(
+                                fromQuat(minimalRotation(table.offset[clav + 1].normalized(), local))));
+                        }
+                        // The neck points the head at its target: a neck that uses much of its range is otherwise
+                        // mimicked by a spine bent the other way (a local minimum).
+                        if (targets.has[FEATURE_HEAD])
+                        {
+                            const Mat3& world_R_parent = k.R[kJointParent[JOINT_NECK]];
+                            const Vec3 now = featurePosition(table, k, FEATURE_HEAD) - k.p[JOINT_NECK];
+                            const Vec3 want = targets.p[FEATURE_HEAD] - k.p[JOINT_NECK];
+                            if (now.norm() > 1e-9 && want.norm() > 1e-9)
+                                turned.q[JOINT_NECK] = toQuat(model.limits[JOINT_NECK].project(fromQuat(
+                                    (minimalRotation(world_R_parent.transpose() * now.normalized(),
+                                                     world_R_parent.transpose() * want.normalized()) *
+                                     turned.q[JOINT_NECK]).normalized())));
+                        }
+                        starts.push_back(turned);
+                        if (!tweak.isZero())
+                            break;
+                    }
+                    }
                 }
             }
         }
@@ -418,32 +472,46 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
     Kin k0 = kin;
     PoseQ p0 = starts[0];
     double best = solveFrom(p0, k0, iterations);
-    if (best > tol2 && best < kRestartBelow * kRestartBelow && starts.size() > 1)
+    // Targets that look like a body (the hips as far apart as the body's, the pelvis feature between them) are
+    // solved again from the other starts however far the first solve ended: a far miss of such targets is a local
+    // minimum, not targets no body can match. Others only when close.
+    bool body_like = targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP];
+    if (body_like)
+    {
+        const double width = (table.offset[JOINT_L_HIP] - table.offset[JOINT_R_HIP]).norm();
+        const Vec3 mid = 0.5 * (targets.p[FEATURE_L_HIP] + targets.p[FEATURE_R_HIP]);
+        body_like = std::abs((targets.p[FEATURE_L_HIP] - targets.p[FEATURE_R_HIP]).norm() - width) < kBodyLike &&
+                    (!targets.has[FEATURE_PELVIS] || (targets.p[FEATURE_PELVIS] - mid).norm() < kBodyLike);
+    }
+    if (best > tol2 && (body_like || best < kRestartBelow * kRestartBelow) && starts.size() > 1)
     {
         // The warm start ended close to the targets but not on them: likely a local minimum on a limit. Screen
         // the other starts with a few iterations and finish the most promising one. (Far from the targets they
         // cannot be matched anyway, and the extra starts would only cost time.)
         const int screening = std::min(iterations, 8);
-        double best_screen = std::numeric_limits<double>::infinity();
-        PoseQ chosen;
+        std::vector<std::pair<double, size_t>> order;
+        std::vector<PoseQ> screened(starts.size());
         for (size_t i = 1; i < starts.size(); ++i)
         {
-            PoseQ p = starts[i];
+            screened[i] = starts[i];
             Kin k = kin;
-            const double c = solveFrom(p, k, screening);
-            if (c < best_screen)
-            {
-                best_screen = c;
-                chosen = p;
-            }
+            order.emplace_back(solveFrom(screened[i], k, screening), i);
         }
-        Kin k = kin;
-        const double c = solveFrom(chosen, k, iterations);
-        if (c < best)
+        // The most promising few are finished, best first, until one is exact: the best after a few iterations
+        // is not always the one that ends on the targets.
+        std::sort(order.begin(), order.end());
+        const size_t finished = std::min<size_t>(order.size(), kFinishedStarts);
+        for (size_t n = 0; n < finished && best > tol2; ++n)
         {
-            best = c;
-            p0 = chosen;
-            k0 = k;
+            PoseQ p = screened[order[n].second];
+            Kin k = kin;
+            const double c = solveFrom(p, k, iterations);
+            if (c < best)
+            {
+                best = c;
+                p0 = p;
+                k0 = k;
+            }
         }
     }
     pose = p0;
