@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/sportpose.hpp>
 
+#include "cli_runner.hpp"
 #include "synthetic_views.hpp"
 
 using namespace cv;
@@ -25,49 +26,6 @@ using namespace cv::sportpose;
 using namespace sportpose_test;
 
 namespace {
-
-struct CliRun
-{
-    int exit_code = -1;
-    std::string out, err;
-};
-
-std::string readFile(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-std::string shellQuote(const std::string& word)
-{
-    std::string q = "'";
-    for (char c : word)
-        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// Runs `sportpose <args>` with no standard input, stdout and stderr into temporary files.
-CliRun runCli(const std::vector<std::string>& args)
-{
-    static int counter = 0;
-    const std::string base = ::testing::TempDir() + "sportpose_cli_" + std::to_string(::getpid()) + "_" +
-                             std::to_string(counter++);
-    const std::string out_path = base + ".out", err_path = base + ".err";
-    std::string command = shellQuote(SPORTPOSE_CLI);
-    for (const std::string& a : args)
-        command += " " + shellQuote(a);
-    command += " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
-    const int status = std::system(command.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readFile(out_path);
-    r.err = readFile(err_path);
-    std::remove(out_path.c_str());
-    std::remove(err_path.c_str());
-    return r;
-}
 
 std::string number(double x)
 {

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
+#include "cli_runner.hpp"
 #include "synthetic_players.hpp"
 
 using namespace cv;
@@ -28,99 +29,6 @@ using namespace sportpose_test;
 using nlohmann::json;
 
 namespace {
-
-struct CliRun
-{
-    int exit_code = -1;
-    std::string out, err;
-};
-
-std::string readFile(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
-void writeFile(const std::string& path, const std::string& text)
-{
-    std::ofstream(path, std::ios::binary) << text;
-}
-
-bool exists(const std::string& path)
-{
-    struct stat st;
-    return ::stat(path.c_str(), &st) == 0;
-}
-
-std::vector<std::string> listDir(const std::string& dir)
-{
-    std::vector<std::string> names;
-    if (DIR* d = ::opendir(dir.c_str()))
-    {
-        while (dirent* e = ::readdir(d))
-            if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
-                names.push_back(e->d_name);
-        ::closedir(d);
-    }
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-std::string shellQuote(const std::string& word)
-{
-    std::string q = "'";
-    for (char c : word)
-        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-// Fresh folders for one test's files, removed (with the files in them) when the program ends.
-struct TempFolders
-{
-    std::vector<std::string> dirs;
-    ~TempFolders()
-    {
-        for (const std::string& dir : dirs)
-        {
-            for (const std::string& name : listDir(dir))
-                std::remove((dir + "/" + name).c_str());
-            ::rmdir(dir.c_str());
-        }
-    }
-};
-
-std::string tempDir()
-{
-    static TempFolders folders;
-    const std::string dir = ::testing::TempDir() + "sportpose_cli_fit_" + std::to_string(::getpid()) + "_" +
-                            std::to_string(folders.dirs.size());
-    ::mkdir(dir.c_str(), 0700);
-    folders.dirs.push_back(dir);
-    return dir;
-}
-
-// Runs `sportpose <args>` with no standard input, stdout and stderr into temporary files.
-CliRun runCli(const std::vector<std::string>& args)
-{
-    static int counter = 0;
-    const std::string base = ::testing::TempDir() + "sportpose_cli_fit_run_" + std::to_string(::getpid()) + "_" +
-                             std::to_string(counter++);
-    const std::string out_path = base + ".out", err_path = base + ".err";
-    std::string command = shellQuote(SPORTPOSE_CLI);
-    for (const std::string& a : args)
-        command += " " + shellQuote(a);
-    command += " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
-    const int status = std::system(command.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = readFile(out_path);
-    r.err = readFile(err_path);
-    std::remove(out_path.c_str());
-    std::remove(err_path.c_str());
-    return r;
-}
 
 std::vector<std::string> lines(const std::string& text)
 {
@@ -240,7 +148,7 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
 {
     std::mt19937 rng(61);
     const SyntheticScene s = makeScene(rng, {{0}, {5}});
-    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump(2));
     const CliRun r = runCli({"fit", scene, "-o", recon, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -291,7 +199,7 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     std::mt19937 rng(62);
     SyntheticScene s = makeScene(rng, {{0, 12}});
     removeTrunk(s.file["players"][0]["keyframes"][1]);
-    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump());
 
     const CliRun r = runCli({"fit", scene, "-o", recon});
@@ -322,7 +230,7 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
 {
     std::mt19937 rng(63);
     const SyntheticScene s = makeScene(rng, {{0}});
-    const std::string dir = tempDir(), good = dir + "/good.json", recon = dir + "/recon.json";
+    const std::string dir = tempDir("cli_fit"), good = dir + "/good.json", recon = dir + "/recon.json";
     writeFile(good, s.file.dump());
     struct Case
     {
@@ -378,7 +286,7 @@ TEST(Sportpose_CliFit, nothingSolvableExitsThreeAndLeavesTheOutputAlone)
     SyntheticScene s = makeScene(rng, {{0}});
     removeTrunk(s.file["players"][0]["keyframes"][0]);
     s.file.erase("balls");
-    const std::string dir = tempDir(), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump());
     writeFile(recon, "an older reconstruction");
     for (const bool as_json : {false, true})

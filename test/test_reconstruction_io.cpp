@@ -15,59 +15,14 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
+#include "test_files.hpp"
+
 using namespace cv;
 using namespace cv::sportpose;
 using nlohmann::json;
+using namespace sportpose_test;
 
 namespace {
-
-std::vector<std::string> listDir(const std::string& dir)
-{
-    std::vector<std::string> names;
-    if (DIR* d = ::opendir(dir.c_str()))
-    {
-        while (dirent* e = ::readdir(d))
-            if (std::string(e->d_name) != "." && std::string(e->d_name) != "..")
-                names.push_back(e->d_name);
-        ::closedir(d);
-    }
-    std::sort(names.begin(), names.end());
-    return names;
-}
-
-// Fresh folders for one test's files, removed (with the files in them) when the program ends.
-struct TempFolders
-{
-    std::vector<std::string> dirs;
-    ~TempFolders()
-    {
-        for (const std::string& dir : dirs)
-        {
-            for (const std::string& name : listDir(dir))
-                std::remove((dir + "/" + name).c_str());
-            ::rmdir(dir.c_str());
-        }
-    }
-};
-
-std::string tempDir()
-{
-    static TempFolders folders;
-    const std::string dir = ::testing::TempDir() + "sportpose_recon_" + std::to_string(::getpid()) + "_" +
-                            std::to_string(folders.dirs.size());
-    ::mkdir(dir.c_str(), 0700);
-    folders.dirs.push_back(dir);
-    return dir;
-}
-
-
-std::string readText(const std::string& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 void writeText(const std::string& path, const std::string& text)
 {
@@ -220,16 +175,16 @@ void expectEqual(const Reconstruction& a, const Reconstruction& b)
 TEST(Sportpose_ReconstructionIO, roundTripIsExact)
 {
     std::mt19937 rng(51);
-    const std::string dir = tempDir(), path = dir + "/recon.json";
+    const std::string dir = tempDir("recon"), path = dir + "/recon.json";
     for (int trial = 0; trial < 3; ++trial)
     {
         const Reconstruction r = makeReconstruction(rng);
         writeReconstruction(path, r);
         expectEqual(r, readReconstruction(path));
         // Writing what was read gives the same bytes.
-        const std::string first = readText(path);
+        const std::string first = readFile(path);
         writeReconstruction(path, readReconstruction(path));
-        EXPECT_EQ(readText(path), first);
+        EXPECT_EQ(readFile(path), first);
     }
     // No floor rectangle: an empty corner list, read back empty; no camera inside the frame range: none listed.
     Reconstruction r = makeReconstruction(rng);
@@ -293,7 +248,7 @@ TEST(Sportpose_ReconstructionIO, writesTheContractFields)
 TEST(Sportpose_ReconstructionIO, notFiniteIsRefusedAndNothingIsWritten)
 {
     std::mt19937 rng(53);
-    const std::string dir = tempDir(), path = dir + "/recon.json";
+    const std::string dir = tempDir("recon"), path = dir + "/recon.json";
     writeText(path, "previous contents");
     const double nan = std::numeric_limits<double>::quiet_NaN();
     const std::vector<std::pair<std::string, std::function<void(Reconstruction&)>>> spoilers = {
@@ -317,7 +272,7 @@ TEST(Sportpose_ReconstructionIO, notFiniteIsRefusedAndNothingIsWritten)
         {
             EXPECT_NE(e.err.find(s.first), std::string::npos) << e.err;
         }
-        EXPECT_EQ(readText(path), "previous contents");
+        EXPECT_EQ(readFile(path), "previous contents");
         EXPECT_EQ(listDir(dir), std::vector<std::string>{"recon.json"});
     }
     // A folder that does not exist: an error naming the file, nothing created.
@@ -393,7 +348,7 @@ TEST(Sportpose_ReconstructionIO, malformedFilesNameTheFileAndTheField)
         {
             EXPECT_EQ(e.err.rfind("bad.json: ", 0), 0u) << e.err;
         }
-    const std::string missing = tempDir() + "/none.json";
+    const std::string missing = tempDir("recon") + "/none.json";
     try
     {
         readReconstruction(missing);

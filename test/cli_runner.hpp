@@ -1,0 +1,55 @@
+// This file is part of sportpose. Test helper: runs the `sportpose` tool as a user would, with no standard input,
+// and captures its exit code, stdout and stderr. The tool's path is the compile definition SPORTPOSE_CLI.
+#ifndef SPORTPOSE_TEST_CLI_RUNNER_HPP
+#define SPORTPOSE_TEST_CLI_RUNNER_HPP
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "test_files.hpp"
+
+namespace sportpose_test {
+
+struct CliRun
+{
+    int exit_code = -1;
+    std::string out, err;
+};
+
+inline std::string shellQuote(const std::string& word)
+{
+    std::string q = "'";
+    for (char c : word)
+        q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+#ifdef SPORTPOSE_CLI
+//! Runs `sportpose <args>`.
+inline CliRun runCli(const std::vector<std::string>& args)
+{
+    static int counter = 0;
+    const std::string base = ::testing::TempDir() + "sportpose_cli_" + std::to_string(::getpid()) + "_" +
+                             std::to_string(counter++);
+    const std::string out_path = base + ".out", err_path = base + ".err";
+    std::string command = shellQuote(SPORTPOSE_CLI);
+    for (const std::string& a : args)
+        command += " " + shellQuote(a);
+    command += " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
+    const int status = std::system(command.c_str());
+    CliRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = readFile(out_path);
+    r.err = readFile(err_path);
+    std::remove(out_path.c_str());
+    std::remove(err_path.c_str());
+    return r;
+}
+#endif
+
+}  // namespace sportpose_test
+
+#endif
