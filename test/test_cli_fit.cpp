@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -179,18 +180,36 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
     const Reconstruction rec = readReconstruction(recon);
     EXPECT_EQ(rec.frame_range, Vec2i(0, 20));
     EXPECT_LT(maxError(rec.world_corners, s.world_corners), 1e-9);
-    ASSERT_EQ(rec.cameras.size(), 1u);
-    EXPECT_LT(norm(rec.cameras[0].camera.position() - s.camera.position()), 1e-6);
+    // One entry per frame of the range in every list (CONTRACT 5); the one camera key-frame is held.
+    ASSERT_EQ(rec.cameras.size(), 21u);
+    for (int i = 0; i <= 20; ++i)
+    {
+        EXPECT_EQ(rec.cameras[i].frame, i);
+        EXPECT_EQ(rec.cameras[i].keyframe, i == 0);
+        EXPECT_LT(norm(rec.cameras[i].camera.position() - s.camera.position()), 1e-6);
+    }
     ASSERT_EQ(rec.players.size(), 2u);
+    const int player_key[2] = {0, 5};
     for (int p = 0; p < 2; ++p)
     {
-        ASSERT_EQ(rec.players[p].frames.size(), 1u);
-        EXPECT_LT(maxError(rec.players[p].frames[0].joints, posingFeatures(s.bodies[p], s.poses[p][0])), 1e-3);
+        ASSERT_EQ(rec.players[p].frames.size(), 21u);
+        for (int i = 0; i <= 20; ++i)
+        {
+            const ReconstructionPlayerFrame& f = rec.players[p].frames[i];
+            EXPECT_EQ(f.frame, i);
+            EXPECT_EQ(f.keyframe, i == player_key[p]);
+            // A single key-frame is held over the whole range; the file omits reprojection_px off key-frames.
+            EXPECT_LT(maxError(f.joints, posingFeatures(s.bodies[p], s.poses[p][0])), 1e-3);
+            EXPECT_EQ(std::isnan(f.reprojection_px), !f.keyframe);
+        }
     }
     ASSERT_EQ(rec.balls.size(), 1u);
-    ASSERT_EQ(rec.balls[0].frames.size(), 2u);
-    for (int k = 0; k < 2; ++k)
-        EXPECT_LT(norm(rec.balls[0].frames[k].position - s.ball[k]), 1e-3);
+    ASSERT_EQ(rec.balls[0].frames.size(), 21u);
+    EXPECT_LT(norm(rec.balls[0].frames[0].position - s.ball[0]), 1e-3);
+    EXPECT_LT(norm(rec.balls[0].frames[20].position - s.ball[1]), 1e-3);
+    EXPECT_TRUE(rec.balls[0].frames[0].keyframe && rec.balls[0].frames[20].keyframe);
+    EXPECT_FALSE(rec.balls[0].frames[10].keyframe);
+    EXPECT_LT(norm(rec.balls[0].frames[10].position - 0.5 * (s.ball[0] + s.ball[1])), 1e-3);
     EXPECT_EQ(listDir(dir), (std::vector<std::string>{"recon.json", "scene.json"}));
 }
 
@@ -215,8 +234,11 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     const Reconstruction rec = readReconstruction(recon);
     ASSERT_EQ(rec.players.size(), 1u);
     EXPECT_EQ(rec.players[0].failed_keyframes, std::vector<int>{12});
-    ASSERT_EQ(rec.players[0].frames.size(), 1u);
+    ASSERT_EQ(rec.players[0].frames.size(), 21u);  // frame 0, the only solved key-frame, held
+    EXPECT_TRUE(rec.players[0].frames[0].keyframe);
+    EXPECT_FALSE(rec.players[0].frames[12].keyframe);
     EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 1e-3);
+    EXPECT_LT(maxError(rec.players[0].frames[12].joints, rec.players[0].frames[0].joints), 1e-12);
 
     const CliRun j = runCli({"fit", scene, "-o", recon, "--json"});
     ASSERT_EQ(j.exit_code, 0) << j.err;

@@ -2,6 +2,8 @@
 // balls) solved back to its truth, and partial failures kept apart from what could be solved.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <opencv2/sportpose/errors.hpp>
 #include <opencv2/sportpose/scene_solver.hpp>
 
@@ -136,13 +138,14 @@ TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
     EXPECT_EQ(r.frame_range, Vec2i(0, 20));
     ASSERT_EQ(r.world_corners.size(), 4u);
     EXPECT_LT(maxError(r.world_corners, truth.view.world_corners), 1e-12);
-    // One camera per floor key-frame, the truth within micrometres at the far corner of the rectangle.
-    ASSERT_EQ(r.cameras.size(), 2u);
+    // One camera per frame of the range, key-frames at the floor key-frames, the truth within micrometres at the
+    // far corner of the rectangle (the camera is static, so also in between).
+    ASSERT_EQ(r.cameras.size(), 21u);
     EXPECT_TRUE(r.failed_camera_keyframes.empty());
     for (size_t i = 0; i < r.cameras.size(); ++i)
     {
-        EXPECT_EQ(r.cameras[i].frame, scene.floor_keyframes[i].frame);
-        EXPECT_TRUE(r.cameras[i].keyframe);
+        EXPECT_EQ(r.cameras[i].frame, (int)i);
+        EXPECT_EQ(r.cameras[i].keyframe, i == 0 || i == 20);
         EXPECT_NEAR(r.cameras[i].camera.fx, truth.view.camera.fx, 1e-4);
         EXPECT_LT(norm(r.cameras[i].camera.position() - truth.view.camera.position()), 1e-6);
     }
@@ -153,32 +156,52 @@ TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
         const ReconstructionPlayer& player = r.players[p];
         EXPECT_EQ(player.id, scene.players[p].id);
         EXPECT_TRUE(player.failed_keyframes.empty());
-        ASSERT_EQ(player.frames.size(), scene.players[p].keyframes.size());
+        ASSERT_EQ(player.frames.size(), 21u);  // every frame of the range
         EXPECT_NEAR(player.body.stature(), truth.bodies[p].stature(), 1e-3);
-        for (size_t k = 0; k < player.frames.size(); ++k)
+        for (size_t i = 0; i < player.frames.size(); ++i)
         {
-            const ReconstructionPlayerFrame& f = player.frames[k];
-            EXPECT_EQ(f.frame, scene.players[p].keyframes[k].frame);
+            const ReconstructionPlayerFrame& f = player.frames[i];
+            EXPECT_EQ(f.frame, (int)i);
+            // The pose and the joints are one and the same body, on key-frames and in between.
+            EXPECT_LT(maxError(f.joints, posingFeatures(player.body, f.pose)), 1e-9);
+            EXPECT_TRUE(JointLimits().isFeasible(f.pose)) << player.id << " frame " << f.frame;
+        }
+        for (size_t k = 0; k < scene.players[p].keyframes.size(); ++k)
+        {
+            const ReconstructionPlayerFrame& f = player.frames[scene.players[p].keyframes[k].frame];
             EXPECT_TRUE(f.keyframe);
             ASSERT_EQ(f.joints.size(), (size_t)FEATURE_COUNT);
             EXPECT_LT(maxError(f.joints, posingFeatures(truth.bodies[p], truth.poses[p][k])), 1e-3)
                 << player.id << " key-frame " << f.frame;
-            // The pose and the joints are one and the same body.
-            EXPECT_LT(maxError(f.joints, posingFeatures(player.body, f.pose)), 1e-9);
             EXPECT_LT(f.reprojection_px, 1e-3);
         }
+        int keys = 0;
+        for (const ReconstructionPlayerFrame& f : player.frames)
+        {
+            keys += f.keyframe;
+            if (!f.keyframe)
+                EXPECT_TRUE(std::isnan(f.reprojection_px));
+        }
+        EXPECT_EQ(keys, (int)scene.players[p].keyframes.size());
     }
+    // Player 2 has one key-frame (5): held over the whole range.
+    EXPECT_LT(maxError(r.players[1].frames[0].joints, r.players[1].frames[5].joints), 1e-12);
+    EXPECT_LT(maxError(r.players[1].frames[20].joints, r.players[1].frames[5].joints), 1e-12);
 
     ASSERT_EQ(r.balls.size(), 1u);
     EXPECT_EQ(r.balls[0].id, "ball");
     EXPECT_TRUE(r.balls[0].failed_keyframes.empty());
-    ASSERT_EQ(r.balls[0].frames.size(), 2u);
+    ASSERT_EQ(r.balls[0].frames.size(), 21u);
     for (size_t k = 0; k < 2; ++k)
     {
-        EXPECT_EQ(r.balls[0].frames[k].frame, scene.balls[0].keyframes[k].frame);
-        EXPECT_TRUE(r.balls[0].frames[k].keyframe);
-        EXPECT_LT(norm(r.balls[0].frames[k].position - truth.ball_positions[0][k]), 1e-3);
+        const ReconstructionBallFrame& f = r.balls[0].frames[scene.balls[0].keyframes[k].frame];
+        EXPECT_TRUE(f.keyframe);
+        EXPECT_LT(norm(f.position - truth.ball_positions[0][k]), 1e-3);
     }
+    // In between the ball moves linearly from its frame-0 to its frame-20 position.
+    const ReconstructionBallFrame& mid = r.balls[0].frames[10];
+    EXPECT_FALSE(mid.keyframe);
+    EXPECT_LT(norm(mid.position - 0.5 * (r.balls[0].frames[0].position + r.balls[0].frames[20].position)), 1e-12);
 }
 
 TEST(Sportpose_SceneSolver, playersAreSolvedIndependently)
@@ -194,8 +217,8 @@ TEST(Sportpose_SceneSolver, playersAreSolvedIndependently)
     const Reconstruction a = reconstructScene(alone), b = reconstructScene(both);
     ASSERT_EQ(a.players.size(), 1u);
     ASSERT_EQ(b.players.size(), 2u);
-    ASSERT_EQ(a.players[0].frames.size(), 1u);
-    ASSERT_EQ(b.players[0].frames.size(), 1u);
+    ASSERT_EQ(a.players[0].frames.size(), 21u);
+    ASSERT_EQ(b.players[0].frames.size(), 21u);
     EXPECT_LT(maxError(a.players[0].frames[0].joints, b.players[0].frames[0].joints), 1e-12);
     EXPECT_LT(maxError(b.players[0].frames[0].joints, posingFeatures(truth.bodies[0], truth.poses[0][0])), 1e-3);
     EXPECT_TRUE(b.players[1].frames.empty());
@@ -217,10 +240,12 @@ TEST(Sportpose_SceneSolver, unsolvableKeyframeIsListedAndTheRestSolved)
     ASSERT_EQ(p.failures.size(), 1u);
     EXPECT_NE(p.failures[0].find("trunk"), std::string::npos) << p.failures[0];
     EXPECT_EQ(p.failures[0].find('\n'), std::string::npos);
-    // The failed key-frame has no pose: it is left out of the frames.
-    ASSERT_EQ(p.frames.size(), 1u);
-    EXPECT_EQ(p.frames[0].frame, 0);
+    // The failed key-frame is not a key-frame of the track: frame 0 is held over the whole range.
+    ASSERT_EQ(p.frames.size(), 21u);
+    EXPECT_TRUE(p.frames[0].keyframe);
+    EXPECT_FALSE(p.frames[12].keyframe);
     EXPECT_LT(maxError(p.frames[0].joints, posingFeatures(truth.bodies[0], truth.poses[0][0])), 1e-3);
+    EXPECT_LT(maxError(p.frames[12].joints, p.frames[0].joints), 1e-12);
 }
 
 TEST(Sportpose_SceneSolver, playerWithoutAnySolvableKeyframeIsKeptWithItsFailures)
@@ -242,7 +267,7 @@ TEST(Sportpose_SceneSolver, playerWithoutAnySolvableKeyframeIsKeptWithItsFailure
         EXPECT_NE(why.find("trunk"), std::string::npos) << why;
     EXPECT_NEAR(p.body.stature(), truth.bodies[0].stature(), 1e-9);  // the given stature is kept
     ASSERT_EQ(r.balls.size(), 1u);
-    EXPECT_EQ(r.balls[0].frames.size(), 2u);
+    EXPECT_EQ(r.balls[0].frames.size(), 21u);
 }
 
 TEST(Sportpose_SceneSolver, ballKeyframeAboveTheHorizonIsSkippedAndListed)
@@ -257,9 +282,11 @@ TEST(Sportpose_SceneSolver, ballKeyframeAboveTheHorizonIsSkippedAndListed)
     const Reconstruction r = reconstructScene(scene);
     ASSERT_EQ(r.balls.size(), 1u);
     const ReconstructionBall& b = r.balls[0];
-    ASSERT_EQ(b.frames.size(), 1u);
-    EXPECT_EQ(b.frames[0].frame, 0);
+    ASSERT_EQ(b.frames.size(), 21u);  // the frame-0 key-frame, held
+    EXPECT_TRUE(b.frames[0].keyframe);
+    EXPECT_FALSE(b.frames[20].keyframe);
     EXPECT_LT(norm(b.frames[0].position - truth.ball_positions[0][0]), 1e-3);
+    EXPECT_EQ(b.frames[20].position, b.frames[0].position);
     EXPECT_EQ(b.failed_keyframes, std::vector<int>{20});
     ASSERT_EQ(b.failures.size(), 1u);
     EXPECT_FALSE(b.failures[0].empty());
@@ -295,13 +322,29 @@ TEST(Sportpose_SceneSolver, keyframesOutsideTheFrameRangeAreUsedButNotListed)
     removeTrunk(scene.players[0].keyframes[0]);  // its failure is outside the range too
     scene.frame_range = Vec2i(5, 15);
     const Reconstruction r = reconstructScene(scene);
-    EXPECT_TRUE(r.cameras.empty());  // both floor key-frames lie outside; their cameras still solved the rest
+    // Both floor key-frames lie outside: the cameras in the range are interpolated between them.
+    ASSERT_EQ(r.cameras.size(), 11u);
+    for (size_t i = 0; i < r.cameras.size(); ++i)
+    {
+        EXPECT_EQ(r.cameras[i].frame, 5 + (int)i);
+        EXPECT_FALSE(r.cameras[i].keyframe);
+    }
     ASSERT_EQ(r.players.size(), 1u);
-    ASSERT_EQ(r.players[0].frames.size(), 1u);
-    EXPECT_EQ(r.players[0].frames[0].frame, 10);
-    EXPECT_LT(maxError(r.players[0].frames[0].joints, posingFeatures(truth.bodies[0], truth.poses[0][1])), 1e-3);
+    ASSERT_EQ(r.players[0].frames.size(), 11u);
+    const ReconstructionPlayerFrame& key = r.players[0].frames[10 - 5];
+    EXPECT_EQ(key.frame, 10);
+    EXPECT_TRUE(key.keyframe);
+    EXPECT_LT(maxError(key.joints, posingFeatures(truth.bodies[0], truth.poses[0][1])), 1e-3);
+    for (const ReconstructionPlayerFrame& f : r.players[0].frames)
+        EXPECT_EQ(f.keyframe, f.frame == 10);
     EXPECT_TRUE(r.players[0].failed_keyframes.empty());
     EXPECT_TRUE(r.players[0].failures.empty());
     ASSERT_EQ(r.balls.size(), 1u);
-    EXPECT_TRUE(r.balls[0].frames.empty());
+    // The ball's key-frames (0 and 20) lie outside: every frame of the range is between them, none a key-frame.
+    ASSERT_EQ(r.balls[0].frames.size(), 11u);
+    for (const ReconstructionBallFrame& f : r.balls[0].frames)
+        EXPECT_FALSE(f.keyframe);
+    const double t = 5.0 / 20.0;
+    EXPECT_LT(norm(r.balls[0].frames[0].position -
+                   ((1 - t) * truth.ball_positions[0][0] + t * truth.ball_positions[0][1])), 1e-3);
 }

@@ -5,6 +5,7 @@
 #include "opencv2/sportpose/ball.hpp"
 #include "opencv2/sportpose/errors.hpp"
 #include "opencv2/sportpose/keyframe_cameras.hpp"
+#include "opencv2/sportpose/keyframe_interpolator.hpp"
 #include "opencv2/sportpose/scene_solver.hpp"
 
 namespace cv {
@@ -101,15 +102,12 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
     return out;
 }
 
-// A reconstruction covers the scene's frame range only (CONTRACT 5); key-frames outside it still help the solve
-// (a camera, the body dimensions) but are not listed.
-void keepFrameRange(Reconstruction& r)
+// A reconstruction covers the scene's frame range only, one entry per frame of it in every list (CONTRACT 5):
+// the key-frames, which may lie outside the range and still shape the frames inside it, are interpolated over the
+// range; failures are listed only for key-frames inside it.
+void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
 {
     const auto outside = [&](int frame) { return frame < r.frame_range[0] || frame > r.frame_range[1]; };
-    const auto dropFrames = [&](auto& frames) {
-        frames.erase(std::remove_if(frames.begin(), frames.end(), [&](const auto& f) { return outside(f.frame); }),
-                     frames.end());
-    };
     const auto dropFailures = [&](std::vector<int>& frames, std::vector<String>& why) {
         std::vector<int> kept_frames;
         std::vector<String> kept_why;
@@ -122,16 +120,16 @@ void keepFrameRange(Reconstruction& r)
         frames.swap(kept_frames);
         why.swap(kept_why);
     };
-    dropFrames(r.cameras);
+    r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
     dropFailures(r.failed_camera_keyframes, r.camera_failures);
     for (ReconstructionPlayer& p : r.players)
     {
-        dropFrames(p.frames);
+        p.frames = interpolator.interpolatePlayer(p.frames, p.body, r.frame_range);
         dropFailures(p.failed_keyframes, p.failures);
     }
     for (ReconstructionBall& b : r.balls)
     {
-        dropFrames(b.frames);
+        b.frames = interpolator.interpolateBall(b.frames, r.frame_range);
         dropFailures(b.failed_keyframes, b.failures);
     }
 }
@@ -187,7 +185,7 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
             why += (i ? "; " : "") + reasons[i];
         CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "nothing in the scene could be solved" + (why.empty() ? String() : ": " + why));
     }
-    keepFrameRange(out);
+    fillFrameRange(out, *KeyframeInterpolator::create());
     return out;
 }
 

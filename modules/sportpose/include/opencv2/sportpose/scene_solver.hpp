@@ -23,9 +23,11 @@ key-frame listed in ReconstructionPlayer::failed_keyframes and the reason of eac
 is placed with ballPosition() and the camera nearest in time; one whose ray misses the floor is left out and
 listed in ReconstructionBall::failed_keyframes. `world_corners` are set when the scene has a floor rectangle.
 
-Until frames between key-frames are interpolated, the frame lists hold key-frames only: one camera per camera
-key-frame, one frame per solved key-frame of each player and of each ball, all marked `keyframe`. Key-frames
-outside Scene::frame_range take part in the solve (a camera, the body dimensions) but are not listed.
+Every list then holds one entry per frame of Scene::frame_range, in frame order (CONTRACT §5), filled from the
+key-frames of its own track by KeyframeInterpolator (linear, @cite Unzueta2014 section 2): key-frames are marked
+`keyframe`, frames between them are interpolated and, before the first or after the last key-frame of a track,
+hold its end value. A player with no solved key-frame has no frames. Key-frames outside Scene::frame_range take
+part in the solve (a camera, the body dimensions, the interpolation) but are not listed, nor are their failures.
 
 @param scene a validated scene (readScene())
 @param params the options of the player fit
