@@ -111,7 +111,21 @@ TEST(Sportpose_Scene, defaultsAndSorting)
     EXPECT_EQ(s.players[0].keyframes[1].frame, 12);
     EXPECT_FALSE(s.balls[0].keyframes[1].has_ground);
     EXPECT_EQ(s.intrinsics, Scene::INTRINSICS_FIXED);
+    EXPECT_EQ(s.interpolation, Scene::INTERPOLATION_LINEAR);
     EXPECT_FALSE(s.has_principal_point);
+}
+
+TEST(Sportpose_Scene, readsTheInterpolationMode)
+{
+    json j = contractExample();
+    j["interpolation"] = "smooth";
+    EXPECT_EQ(parse(j).interpolation, Scene::INTERPOLATION_SMOOTH);
+    j["interpolation"] = "linear";
+    EXPECT_EQ(parse(j).interpolation, Scene::INTERPOLATION_LINEAR);
+    j["interpolation"] = "cubic";
+    expectError(j, "interpolation", "smooth");
+    j["interpolation"] = 1;
+    expectError(j, "interpolation", "");
 }
 
 TEST(Sportpose_Scene, yamlReadsLikeJson)

@@ -348,3 +348,31 @@ TEST(Sportpose_SceneSolver, keyframesOutsideTheFrameRangeAreUsedButNotListed)
     EXPECT_LT(norm(r.balls[0].frames[0].position -
                    ((1 - t) * truth.ball_positions[0][0] + t * truth.ball_positions[0][1])), 1e-3);
 }
+
+TEST(Sportpose_SceneSolver, smoothInterpolationKeepsTheKeyframesAndCurvesBetweenThem)
+{
+    std::mt19937 rng(48);
+    Truth truth;
+    Scene scene = makeScene(rng, {{0, 4, 20}}, truth, {0});
+    useGivenCamera(scene, truth);
+    const Reconstruction linear = reconstructScene(scene);
+    scene.interpolation = Scene::INTERPOLATION_SMOOTH;
+    const Reconstruction smooth = reconstructScene(scene);
+    const std::vector<ReconstructionPlayerFrame>& a = linear.players[0].frames;
+    const std::vector<ReconstructionPlayerFrame>& b = smooth.players[0].frames;
+    ASSERT_EQ(a.size(), 21u);
+    ASSERT_EQ(b.size(), 21u);
+    for (int k : {0, 4, 20})
+    {
+        EXPECT_TRUE(b[k].keyframe);
+        EXPECT_EQ(a[k].joints, b[k].joints);  // the key-frames' own solve, whatever the mode
+    }
+    // Three uneven key-frames: Catmull-Rom leaves the straight segments of the linear mode.
+    double differs = 0;
+    for (int i = 5; i < 20; ++i)
+    {
+        differs = std::max(differs, norm(a[i].pose.root_position - b[i].pose.root_position));
+        EXPECT_TRUE(JointLimits().isFeasible(b[i].pose)) << i;
+    }
+    EXPECT_GT(differs, 1e-3);
+}

@@ -91,6 +91,16 @@ public:
         }
         if (root_["video"].exists())
             scene_.video = root_["video"].string();
+        if (root_["interpolation"].exists())
+        {
+            const std::string mode = root_["interpolation"].string();
+            if (mode == "linear")
+                scene_.interpolation = Scene::INTERPOLATION_LINEAR;
+            else if (mode == "smooth")
+                scene_.interpolation = Scene::INTERPOLATION_SMOOTH;
+            else
+                root_["interpolation"].fail("must be \"linear\" or \"smooth\", got \"" + mode + "\"");
+        }
         readCamera();
         readFloor();
         readPlayers();

@@ -185,7 +185,10 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
             why += (i ? "; " : "") + reasons[i];
         CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "nothing in the scene could be solved" + (why.empty() ? String() : ": " + why));
     }
-    fillFrameRange(out, *KeyframeInterpolator::create());
+    KeyframeInterpolator::Params interpolation;
+    interpolation.mode = scene.interpolation == Scene::INTERPOLATION_SMOOTH ? KeyframeInterpolator::INTERPOLATION_SMOOTH
+                                                                           : KeyframeInterpolator::INTERPOLATION_LINEAR;
+    fillFrameRange(out, *KeyframeInterpolator::create(interpolation));
     return out;
 }
 

@@ -84,12 +84,19 @@ struct CV_EXPORTS_W_SIMPLE Scene
         INTRINSICS_FIXED = 0,       //!< one focal for the whole clip, estimated jointly over the floor key-frames
         INTRINSICS_PER_KEYFRAME = 1 //!< one focal per floor key-frame (zoom)
     };
+    //! How frames between key-frames are filled (`"interpolation"`; the values of KeyframeInterpolator::Mode).
+    enum Interpolation
+    {
+        INTERPOLATION_LINEAR = 0,  //!< `"linear"` (default): positions linear, orientations SLERP (the paper's)
+        INTERPOLATION_SMOOTH = 1   //!< `"smooth"`: positions Catmull–Rom, orientations squad, C1 in time
+    };
 
     CV_PROP_RW Size image_size;                    //!< pixels
     CV_PROP_RW double fps = 25.0;                  //!< frames per second
     CV_PROP_RW String video;                       //!< the video file, as written in the scene (may be empty)
     CV_PROP_RW Vec2i frame_range;                  //!< first and last frame, inclusive (see readScene())
     CV_PROP_RW int intrinsics = INTRINSICS_FIXED;  //!< an Intrinsics value
+    CV_PROP_RW int interpolation = INTERPOLATION_LINEAR;  //!< an Interpolation value
     CV_PROP_RW bool has_principal_point = false;   //!< whether `principal_point` was given
     CV_PROP_RW Point2d principal_point;            //!< pixels; the image centre when not given
     CV_PROP_RW double focal = 0.0;                 //!< > 0: the focal is fixed to this value, pixels

@@ -24,7 +24,8 @@ is placed with ballPosition() and the camera nearest in time; one whose ray miss
 listed in ReconstructionBall::failed_keyframes. `world_corners` are set when the scene has a floor rectangle.
 
 Every list then holds one entry per frame of Scene::frame_range, in frame order (CONTRACT §5), filled from the
-key-frames of its own track by KeyframeInterpolator (linear, @cite Unzueta2014 section 2): key-frames are marked
+key-frames of its own track by KeyframeInterpolator (Scene::interpolation: linear by default, @cite Unzueta2014
+section 2, or smooth): key-frames are marked
 `keyframe`, frames between them are interpolated and, before the first or after the last key-frame of a track,
 hold its end value. A player with no solved key-frame has no frames. Key-frames outside Scene::frame_range take
 part in the solve (a camera, the body dimensions, the interpolation) but are not listed, nor are their failures.
