@@ -8,6 +8,9 @@
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/joint_limits.hpp"
 #include "opencv2/sportpose/skeleton.hpp"
+#include "opencv2/sportpose/interpolation.hpp"
+#include "opencv2/sportpose/keyframe_interpolator.hpp"
+#include "opencv2/sportpose/bvh.hpp"
 #include "opencv2/sportpose/scene.hpp"
 #include "opencv2/sportpose/keyframe_cameras.hpp"
 #include "opencv2/sportpose/ball.hpp"
@@ -38,6 +41,9 @@ The main classes:
   the 14 posing features (paper section 3.1);
 - cv::sportpose::TrunkEPnPFitter and cv::sportpose::PlayerFitter — the multibody fit of a player over its
   key-frames, body dimensions included (paper section 3.3);
+- cv::sportpose::KeyframeInterpolator — every frame between key-frames: positions linear and rotations SLERP
+  (paper section 2) or C1 Catmull–Rom and squad, the kinematic constraints re-applied;
+- cv::sportpose::readBvh() and cv::sportpose::bvhPosingFeatures() — motion capture in, the 14 features out;
 - cv::sportpose::readScene() — what a user marked, validated; cv::sportpose::reconstructScene() — the whole solve
   of a scene (what `sportpose fit` runs), written and read by cv::sportpose::writeReconstruction() and
   cv::sportpose::readReconstruction().
