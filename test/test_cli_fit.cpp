@@ -189,6 +189,18 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
         EXPECT_LT(norm(rec.cameras[i].camera.position() - s.camera.position()), 1e-6);
     }
     ASSERT_EQ(rec.players.size(), 2u);
+    // The summary's reprojection figures are over the key-frames (a bug once averaged over every frame).
+    for (int p = 0; p < 2; ++p)
+    {
+        double sum = 0, max = 0;
+        int n = 0;
+        for (const ReconstructionPlayerFrame& f : rec.players[p].frames)
+            if (f.keyframe)
+                sum += f.reprojection_px, max = std::max(max, f.reprojection_px), ++n;
+        ASSERT_EQ(n, 1);
+        EXPECT_DOUBLE_EQ(summary["players"][p]["reprojection_px_mean"].get<double>(), sum / n);
+        EXPECT_DOUBLE_EQ(summary["players"][p]["reprojection_px_max"].get<double>(), max);
+    }
     const int player_key[2] = {0, 5};
     for (int p = 0; p < 2; ++p)
     {

@@ -180,7 +180,9 @@ TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
         {
             keys += f.keyframe;
             if (!f.keyframe)
+            {
                 EXPECT_TRUE(std::isnan(f.reprojection_px));
+            }
         }
         EXPECT_EQ(keys, (int)scene.players[p].keyframes.size());
     }

@@ -24,8 +24,9 @@ const char* kUsage =
     "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json]\n\n"
     "Reads a scene (what a user marked: floor rectangles or cameras, player key-points, balls; JSON, or YAML\n"
     "when the name ends in .yml/.yaml), solves the camera of every camera key-frame, fits every player and\n"
-    "places every ball, and writes the reconstruction RECON (JSON). For now RECON holds the key-frames only:\n"
-    "frames between key-frames are not interpolated yet.\n"
+    "places every ball, and writes the reconstruction RECON (JSON): one entry per frame of the frame range for\n"
+    "cameras, players and balls, the frames between key-frames interpolated (the scene's \"interpolation\":\n"
+    "\"linear\", the default, or \"smooth\") with the joint limits and the floor applied again.\n"
     "A key-frame that cannot be solved is named on stderr (`warning: player p1, key-frame 12: why`) and in\n"
     "RECON (failed_keyframes); the rest is still solved. Exit 3 only when nothing at all could be solved.\n\n"
     "  -o, --output RECON  the reconstruction file to write (replaced atomically; untouched on failure)\n"
@@ -132,16 +133,18 @@ int runFit(Args& args)
         {
             nlohmann::json pj;
             pj["id"] = p.id;
+            // Over the player's solved key-frames: the frames in between have no marks to compare with.
             double sum = 0, max = 0;
+            int n = 0;
             for (const ReconstructionPlayerFrame& f : p.frames)
                 if (f.keyframe)
                 {
                     sum += f.reprojection_px;
                     max = std::max(max, f.reprojection_px);
+                    ++n;
                 }
-            const bool any = !p.frames.empty();
-            pj["reprojection_px_mean"] = any ? nlohmann::json(sum / p.frames.size()) : nlohmann::json();
-            pj["reprojection_px_max"] = any ? nlohmann::json(max) : nlohmann::json();
+            pj["reprojection_px_mean"] = n ? nlohmann::json(sum / n) : nlohmann::json();
+            pj["reprojection_px_max"] = n ? nlohmann::json(max) : nlohmann::json();
             pj["failed_keyframes"] = p.failed_keyframes;
             j["players"].push_back(pj);
         }
