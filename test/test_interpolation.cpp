@@ -6,6 +6,7 @@
 #include <opencv2/sportpose/interpolation.hpp>
 
 #include <cmath>
+#include <random>
 
 using namespace cv;
 using namespace cv::sportpose;
@@ -371,4 +372,30 @@ TEST(Sportpose_Interpolation, poseEndpointsAreTheInputs)
     bad.rotations.resize(3);
     EXPECT_THROW(interpolatePose(bad, a, 0.5), cv::Exception);
     EXPECT_THROW(interpolatePose(a, b, -0.5), cv::Exception);
+}
+
+TEST(Sportpose_Interpolation, rvecQuaternionRoundTripAgreesWithRodrigues)
+{
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int trial = 0; trial < 200; ++trial)
+    {
+        const cv::Vec3d axis = cv::normalize(cv::Vec3d(u(rng), u(rng), u(rng)) + cv::Vec3d(1e-6, 0, 0));
+        const double angle = trial == 0 ? 0.0 : (trial == 1 ? 1e-14 : CV_PI * 0.999 * (u(rng) + 1) / 2);
+        const cv::Vec3d r = axis * angle;
+        const cv::Vec4d q = quaternionFromRvec(r);
+        EXPECT_NEAR(cv::norm(q), 1.0, 1e-12);
+        EXPECT_LT(cv::norm(rvecFromQuaternion(q) - r), 1e-12) << "trial " << trial;
+        EXPECT_LT(cv::norm(rvecFromQuaternion(-q) - r), 1e-12) << "q and -q are one rotation";
+        // The quaternion's rotation matrix equals cv::Rodrigues'.
+        cv::Matx33d R;
+        cv::Rodrigues(r, R);
+        const double w = q[0], x = q[1], y = q[2], z = q[3];
+        const cv::Matx33d Rq(1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y),
+                             2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x),
+                             2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y));
+        EXPECT_LT(cv::norm(R - Rq), 1e-12);
+    }
+    EXPECT_THROW(rvecFromQuaternion(cv::Vec4d(0, 0, 0, 0)), cv::Exception);
+    EXPECT_THROW(quaternionFromRvec(cv::Vec3d(NAN, 0, 0)), cv::Exception);
 }

@@ -86,22 +86,6 @@ Vec4d slerpUnit(const Vec4d& q0, Vec4d q1, double t)
     return r * (1.0 / norm(r));
 }
 
-Vec4d quaternionFromRvec(const Vec3d& r)
-{
-    const double a = norm(r);
-    if (a < 1e-12)
-        return Vec4d(1.0, 0.5 * r[0], 0.5 * r[1], 0.5 * r[2]) * (1.0 / std::sqrt(1.0 + 0.25 * a * a));
-    const double s = std::sin(0.5 * a) / a;
-    return Vec4d(std::cos(0.5 * a), s * r[0], s * r[1], s * r[2]);
-}
-
-Vec3d rvecFromQuaternion(Vec4d q)
-{
-    if (q[0] < 0)
-        q = -q;  // angle in [0, pi]
-    return 2.0 * logUnit(q);
-}
-
 void checkCamera(const PinholeCamera& c, const char* name)
 {
     const double v[4] = {c.fx, c.fy, c.cx, c.cy};
@@ -115,6 +99,25 @@ void checkCamera(const PinholeCamera& c, const char* name)
 }
 
 }  // namespace
+
+Vec4d quaternionFromRvec(const Vec3d& r)
+{
+    const double a = norm(r);
+    if (!std::isfinite(a))
+        CV_Error(Error::StsBadArg, "quaternionFromRvec: the rotation vector is not finite");
+    if (a < 1e-12)
+        return Vec4d(1.0, 0.5 * r[0], 0.5 * r[1], 0.5 * r[2]) * (1.0 / std::sqrt(1.0 + 0.25 * a * a));
+    const double s = std::sin(0.5 * a) / a;
+    return Vec4d(std::cos(0.5 * a), s * r[0], s * r[1], s * r[2]);
+}
+
+Vec3d rvecFromQuaternion(const Vec4d& q_in)
+{
+    Vec4d q = unitQuaternion(q_in, "rvecFromQuaternion", "q");
+    if (q[0] < 0)
+        q = -q;  // angle in [0, pi]
+    return 2.0 * logUnit(q);
+}
 
 double rotationAngle(const Vec4d& q0, const Vec4d& q1)
 {

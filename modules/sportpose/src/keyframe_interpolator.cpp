@@ -93,27 +93,6 @@ Vec4d smoothRotation(const std::vector<int>& frames, int i, double t, Get rotati
     return squad(q0, q1, a0, a1, t);
 }
 
-Vec4d quaternionOfRvec(const Vec3d& r)
-{
-    const double angle = norm(r);
-    if (angle < 1e-12)
-        return Vec4d(1, 0.5 * r[0], 0.5 * r[1], 0.5 * r[2]) * (1.0 / std::sqrt(1.0 + 0.25 * angle * angle));
-    const double s = std::sin(0.5 * angle) / angle;
-    return Vec4d(std::cos(0.5 * angle), s * r[0], s * r[1], s * r[2]);
-}
-
-Vec3d rvecOfQuaternion(Vec4d q)
-{
-    q *= 1.0 / norm(q);
-    if (q[0] < 0)
-        q = -q;  // angle in [0, pi]
-    const Vec3d v(q[1], q[2], q[3]);
-    const double s = norm(v);
-    if (s < 1e-12)
-        return 2.0 * v;
-    return v * (2.0 * std::atan2(s, q[0]) / s);
-}
-
 PinholeCamera smoothCamera(const std::vector<ReconstructionCamera>& keys, const std::vector<int>& frames, int i,
                            double t)
 {
@@ -126,7 +105,7 @@ PinholeCamera smoothCamera(const std::vector<ReconstructionCamera>& keys, const 
     c.cy = a.cy + t * (b.cy - a.cy);
     // The centre, not tvec, moves on the curve: tvec mixes the centre with the turning rotation.
     const Vec3d centre = smoothPosition(frames, i, t, [&](int k) { return keys[k].camera.position(); });
-    c.rvec = rvecOfQuaternion(smoothRotation(frames, i, t, [&](int k) { return quaternionOfRvec(keys[k].camera.rvec); }));
+    c.rvec = rvecFromQuaternion(smoothRotation(frames, i, t, [&](int k) { return quaternionFromRvec(keys[k].camera.rvec); }));
     c.tvec = -(c.R() * centre);
     return c;
 }

@@ -25,6 +25,14 @@ quaternion, a non-finite value, or a parameter out of range.
 */
 //! @{
 
+/** @brief The unit quaternion [w, x, y, z] of a Rodrigues rotation vector (the `rvec` of PinholeCamera).
+@param rvec rotation axis times angle, radians */
+CV_EXPORTS Vec4d quaternionFromRvec(const Vec3d& rvec);
+
+/** @brief The Rodrigues rotation vector (angle in [0, pi]) of a quaternion [w, x, y, z] (normalised first).
+@param q a non-zero quaternion */
+CV_EXPORTS Vec3d rvecFromQuaternion(const Vec4d& q);
+
 /** @brief The rotation angle, in [0, pi], that turns @p q0 into @p q1 (q and -q give the same angle).
 @param q0 a non-zero quaternion [w, x, y, z] (normalised here)
 @param q1 a non-zero quaternion [w, x, y, z] (normalised here)
