@@ -16,3 +16,11 @@ endif()
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 add_executable(sportpose_demo_calibration demo_calibration.cpp)
 target_link_libraries(sportpose_demo_calibration PRIVATE opencv_sportpose opencv_imgcodecs opencv_imgproc opencv_calib3d)
+
+# Larger samples live in a folder of their own with its CMakeLists.txt (the libav overlay, the annotator);
+# each adds its executable and its ctest entries there.
+file(GLOB sportpose_sample_dirs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+foreach(sample_cmakelists IN LISTS sportpose_sample_dirs)
+  get_filename_component(sample_dir "${sample_cmakelists}" DIRECTORY)
+  add_subdirectory(${sample_dir})
+endforeach()

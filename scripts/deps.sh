@@ -9,6 +9,7 @@ sportpose_packages=(
   nlohmann-json3-dev libyaml-dev        # scene files (JSON, YAML) and the tools' JSON output
   libgtest-dev libbenchmark-dev         # tests and benchmarks
   doxygen texlive-binaries texlive-base # API docs (bibtex and its texmf for @cite)
+  xvfb xauth xdotool                    # the annotator's window test (xvfb-run, clicks by xdotool)
 )
 
 sportpose_install_deps() {
