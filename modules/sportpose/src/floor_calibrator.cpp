@@ -1,6 +1,8 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
+#include "floor_extrinsics.hpp"
 #include "floor_homography.hpp"
+#include "floor_single_view.hpp"
 
 #include <Eigen/Dense>
 
@@ -15,33 +17,47 @@ struct FloorView
     std::vector<Point2d> image_points;  // pixels
 };
 
-std::vector<Point2d> readPoints(InputArray points, const std::string& what)
+Point2d pointAt(const Mat& points2, int i, bool is_double)
 {
-    if (points.empty())
-        CV_Error_(Error::StsBadArg, ("%s: no points given", what.c_str()));
-    const Mat m = points.getMat();
-    std::vector<Point2d> out;
-    if (m.checkVector(2, CV_64F) >= 0)
-        m.reshape(2, (int)m.total() * m.channels() / 2).copyTo(out);
-    else if (m.checkVector(2, CV_32F) >= 0)
-    {
-        std::vector<Point2f> f;
-        m.reshape(2, (int)m.total() * m.channels() / 2).copyTo(f);
-        out.assign(f.begin(), f.end());
-    }
-    else
-        CV_Error_(Error::StsBadArg, ("%s: expected N x 2 points of type CV_32F or CV_64F", what.c_str()));
-    for (size_t i = 0; i < out.size(); ++i)
-        if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
-            CV_Error_(Error::StsBadArg, ("%s: point %d is not finite (%g, %g)", what.c_str(), (int)i + 1,
-                                         out[i].x, out[i].y));
-    return out;
+    if (is_double)
+        return Point2d(points2.at<Vec2d>(i)[0], points2.at<Vec2d>(i)[1]);
+    return Point2d(points2.at<Vec2f>(i)[0], points2.at<Vec2f>(i)[1]);
 }
 
-// LM stops when no parameter moves by more than this: the focal is a factor near 1, rotations are radians and
-// translations metres, so this is far below any noise; a tighter value only buys iterations (each one costs a
-// 7 x 7 eigen-decomposition inside cv::LMSolver, the bulk of a calibration's time).
-const double kStepTolerance = 1e-9;
+// `points` as an N x 1 two-channel header (no copy), after checking it is N x 2 of CV_32F or CV_64F and finite.
+Mat pointsHeader(InputArray points, const char* what)
+{
+    if (points.empty())
+        CV_Error_(Error::StsBadArg, ("%s: no points given", what));
+    const Mat m = points.getMat();
+    if (m.checkVector(2, CV_64F) < 0 && m.checkVector(2, CV_32F) < 0)
+        CV_Error_(Error::StsBadArg, ("%s: expected N x 2 points of type CV_32F or CV_64F", what));
+    const Mat points2 = m.reshape(2, (int)m.total() * m.channels() / 2);
+    const bool is_double = points2.depth() == CV_64F;
+    for (int i = 0; i < points2.rows; ++i)
+    {
+        const Point2d p = pointAt(points2, i, is_double);
+        if (!std::isfinite(p.x) || !std::isfinite(p.y))
+            CV_Error_(Error::StsBadArg, ("%s: point %d is not finite (%g, %g)", what, i + 1, p.x, p.y));
+    }
+    return points2;
+}
+
+// The points of a header made by pointsHeader, as doubles, into `out` (room for points2.rows).
+void copyPoints(const Mat& points2, Point2d* out)
+{
+    const bool is_double = points2.depth() == CV_64F;
+    for (int i = 0; i < points2.rows; ++i)
+        out[i] = pointAt(points2, i, is_double);
+}
+
+std::vector<Point2d> readPoints(InputArray points, const char* what)
+{
+    const Mat points2 = pointsHeader(points, what);
+    std::vector<Point2d> out(points2.rows);
+    copyPoints(points2, out.data());
+    return out;
+}
 
 // [(J'J)^-1]_00 by an LDLT of the small normal matrix (an SVD inverse costs more than the rest of the
 // calibration); infinite when J'J is singular, i.e. the first parameter is not observed.
@@ -59,32 +75,6 @@ double focalVariance(const Mat& J)
     e(0) = 1;
     const double var = ldlt.solve(e)(0);
     return var > 0 && std::isfinite(var) ? var : std::numeric_limits<double>::infinity();
-}
-
-// Twice the signed area of the triangle p q r.
-double cross(const Point2d& p, const Point2d& q, const Point2d& r)
-{
-    return (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
-}
-
-// The first four points fix the homography exactly: no three of them may be (nearly) collinear.
-void checkFirstFourInGeneralPosition(const std::vector<Point2d>& pts, const std::string& what)
-{
-    double extent = 0;
-    for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-            extent = std::max(extent, norm(pts[i] - pts[j]));
-    for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-        {
-            if (norm(pts[i] - pts[j]) <= 1e-9 * extent || extent == 0)
-                CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
-                          ("%s: points %d and %d coincide", what.c_str(), i + 1, j + 1));
-            for (int k = j + 1; k < 4; ++k)
-                if (std::abs(cross(pts[i], pts[j], pts[k])) <= 1e-9 * extent * extent)
-                    CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
-                              ("%s: points %d, %d and %d are collinear", what.c_str(), i + 1, j + 1, k + 1));
-        }
 }
 
 // LM over the focal(s), rvec and tvec of every view. Parameter layout: [focal scale factors | rvec0 tvec0 |
@@ -279,19 +269,24 @@ public:
         params_ = params;
     }
 
+    // The single-view entry points check and convert their input once, onto the stack where it is the four
+    // corners, and hand it to the fixed-size core (floor_single_view.cpp): no allocation on that path.
     FloorCalibration calibrate(InputArray image_corners, Size2d rect_size) const CV_OVERRIDE
     {
-        const std::vector<Point2d> image = readPoints(image_corners, "image_corners");
-        if (image.size() != 4)
-            CV_Error_(Error::StsBadSize,
-                      ("image_corners: a floor rectangle has exactly 4 corners, got %d", (int)image.size()));
-        return solve({FloorView{rectangleFloorPoints(rect_size), image}}, "image_corners").front();
+        const Mat image = pointsHeader(image_corners, "image_corners");
+        if (image.rows != 4)
+            CV_Error_(Error::StsBadSize, ("image_corners: a floor rectangle has exactly 4 corners, got %d", image.rows));
+        Point2d image_points[4], floor_points[4];
+        copyPoints(image, image_points);
+        detail::rectangleFloorCorners(rect_size, floor_points);
+        return detail::calibrateSingleView(floor_points, image_points, 4, params_, principalPoint(), "image_corners");
     }
 
     FloorCalibration calibrateFloorPoints(InputArray image_points, InputArray floor_points) const CV_OVERRIDE
     {
-        FloorView view{readPoints(floor_points, "floor_points"), readPoints(image_points, "image_points")};
-        return solve({view}, "image_points").front();
+        const std::vector<Point2d> floor = readPoints(floor_points, "floor_points");
+        const std::vector<Point2d> image = readPoints(image_points, "image_points");
+        return solveOne(FloorView{floor, image}, "image_points");
     }
 
     std::vector<FloorCalibration> calibrateViews(InputArrayOfArrays image_points,
@@ -307,9 +302,11 @@ public:
         for (int v = 0; v < n; ++v)
         {
             const std::string tag = cv::format("view %d", v);
-            views.push_back(FloorView{readPoints(floor_points.getMat(v), tag + " floor_points"),
-                                      readPoints(image_points.getMat(v), tag + " image_points")});
+            views.push_back(FloorView{readPoints(floor_points.getMat(v), (tag + " floor_points").c_str()),
+                                      readPoints(image_points.getMat(v), (tag + " image_points").c_str())});
         }
+        if (n == 1)
+            return {solveOne(views[0], "image_points")};
         return solve(views, "image_points");
     }
 
@@ -321,47 +318,18 @@ private:
         return Point2d((params_.image_size.width - 1) * 0.5, (params_.image_size.height - 1) * 0.5);
     }
 
+    FloorCalibration solveOne(const FloorView& view, const char* what) const
+    {
+        detail::checkViewPointCounts((int)view.image_points.size(), (int)view.floor_points.size(), what);
+        return detail::calibrateSingleView(view.floor_points.data(), view.image_points.data(),
+                                           (int)view.image_points.size(), params_, principalPoint(), what);
+    }
+
+    // Two views or more, on cv::LMSolver: jointly with a shared focal (variable projection), else one by one.
     std::vector<FloorCalibration> solve(const std::vector<FloorView>& views, const std::string& what) const;
 
     Params params_;
 };
-
-// Rotation and translation from K^-1 H = lambda [r1 r2 t], orthonormalised, with the floor in front of the
-// camera. Returns the floor_y_sign that puts the camera on the +Z side of the world.
-int extrinsicsFromHomography(const Matx33d& H, const Matx33d& K, const std::vector<Point2d>& floor_points,
-                             Matx33d& camera_R_world, Vec3d& t)
-{
-    const Matx33d M = K.inv() * H;
-    const Vec3d m1(M(0, 0), M(1, 0), M(2, 0)), m2(M(0, 1), M(1, 1), M(2, 1)), m3(M(0, 2), M(1, 2), M(2, 2));
-    double lambda = 2.0 / (norm(m1) + norm(m2));
-    // Depth of the first floor point must be positive.
-    const Vec3d x0 = M * Vec3d(floor_points[0].x, floor_points[0].y, 1.0);
-    if (x0[2] < 0)
-        lambda = -lambda;
-    const Vec3d r1 = lambda * m1, r2 = lambda * m2;
-    t = lambda * m3;
-    const Vec3d r3 = r1.cross(r2);
-    const Matx33d approx(r1[0], r2[0], r3[0], r1[1], r2[1], r3[1], r1[2], r2[2], r3[2]);
-    // The nearest rotation (SVD), by Eigen's fixed-size 3 x 3 Jacobi SVD: cv::SVD's allocations cost more.
-    const Eigen::Matrix3d approx_e = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(approx.val);
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(approx_e, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d U = svd.matrixU();
-    if ((U * svd.matrixV().transpose()).determinant() < 0)
-        U.col(2) = -U.col(2);
-    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> nearest = U * svd.matrixV().transpose();
-    camera_R_world = Matx33d(nearest.data());
-    // Camera centre in the (a, b, a x b) frame; on the negative side the corners turn clockwise seen from
-    // above: then world Y = -b and Z = -(a x b) keep the frame right-handed with the camera above the floor.
-    const Vec3d centre = -(camera_R_world.t() * t);
-    if (centre[2] >= 0)
-        return 1;
-    for (int r = 0; r < 3; ++r)
-    {
-        camera_R_world(r, 1) = -camera_R_world(r, 1);
-        camera_R_world(r, 2) = -camera_R_world(r, 2);
-    }
-    return -1;
-}
 
 std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<FloorView>& views,
                                                          const std::string& what) const
@@ -376,29 +344,13 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
     {
         const FloorView& view = views[v];
         const std::string tag = n_views > 1 ? cv::format("%s, view %d", what.c_str(), v) : what;
-        if (view.floor_points.size() != view.image_points.size())
-            CV_Error_(Error::StsBadSize, ("%s: %d image points but %d floor points", tag.c_str(),
-                                          (int)view.image_points.size(), (int)view.floor_points.size()));
-        if (view.image_points.size() < 4)
-            CV_Error_(Error::StsBadSize,
-                      ("%s: at least 4 floor points are needed, got %d", tag.c_str(), (int)view.image_points.size()));
-        checkFirstFourInGeneralPosition(view.floor_points, tag + " (floor coordinates)");
-        checkFirstFourInGeneralPosition(view.image_points, tag);
-        homographies[v] = detail::floorHomographyDLT(view.floor_points, view.image_points, tag.c_str());
-        // All points must be on the same side of the horizon, i.e. all in front of the camera. A rectangle
-        // whose corners are not in order around it (a bow tie) fails here.
-        int sign = 0;
-        for (const Point2d& X : view.floor_points)
-        {
-            const double w = (homographies[v] * Vec3d(X.x, X.y, 1))[2];
-            const int s = w > 0 ? 1 : -1;
-            if (sign == 0)
-                sign = s;
-            else if (s != sign)
-                CV_Error_(Error::StsBadArg,
-                          ("%s: the points cannot all lie on a floor in front of the camera (are the corners given "
-                           "in order around the rectangle?)", tag.c_str()));
-        }
+        detail::checkViewPointCounts((int)view.image_points.size(), (int)view.floor_points.size(), tag.c_str());
+        detail::checkFirstFourInGeneralPosition(view.floor_points.data(), tag.c_str(), " (floor coordinates)");
+        detail::checkFirstFourInGeneralPosition(view.image_points.data(), tag.c_str());
+        const int n = (int)view.image_points.size();
+        homographies[v] =
+            detail::floorHomographyDLT(view.floor_points.data(), view.image_points.data(), n, tag.c_str());
+        detail::checkAllOnOneSideOfTheHorizon(homographies[v], view.floor_points.data(), n, tag.c_str());
     }
 
     // Closed-form focal(s).
@@ -407,22 +359,15 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
     std::vector<double> focals(n_views, params_.focal);
     if (!fixed_focal)
     {
-        const Matx33d centre_and_scale =
-            Matx33d(1 / pixel_scale, 0, -pp.x / pixel_scale, 0, 1 / pixel_scale, -pp.y / pixel_scale, 0, 0, 1);
-        std::vector<double> alphas, betas;
+        detail::FocalNormalEquation equation;
         for (int v = 0; v < n_views; ++v)
         {
-            Matx33d Hn = centre_and_scale * homographies[v];
-            Hn *= 1.0 / norm(Hn, NORM_L2);
+            if (!shared)
+                equation = detail::FocalNormalEquation();
+            detail::addFocalConstraints(detail::centredScaledHomography(homographies[v], pp, pixel_scale), equation);
             if (!shared)
             {
-                alphas.clear();
-                betas.clear();
-            }
-            detail::focalConstraints(Hn, alphas, betas);
-            if (!shared)
-            {
-                focals[v] = detail::focalFromConstraints(alphas, betas, pixel_scale);
+                focals[v] = detail::focalFromConstraints(equation, pixel_scale);
                 if (!(focals[v] > 0))
                     CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                               ("%s, view %d: the focal length cannot be observed (the floor is seen nearly "
@@ -431,7 +376,7 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         }
         if (shared)
         {
-            const double f = detail::focalFromConstraints(alphas, betas, pixel_scale);
+            const double f = detail::focalFromConstraints(equation, pixel_scale);
             if (!(f > 0))
                 CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                           ("%s: the focal length cannot be observed (the floor is seen nearly parallel to the "
@@ -447,17 +392,12 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
     for (int v = 0; v < n_views; ++v)
     {
         const Matx33d K(focals[v], 0, pp.x, 0, focals[v], pp.y, 0, 0, 1);
-        Matx33d R;
-        Vec3d t;
-        results[v].floor_y_sign = extrinsicsFromHomography(homographies[v], K, views[v].floor_points, R, t);
+        results[v].floor_y_sign = detail::extrinsicsFromHomography(homographies[v], K, views[v].floor_points[0],
+                                                                   results[v].camera.rvec, results[v].camera.tvec);
         if (results[v].floor_y_sign != results[0].floor_y_sign)
             CV_Error_(Error::StsBadArg,
                       ("%s, view %d: the floor points turn the other way round than in view 0; mark the corners "
                        "in the same order in every view", what.c_str(), v));
-        Vec3d rvec;
-        Rodrigues(R, rvec);
-        results[v].camera.rvec = rvec;
-        results[v].camera.tvec = t;
         for (const Point2d& X : views[v].floor_points)
             world[v].push_back(results[v].floorToWorld(X));
         image[v] = views[v].image_points;
@@ -484,6 +424,8 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
     // Focal covariance sigma^2 (J'J)^-1 with the focal in pixels: its ff element only.
     std::vector<double> focal_std(n_views, std::numeric_limits<double>::quiet_NaN());
     std::vector<int> iterations(n_views);
+    // cv::LMSolver::run returns -max_iterations when it stopped on the cap rather than on its tolerance.
+    std::vector<bool> converged(n_views);
     if (n_focals == 1 && n_views > 1)
     {
         std::vector<Mat> poses;
@@ -503,6 +445,7 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         const double information = J_reduced.dot(J_reduced) / (focal_units[0] * focal_units[0]);
         std::fill(focal_std.begin(), focal_std.end(), params_.point_noise_px / std::sqrt(information));
         std::fill(iterations.begin(), iterations.end(), std::abs(it));
+        std::fill(converged.begin(), converged.end(), it > 0);
     }
     else
     {
@@ -519,7 +462,9 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
             if (nf)
                 p.at<double>(0) = param.at<double>(fi);
             param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6).copyTo(p.rowRange(nf, nf + 6));
-            iterations[v] = std::abs(LMSolver::create(view_cb, params_.max_iterations, kStepTolerance)->run(p));
+            const int it = LMSolver::create(view_cb, params_.max_iterations, detail::kFloorStepTolerance)->run(p);
+            iterations[v] = std::abs(it);
+            converged[v] = it > 0;
             if (nf)
                 param.at<double>(fi) = p.at<double>(0);
             p.rowRange(nf, nf + 6).copyTo(param.rowRange(n_focals + 6 * v, n_focals + 6 * v + 6));
@@ -563,6 +508,7 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         r.rms_px = std::sqrt(sq / n_points);
         r.focal_std_px = focal_std[v];
         r.iterations = iterations[v];
+        r.converged = converged[v];
         if (n_focals > 0 && !(r.focal_std_px <= params_.max_relative_focal_std * f))
             CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                       ("%s%s: the focal length is not observable from this view (%.0f px +- %.0f px at %g px "

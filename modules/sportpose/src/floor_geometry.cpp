@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // Small geometric helpers around a calibrated floor: corners, the height-check pole, the horizon.
 #include "precomp.hpp"
+#include "floor_homography.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -10,14 +11,27 @@ Vec3d FloorCalibration::floorToWorld(const Point2d& floor_point) const
     return Vec3d(floor_point.x, floor_y_sign * floor_point.y, 0.0);
 }
 
-std::vector<Point2d> rectangleFloorPoints(Size2d rect_size)
+namespace detail {
+
+void rectangleFloorCorners(Size2d rect_size, Point2d corners[4])
 {
     if (!(rect_size.width > 0) || !(rect_size.height > 0) || !std::isfinite(rect_size.width) ||
         !std::isfinite(rect_size.height))
         CV_Error_(Error::StsOutOfRange, ("rect_size: both sides must be positive and finite, got %g x %g",
                                          rect_size.width, rect_size.height));
-    return {Point2d(0, 0), Point2d(rect_size.width, 0), Point2d(rect_size.width, rect_size.height),
-            Point2d(0, rect_size.height)};
+    corners[0] = Point2d(0, 0);
+    corners[1] = Point2d(rect_size.width, 0);
+    corners[2] = Point2d(rect_size.width, rect_size.height);
+    corners[3] = Point2d(0, rect_size.height);
+}
+
+}  // namespace detail
+
+std::vector<Point2d> rectangleFloorPoints(Size2d rect_size)
+{
+    Point2d corners[4];
+    detail::rectangleFloorCorners(rect_size, corners);
+    return std::vector<Point2d>(corners, corners + 4);
 }
 
 void verticalPoleImage(const PinholeCamera& camera, const Vec3d& world_foot, double height, Point2d& foot,

@@ -27,6 +27,10 @@ struct CV_EXPORTS_W_SIMPLE FloorCalibration
     \f$\sigma\f$ = Params::point_noise_px; NaN when the focal was fixed. */
     CV_PROP_RW double focal_std_px = 0.0;
     CV_PROP_RW int iterations = 0;          //!< LM iterations used
+    /** True when the LM stopped on its own (its step or its largest residual fell below the tolerance), false
+    when it ran into Params::max_iterations; the camera is then the last iterate, usually from a view whose
+    focal is barely observable. With a shared focal it is the focal's (outer) LM. */
+    CV_PROP_RW bool converged = false;
 
     //! The world point (a, floor_y_sign * b, 0) of a floor point in floor coordinates.
     Vec3d floorToWorld(const Point2d& floor_point) const;
