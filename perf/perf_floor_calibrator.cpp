@@ -29,6 +29,7 @@ void BM_FloorCalibrator_Calibrate(benchmark::State& state)
     params.image_size = views()[0].image_size;
     const Ptr<FloorCalibrator> calibrator = FloorCalibrator::create(params);
     std::vector<double> focal_error_pct;
+    double lm_iterations = 0;
     size_t i = 0;
     for (auto _ : state)
     {
@@ -36,9 +37,13 @@ void BM_FloorCalibrator_Calibrate(benchmark::State& state)
         const FloorCalibration c = calibrator->calibrate(v.corners, v.rect_size);
         benchmark::DoNotOptimize(c.camera.fx);
         if (focal_error_pct.size() < views().size())
+        {
             focal_error_pct.push_back(100 * std::abs(c.camera.fx / v.camera.fx - 1));
+            lm_iterations += c.iterations;
+        }
     }
     state.counters["focal_err_pct_median"] = median(focal_error_pct);
+    state.counters["lm_iterations_mean"] = lm_iterations / focal_error_pct.size();
 }
 BENCHMARK(BM_FloorCalibrator_Calibrate);
 

@@ -151,6 +151,7 @@ double expectNoiseFreeRecovery(const BroadcastRanges& ranges, int n_views, unsig
         EXPECT_GT(c.focal_std_px, 0) << where;
         // Converged: the refinement stopped on its own, not on the iteration cap.
         EXPECT_LT(c.iterations, p.max_iterations) << where;
+        EXPECT_TRUE(c.converged) << where;
         clockwise += v.floor_y_sign < 0;
     }
     // The set exercises both corner orders.
@@ -956,4 +957,131 @@ TEST(Sportpose_FloorCalibrator, rejectsViewsTurningDifferentWays)
     ASSERT_EQ(both.size(), 2u);
     EXPECT_LT(relativeFocalError(both[0], a), 1e-9);
     EXPECT_LT(norm(both[0].camera.rvec - both[1].camera.rvec), 1e-9);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The fixed-size single-view path against the cv::LMSolver path, and the converged flag
+
+namespace {
+
+// The same view calibrated by the single-view path (calibrate / calibrateFloorPoints: fixed-size Eigen and its
+// own LM) and by the multi-view path (two copies of the view with a focal each: cv::LMSolver on each).
+struct TwoPaths
+{
+    FloorCalibration single, lm_solver;
+};
+
+TwoPaths calibrateBothWays(FloorCalibrator::Params p, const std::vector<Point2d>& image,
+                           const std::vector<Point2d>& floor)
+{
+    TwoPaths out;
+    out.single = FloorCalibrator::create(p)->calibrateFloorPoints(image, floor);
+    p.per_view_focal = true;
+    const std::vector<FloorCalibration> views = FloorCalibrator::create(p)->calibrateViews(
+        std::vector<std::vector<Point2d>>{image, image}, std::vector<std::vector<Point2d>>{floor, floor});
+    out.lm_solver = views.at(0);
+    return out;
+}
+
+}  // namespace
+
+TEST(Sportpose_FloorCalibrator, singleViewPathAgreesWithTheLMSolverPath)
+{
+    // Noisy marks (so the LM has work to do), free and fixed focal, four and eleven points: the same minimiser,
+    // the same quality figures and, by the same stopping rules, the same iteration counts.
+    std::mt19937 rng(8080);
+    int n_compared = 0, iteration_mismatches = 0;
+    double worst_focal = 0, worst_position = 0, worst_rms = 0, worst_std = 0;
+    for (int i = 0; i < 60; ++i)
+    {
+        const SyntheticView v = randomBroadcastView(rng);
+        const bool eleven = i % 3 == 2;
+        const std::vector<Point2d> floor = eleven ? courtFloorPoints(v.rect_size) : v.floor_corners;
+        const std::vector<Point2d> image = addNoise(v.project(floor), 1.0, rng);
+        FloorCalibrator::Params p = paramsFor(v);
+        if (i % 4 == 3)
+            p.focal = v.camera.fx * 1.01;
+        TwoPaths both;
+        try
+        {
+            both = calibrateBothWays(p, image, floor);
+        }
+        catch (const cv::Exception& e)
+        {
+            // An unobservable noisy view must be refused by both paths alike.
+            p.per_view_focal = true;
+            EXPECT_THROW(FloorCalibrator::create(p)->calibrateViews(std::vector<std::vector<Point2d>>{image, image},
+                                                                    std::vector<std::vector<Point2d>>{floor, floor}),
+                         cv::Exception) << "view " << i << ": only the single-view path refused: " << e.what();
+            continue;
+        }
+        const FloorCalibration &a = both.single, &b = both.lm_solver;
+        const std::string where = cv::format("view %d", i);
+        ++n_compared;
+        EXPECT_EQ(a.floor_y_sign, b.floor_y_sign) << where;
+        EXPECT_EQ(a.camera.fx, a.camera.fy) << where;
+        EXPECT_EQ(a.camera.cx, b.camera.cx) << where;
+        EXPECT_EQ(a.camera.cy, b.camera.cy) << where;
+        worst_focal = std::max(worst_focal, std::abs(a.camera.fx / b.camera.fx - 1));
+        worst_position = std::max(worst_position, norm(a.camera.position() - b.camera.position()) /
+                                                      norm(b.camera.position() - v.world_corners[0]));
+        worst_rms = std::max(worst_rms, std::abs(a.rms_px - b.rms_px));
+        EXPECT_EQ(std::isnan(a.focal_std_px), p.focal > 0) << where;
+        EXPECT_EQ(std::isnan(b.focal_std_px), p.focal > 0) << where;
+        if (p.focal == 0)
+            worst_std = std::max(worst_std, std::abs(a.focal_std_px / b.focal_std_px - 1));
+        else
+            EXPECT_EQ(a.camera.fx, p.focal) << where;
+        EXPECT_EQ(a.converged, b.converged) << where;
+        EXPECT_TRUE(a.converged) << where;
+        iteration_mismatches += a.iterations != b.iterations;
+        // The last iterations move the camera by about the step tolerance, where round-off (an eigen-decomposition
+        // there, a Cholesky here) may take one path an iteration or two longer.
+        EXPECT_LE(std::abs(a.iterations - b.iterations), 2) << where;
+    }
+    std::printf("[ figures  ] single-view path vs cv::LMSolver path over %d noisy views: focal %.1e, position %.1e "
+                "(relative), rms %.1e px, focal std %.1e (relative), %d iteration counts differ\n",
+                n_compared, worst_focal, worst_position, worst_rms, worst_std, iteration_mismatches);
+    EXPECT_GT(n_compared, 40);
+    // Both stop within the step tolerance (1e-9 on the focal factor) of the minimum: far below any noise.
+    EXPECT_LT(worst_focal, 1e-7);
+    EXPECT_LT(worst_position, 1e-7);
+    EXPECT_LT(worst_rms, 1e-9);
+    EXPECT_LT(worst_std, 1e-6);
+    EXPECT_LE(iteration_mismatches, n_compared / 6);
+}
+
+TEST(Sportpose_FloorCalibrator, convergedSaysWhetherTheLMStoppedOnItsOwn)
+{
+    const SyntheticView v = midfieldView(1);
+    std::mt19937 rng(31);
+    const std::vector<Point2d> noisy = addNoise(v.image_corners, 1.0, rng);
+    FloorCalibrator::Params p = paramsFor(v);
+    // A default-constructed result has not converged: it was not refined at all.
+    EXPECT_FALSE(FloorCalibration().converged);
+    const FloorCalibration free_run = FloorCalibrator::create(p)->calibrate(noisy, v.rect_size);
+    EXPECT_TRUE(free_run.converged);
+    EXPECT_GT(free_run.iterations, 1);
+    EXPECT_LT(free_run.iterations, p.max_iterations);
+    // Cut off after one iteration: both paths say so, and still return that iterate.
+    p.max_iterations = 1;
+    const TwoPaths capped = calibrateBothWays(p, noisy, v.floor_corners);
+    for (const FloorCalibration& c : {capped.single, capped.lm_solver})
+    {
+        EXPECT_FALSE(c.converged);
+        EXPECT_EQ(c.iterations, 1);
+        EXPECT_GT(c.rms_px, free_run.rms_px);
+    }
+    EXPECT_LT(std::abs(capped.single.camera.fx / capped.lm_solver.camera.fx - 1), 1e-9);
+    // The shared focal of several key-frames: the focal's LM.
+    p.max_iterations = 100;
+    const std::vector<std::vector<Point2d>> image{noisy, v.image_corners}, floor{v.floor_corners, v.floor_corners};
+    for (const FloorCalibration& c : FloorCalibrator::create(p)->calibrateViews(image, floor))
+        EXPECT_TRUE(c.converged);
+    p.max_iterations = 1;
+    for (const FloorCalibration& c : FloorCalibrator::create(p)->calibrateViews(image, floor))
+    {
+        EXPECT_FALSE(c.converged);
+        EXPECT_EQ(c.iterations, 1);
+    }
 }

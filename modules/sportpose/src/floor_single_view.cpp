@@ -81,13 +81,22 @@ private:
             Eigen::Matrix<double, 2, kParams> J;
             if (kFreeFocal)
                 J.col(0) << xn * focal_unit_, yn * focal_unit_;
-            J.template middleCols<3>(kFreeFocal ? 1 : 0).noalias() = du_dxcam * minus_skew_RX * J_left;
+            const Eigen::Matrix<double, 2, 3> du_dxcam_dR = du_dxcam.lazyProduct(minus_skew_RX);
+            J.template middleCols<3>(kFreeFocal ? 1 : 0) = du_dxcam_dR.lazyProduct(J_left);
             J.template middleCols<3>(kFreeFocal ? 4 : 3) = du_dxcam;
-            ne.JtJ.template selfadjointView<Eigen::Upper>().rankUpdate(J.transpose());
-            ne.Jtr.noalias() += J.transpose() * Eigen::Vector2d(e0, e1);
+            // J'J += J_i' J_i on the upper triangle, by plain loops: Eigen's rank update takes its general
+            // (blocked, dynamic) product path even here.
+            for (int a = 0; a < kParams; ++a)
+            {
+                for (int b = a; b < kParams; ++b)
+                    ne.JtJ(a, b) += J(0, a) * J(0, b) + J(1, a) * J(1, b);
+                ne.Jtr(a) += J(0, a) * e0 + J(1, a) * e1;
+            }
         }
         if (kJacobian)
-            ne.JtJ.template triangularView<Eigen::StrictlyLower>() = ne.JtJ.transpose();
+            for (int a = 0; a < kParams; ++a)
+                for (int b = 0; b < a; ++b)
+                    ne.JtJ(a, b) = ne.JtJ(b, a);
         if (max_abs_residual)
             *max_abs_residual = max_abs;
         return cost;
@@ -101,15 +110,15 @@ private:
     double focal_unit_;
 };
 
-// [(J'J)^-1]_00 by an LDLT of the small normal matrix; infinite when J'J is singular, i.e. the first parameter
-// is not observed.
+// [(J'J)^-1]_00 by a Cholesky factorisation of the small normal matrix; infinite when J'J is not positive
+// definite, i.e. the first parameter is not observed.
 template <int N>
 double firstParameterVariance(const Eigen::Matrix<double, N, N>& JtJ)
 {
-    const Eigen::LDLT<Eigen::Matrix<double, N, N>> ldlt(JtJ);
-    if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+    FixedCholesky<N> cholesky;
+    if (!cholesky.compute(JtJ))
         return std::numeric_limits<double>::infinity();
-    const double var = ldlt.solve(Eigen::Matrix<double, N, 1>::Unit(0))(0);
+    const double var = cholesky.solve(Eigen::Matrix<double, N, 1>::Unit(0))(0);
     return var > 0 && std::isfinite(var) ? var : std::numeric_limits<double>::infinity();
 }
 
@@ -129,7 +138,8 @@ void refine(const Point2d* floor_points, const Point2d* image_points, int n, con
         x(pose + k) = out.camera.rvec[k];
         x(pose + 3 + k) = out.camera.tvec[k];
     }
-    const LMOutcome outcome = runFixedSizeLM(problem, x, params.max_iterations, kFloorStepTolerance);
+    NormalEquations<NParams> at_x;
+    const LMOutcome outcome = runFixedSizeLM(problem, x, params.max_iterations, kFloorStepTolerance, at_x);
     if (!x.allFinite())
         CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("%s: the camera refinement diverged", what));
 
@@ -137,8 +147,6 @@ void refine(const Point2d* floor_points, const Point2d* image_points, int n, con
     if (!(f > 0))
         CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                   ("%s: the refined focal length is not positive: the focal cannot be observed; give it", what));
-    NormalEquations<NParams> at_x;
-    problem.normalEquations(x, at_x);
     out.camera.fx = out.camera.fy = f;
     out.camera.cx = pp.x;
     out.camera.cy = pp.y;
