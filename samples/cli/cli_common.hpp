@@ -64,6 +64,7 @@ nlohmann::json jsonArray(const T& values, int n)
 
 int runCalibrate(Args& args);
 int runFit(Args& args);
+int runEvalMocap(Args& args);
 
 }  // namespace sportpose_cli
 

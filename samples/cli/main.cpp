@@ -22,6 +22,7 @@ const std::map<std::string, Command>& commands()
     static const std::map<std::string, Command> table = {
         {"calibrate", {runCalibrate, "camera from one image of a floor rectangle"}},
         {"fit", {runFit, "scene in, reconstruction of cameras, players and balls out"}},
+        {"eval-mocap", {runEvalMocap, "motion capture filmed by a synthetic camera, solved, scored"}},
     };
     return table;
 }

@@ -1,0 +1,253 @@
+// This file is part of sportpose. `sportpose eval-mocap` (CONTRACT 3.3), part 3: the command. The scene it
+// synthesises goes through text, parseScene() and reconstructScene(), exactly what `sportpose fit` runs, so the
+// solver sees nothing of the capture but the marks.
+#include <chrono>
+#include <cstdlib>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <cmath>
+
+#include <opencv2/sportpose/body_model.hpp>
+#include <opencv2/sportpose/scene.hpp>
+#include <opencv2/sportpose/scene_solver.hpp>
+
+#include "cli_common.hpp"
+#include "eval_mocap.hpp"
+
+namespace sportpose_cli {
+
+namespace {
+
+const char* kUsage =
+    "usage: sportpose eval-mocap CLIP.bvh [--camera-height H] [--camera-distance D] [--player-height-px P]\n"
+    "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
+    "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
+    "                            [--unit M] [--corner-noise PX] [--stature]\n\n"
+    "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
+    "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
+    "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
+    "centred in a floor rectangle that holds it with a 1 m margin and is grown as far as the view allows (sides\n"
+    "rounded down to 10 cm). The camera stands --camera-distance metres (horizontal) from the rectangle's centre,\n"
+    "--camera-height above the floor, at --azimuth degrees about the vertical (0: on the -Y side looking along +Y),\n"
+    "looking at the player's mid-height over the centre; its focal makes the capture's stature (estimated from its\n"
+    "legs) --player-height-px tall there; principal point at the image centre. Marks on every key-frame (frames\n"
+    "0, N, 2N, ...; the clip is cut after the last whole step): the four floor corners (Gaussian noise\n"
+    "--corner-noise px) and the 14 key-points (--noise px); with --hints also the depth hints of elbows, wrists,\n"
+    "knees and ankles where the joint is more than 3 cm nearer or farther than its parent along its line of sight\n"
+    "(the solver's meaning, doc/multibody_fit.md), and the ankles below 11 cm as floor contacts.\n\n"
+    "  CLIP.bvh              a BVH clip with a recognised skeleton (CMU, CMU-131, martial arts, Bandai-Namco)\n"
+    "  --camera-height H     metres above the floor (default 12)\n"
+    "  --camera-distance D   metres, horizontal, to the rectangle's centre (default 40)\n"
+    "  --azimuth DEG         camera direction about Z (default 20)\n"
+    "  --player-height-px P  the player's stature in pixels (default 250)\n"
+    "  --image-size W H      pixels (default 1920 1080)\n"
+    "  --noise PX            key-point noise, sigma per coordinate, pixels (default 0)\n"
+    "  --corner-noise PX     floor-corner noise, sigma per coordinate, pixels (default 1)\n"
+    "  --keyframe-step N     a key-frame every N frames (default 5)\n"
+    "  --hints               mark depth hints and floor contacts (default: automatic mode, none)\n"
+    "  --stature             write the capture's stature into the scene (default: unknown to the solver)\n"
+    "  --frames A B          only frames A..B of the resampled clip (default: all)\n"
+    "  --fps F               the scene's frame rate (default 25)\n"
+    "  --unit M              metres per BVH unit (default: detected from the skeleton)\n"
+    "  --seed S              seed of the noise (default 1)\n"
+    "  --write-scene FILE    also write the scene (JSON, CONTRACT 4), e.g. for `sportpose fit`\n"
+    "  --json                print one JSON object on stdout:\n"
+    "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
+    "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
+    "                         \"keyframe_rr_mpjpe_mm\", \"pa_mpjpe_mm\" (Procrustes with scale, per frame),\n"
+    "                         \"mpjpe_mm\" (absolute), \"root_error_mm\" (absolute pelvis error),\n"
+    "                         \"bone_length_error_pct\" (thighs, shanks, upper arms, forearms, hip width),\n"
+    "                         \"focal_error_pct\" (|mean key-frame focal / true - 1|), \"seconds\" (parsing and\n"
+    "                         solving the scene), and diagnostics: keyframe_/inbetween_ figures, per-joint\n"
+    "                         root-relative errors, errors along and across the line of sight, trunk rotation\n"
+    "                         errors and flips (> 30 degrees), focal_px, stature_m, the set-up}\n\n"
+    "exit codes: 0 success, 2 bad usage or input (also a clip that does not fit in the view), 3 unsolvable\n";
+
+struct Options
+{
+    EvalMocapSetup setup;
+    std::string write_scene;
+    bool json = false;
+};
+
+double positive(Args& args, const std::string& option)
+{
+    const double v = args.numbers(option, 1)[0];
+    if (!(v > 0))
+        throw CliError(option + ": must be > 0");
+    return v;
+}
+
+int integer(double v, const std::string& option, int min_value)
+{
+    if (v != std::floor(v) || v < min_value || v > 1e9)
+        throw CliError(option + ": expects an integer >= " + std::to_string(min_value));
+    return (int)v;
+}
+
+Options parse(Args& args)
+{
+    Options o;
+    EvalMocapSetup& s = o.setup;
+    while (!args.empty())
+    {
+        const std::string a = args.next();
+        if (a == "--help" || a == "-h")
+        {
+            std::cout << kUsage;
+            std::exit(EXIT_OK);
+        }
+        else if (a == "--camera-height")
+            s.camera_height = positive(args, a);
+        else if (a == "--camera-distance")
+            s.camera_distance = positive(args, a);
+        else if (a == "--azimuth")
+            s.azimuth_deg = args.numbers(a, 1)[0];
+        else if (a == "--player-height-px")
+            s.player_height_px = positive(args, a);
+        else if (a == "--image-size")
+        {
+            const std::vector<double> v = args.numbers(a, 2);
+            s.image_size = cv::Size(integer(v[0], a, 16), integer(v[1], a, 16));
+        }
+        else if (a == "--noise" || a == "--corner-noise")
+        {
+            const double v = args.numbers(a, 1)[0];
+            if (v < 0)
+                throw CliError(a + ": must be >= 0");
+            (a == "--noise" ? s.noise_px : s.corner_noise_px) = v;
+        }
+        else if (a == "--keyframe-step")
+            s.keyframe_step = integer(args.numbers(a, 1)[0], a, 1);
+        else if (a == "--hints")
+            s.hints = true;
+        else if (a == "--stature")
+            s.give_stature = true;
+        else if (a == "--frames")
+        {
+            const std::vector<double> v = args.numbers(a, 2);
+            s.first_frame = integer(v[0], a, 0);
+            s.last_frame = integer(v[1], a, 0);
+            if (s.last_frame < s.first_frame)
+                throw CliError("--frames: the last frame comes before the first");
+        }
+        else if (a == "--fps")
+            s.fps = positive(args, a);
+        else if (a == "--unit")
+            s.unit = positive(args, a);
+        else if (a == "--seed")
+            s.seed = (unsigned long long)integer(args.numbers(a, 1)[0], a, 0);
+        else if (a == "--write-scene")
+            o.write_scene = args.value(a);
+        else if (a == "--json")
+            o.json = true;
+        else if (a.size() > 1 && a[0] == '-')
+            throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
+        else if (s.clip.empty())
+            s.clip = a;
+        else
+            throw CliError("eval-mocap: more than one clip given ('" + s.clip + "' and '" + a + "')");
+    }
+    if (s.clip.empty())
+        throw CliError("eval-mocap: the CLIP.bvh file is required (see sportpose eval-mocap --help)");
+    return o;
+}
+
+void printSummary(const Options& o, const MocapScene& ms, const nlohmann::json& j)
+{
+    auto num = [&](const char* key) {
+        std::ostringstream s;
+        s << std::fixed << std::setprecision(1);
+        if (j[key].is_number())
+            s << j[key].get<double>();
+        else
+            s << "n/a";
+        return s.str();
+    };
+    const EvalMocapSetup& s = o.setup;
+    std::cout << "clip         " << s.clip << " (" << ms.skeleton << " skeleton, " << std::fixed
+              << std::setprecision(1) << ms.source_fps << " fps -> " << s.fps << " fps), " << j["frames"]
+              << " frames, " << j["keyframes"] << " key-frames (every " << s.keyframe_step << ")\n";
+    std::cout << "camera       " << s.camera_height << " m high, " << s.camera_distance << " m away, azimuth "
+              << s.azimuth_deg << " deg, focal " << ms.camera.fx << " px (" << s.image_size.width << "x"
+              << s.image_size.height << "), player " << s.player_height_px << " px tall (stature "
+              << std::setprecision(2) << ms.stature << " m), floor rectangle " << ms.rectangle.width << " x "
+              << ms.rectangle.height << " m\n";
+    std::cout << "marks        noise " << s.noise_px << " px, corners " << s.corner_noise_px << " px, "
+              << (s.hints ? "depth hints and contacts" : "automatic (no hints, no contacts)") << ", seed "
+              << s.seed << "\n";
+    std::cout << "root-rel.    MPJPE " << num("rr_mpjpe_mm") << " mm all frames, " << num("keyframe_rr_mpjpe_mm")
+              << " mm key-frames, " << num("inbetween_rr_mpjpe_mm") << " mm in between\n";
+    std::cout << "PA-MPJPE     " << num("pa_mpjpe_mm") << " mm all frames, " << num("keyframe_pa_mpjpe_mm")
+              << " mm key-frames\n";
+    std::cout << "absolute     MPJPE " << num("mpjpe_mm") << " mm, pelvis " << num("root_error_mm") << " mm ("
+              << num("root_depth_error_mm") << " mm along the line of sight, " << num("root_lateral_error_mm")
+              << " mm across)\n";
+    std::cout << "body         bone lengths " << num("bone_length_error_pct") << " % off, stature "
+              << std::setprecision(2) << j["stature_m"].get<double>() << " m\n";
+    std::cout << "camera fit   focal " << num("focal_px") << " px (" << num("focal_error_pct") << " % off)\n";
+    std::cout << "trunk        rotation error median " << num("trunk_rotation_error_deg_median") << " deg, max "
+              << num("trunk_rotation_error_deg_max") << " deg, " << j["trunk_flip_keyframes"]
+              << " key-frames off by more than 30 deg\n";
+    std::cout << "per joint    root-relative mm:";
+    for (int i = 1; i < cv::sportpose::FEATURE_COUNT; ++i)
+    {
+        const std::string name = cv::sportpose::posingFeatureName(i);
+        const auto& v = j["per_joint_rr_mm"][name];
+        std::cout << " " << name << " " << std::setprecision(0) << (v.is_number() ? v.get<double>() : NAN);
+    }
+    std::cout << "\n";
+    if (!j["failed_keyframes"].empty())
+        std::cout << "failed       key-frames " << j["failed_keyframes"].dump() << "\n";
+    std::cout << "solved in    " << std::setprecision(2) << j["seconds"].get<double>() << " s\n";
+}
+
+}  // namespace
+
+int runEvalMocap(Args& args)
+{
+    const Options o = parse(args);
+    using namespace cv::sportpose;
+    const MocapScene ms = synthesizeMocapScene(o.setup);
+    const std::string text = ms.scene.dump(1);
+    if (!o.write_scene.empty())
+        writeFileAtomically(o.write_scene, text);
+
+    // Only the scene text reaches the solver, through the same two calls as `sportpose fit`.
+    const auto start = std::chrono::steady_clock::now();
+    const Scene scene = parseScene(text, false, o.write_scene.empty() ? std::string("eval-mocap scene") : o.write_scene);
+    const Reconstruction recon = reconstructScene(scene);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    for (const ReconstructionPlayer& p : recon.players)
+        for (size_t i = 0; i < p.failed_keyframes.size(); ++i)
+            std::cerr << "warning: key-frame " << p.failed_keyframes[i] << ": "
+                      << (i < p.failures.size() ? p.failures[i] : std::string("not solved")) << "\n";
+
+    nlohmann::json j = scoreMocapReconstruction(ms, recon);
+    j["seconds"] = seconds;
+    const EvalMocapSetup& s = o.setup;
+    j["setup"] = {{"clip", s.clip},
+                  {"skeleton", ms.skeleton},
+                  {"source_fps", ms.source_fps},
+                  {"fps", s.fps},
+                  {"camera_height", s.camera_height},
+                  {"camera_distance", s.camera_distance},
+                  {"azimuth_deg", s.azimuth_deg},
+                  {"player_height_px", s.player_height_px},
+                  {"image_size", {s.image_size.width, s.image_size.height}},
+                  {"noise_px", s.noise_px},
+                  {"corner_noise_px", s.corner_noise_px},
+                  {"keyframe_step", s.keyframe_step},
+                  {"hints", s.hints},
+                  {"stature_given", s.give_stature},
+                  {"seed", s.seed},
+                  {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
+    if (o.json)
+        printJson(j);
+    else
+        printSummary(o, ms, j);
+    return EXIT_OK;
+}
+
+}  // namespace sportpose_cli

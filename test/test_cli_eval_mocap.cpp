@@ -1,0 +1,120 @@
+// This file is part of sportpose. End-to-end tests of `sportpose eval-mocap` (CONTRACT 3.3): a short regression
+// run on the trimmed CMU clip of test/data/bvh (thresholds a little looser than measured, doc/accuracy.md), and
+// bad input.
+#include <gtest/gtest.h>
+
+#ifdef SPORTPOSE_CLI
+
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/sportpose/scene.hpp>
+
+#include "cli_runner.hpp"
+
+using namespace sportpose_test;
+using nlohmann::json;
+
+namespace {
+
+const std::string kClip = std::string(SPORTPOSE_TEST_DATA_DIR) + "/bvh/13_32_first100.bvh";
+
+void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
+{
+    EXPECT_EQ(r.exit_code, code) << context << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
+    std::istringstream in(r.err);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    ASSERT_EQ(lines.size(), 1u) << context << ": stderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << context << ": " << lines[0];
+}
+
+/* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
+broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release): rr-MPJPE 125.6 mm,
+key-frames 101.7 mm, PA-MPJPE 97.1 mm, pelvis 280 mm, bones 10.2 %, focal 0.1 %. The thresholds leave room for
+noise in the solver's choices, not for a broken harness or solver. */
+TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_thresholds)
+{
+    const std::string dir = tempDir("eval_mocap");
+    const std::string scene_path = dir + "/scene.json";
+    const CliRun r = runCli({"eval-mocap", kClip, "--frames", "0", "4", "--keyframe-step", "4", "--hints",
+                             "--noise", "1", "--seed", "1", "--write-scene", scene_path, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = json::parse(r.out);
+    for (const char* key : {"frames", "keyframes", "rr_mpjpe_mm", "keyframe_rr_mpjpe_mm", "pa_mpjpe_mm", "mpjpe_mm",
+                            "root_error_mm", "bone_length_error_pct", "focal_error_pct", "seconds"})
+        ASSERT_TRUE(j.contains(key) && j[key].is_number()) << key << " in " << r.out;
+    EXPECT_EQ(j["frames"].get<int>(), 5);
+    EXPECT_EQ(j["keyframes"].get<int>(), 2);
+    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 160.0);
+    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 135.0);
+    EXPECT_LT(j["pa_mpjpe_mm"].get<double>(), 125.0);
+    EXPECT_LT(j["mpjpe_mm"].get<double>(), 400.0);
+    EXPECT_LT(j["root_error_mm"].get<double>(), 450.0);
+    EXPECT_LT(j["bone_length_error_pct"].get<double>(), 15.0);
+    EXPECT_LT(j["focal_error_pct"].get<double>(), 1.5);
+    // Scores are consistent with one another: PA aligns more freely than the root alone, absolute not at all.
+    EXPECT_LE(j["pa_mpjpe_mm"].get<double>(), j["rr_mpjpe_mm"].get<double>() + 1e-9);
+    EXPECT_GE(j["mpjpe_mm"].get<double>(), 0.5 * j["root_error_mm"].get<double>());
+
+    // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.
+    const cv::sportpose::Scene scene = cv::sportpose::readScene(scene_path);
+    EXPECT_EQ(scene.frame_range, cv::Vec2i(0, 4));
+    ASSERT_EQ(scene.players.size(), 1u);
+    ASSERT_EQ(scene.players[0].keyframes.size(), 2u);
+    EXPECT_EQ(scene.players[0].keyframes[1].frame, 4);
+    EXPECT_EQ(scene.players[0].keyframes[0].markedCount(), 14);
+    EXPECT_EQ(scene.players[0].stature, 0.0);
+    EXPECT_EQ(scene.floor_keyframes.size(), 2u);
+    EXPECT_EQ(scene.focal, 0.0);
+    EXPECT_TRUE(scene.camera_keyframes.empty());
+    const json s = json::parse(readFile(scene_path));
+    EXPECT_TRUE(s["players"][0]["keyframes"][0].contains("depth_hints"));
+}
+
+TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
+{
+    const std::string dir = tempDir("eval_mocap_bad");
+    writeFile(dir + "/not.bvh", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+    struct Case
+    {
+        std::vector<std::string> args;
+        const char* what;
+    } cases[] = {
+        {{"eval-mocap"}, "no clip"},
+        {{"eval-mocap", dir + "/missing.bvh"}, "missing clip"},
+        {{"eval-mocap", dir + "/not.bvh"}, "malformed clip"},
+        {{"eval-mocap", kClip, "--bogus"}, "unknown option"},
+        {{"eval-mocap", kClip, "--noise"}, "option without its value"},
+        {{"eval-mocap", kClip, "--noise", "-1"}, "negative noise"},
+        {{"eval-mocap", kClip, "--keyframe-step", "0"}, "zero key-frame step"},
+        {{"eval-mocap", kClip, "--keyframe-step", "2.5"}, "fractional key-frame step"},
+        {{"eval-mocap", kClip, "--player-height-px", "nan"}, "NaN height"},
+        {{"eval-mocap", kClip, "--frames", "500", "600"}, "frames outside the clip"},
+        {{"eval-mocap", kClip, "--player-height-px", "3000"}, "player too large for the picture"},
+        {{"eval-mocap", kClip, kClip}, "two clips"},
+    };
+    for (const Case& c : cases)
+        expectOneErrorLine(runCli(c.args), 2, c.what);
+    // No scene is left behind by a run that failed before solving.
+    const CliRun r = runCli({"eval-mocap", dir + "/missing.bvh", "--write-scene", dir + "/scene.json"});
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_FALSE(exists(dir + "/scene.json"));
+}
+
+TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
+{
+    const CliRun help = runCli({"eval-mocap", "--help"});
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("--keyframe-step"), std::string::npos);
+    const CliRun top = runCli({"--help"});
+    EXPECT_NE(top.out.find("eval-mocap"), std::string::npos);
+}
+
+}  // namespace
+
+#endif
