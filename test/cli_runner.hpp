@@ -1,5 +1,6 @@
-// This file is part of sportpose. Test helper: runs the `sportpose` tool as a user would, with no standard input,
-// and captures its exit code, stdout and stderr. The tool's path is the compile definition SPORTPOSE_CLI.
+// This file is part of sportpose. Test helper: runs the `sportpose` tool (or any command) as a user would, with no
+// standard input, and captures its exit code, stdout and stderr. The tool's path is the compile definition
+// SPORTPOSE_CLI.
 #ifndef SPORTPOSE_TEST_CLI_RUNNER_HPP
 #define SPORTPOSE_TEST_CLI_RUNNER_HPP
 
@@ -27,19 +28,15 @@ inline std::string shellQuote(const std::string& word)
     return q + "'";
 }
 
-#ifdef SPORTPOSE_CLI
-//! Runs `sportpose <args>`.
-inline CliRun runCli(const std::vector<std::string>& args)
+//! Runs a shell command with no standard input; captures its exit code, stdout and stderr.
+inline CliRun runCommand(const std::string& command)
 {
     static int counter = 0;
-    const std::string base = ::testing::TempDir() + "sportpose_cli_" + std::to_string(::getpid()) + "_" +
+    const std::string base = ::testing::TempDir() + "sportpose_cmd_" + std::to_string(::getpid()) + "_" +
                              std::to_string(counter++);
     const std::string out_path = base + ".out", err_path = base + ".err";
-    std::string command = shellQuote(SPORTPOSE_CLI);
-    for (const std::string& a : args)
-        command += " " + shellQuote(a);
-    command += " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
-    const int status = std::system(command.c_str());
+    const std::string redirected = command + " < /dev/null > " + shellQuote(out_path) + " 2> " + shellQuote(err_path);
+    const int status = std::system(redirected.c_str());
     CliRun r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = readFile(out_path);
@@ -47,6 +44,16 @@ inline CliRun runCli(const std::vector<std::string>& args)
     std::remove(out_path.c_str());
     std::remove(err_path.c_str());
     return r;
+}
+
+#ifdef SPORTPOSE_CLI
+//! Runs `sportpose <args>`.
+inline CliRun runCli(const std::vector<std::string>& args)
+{
+    std::string command = shellQuote(SPORTPOSE_CLI);
+    for (const std::string& a : args)
+        command += " " + shellQuote(a);
+    return runCommand(command);
 }
 #endif
 

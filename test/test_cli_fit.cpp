@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/sportpose/bvh.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
 #include "cli_runner.hpp"
@@ -286,7 +287,8 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"-o without a value", s.file.dump(), {"SCENE", "-o"}, "-o"},
         {"unknown option", s.file.dump(), {"SCENE", "-o", recon, "--fast"}, "--fast"},
         {"two scenes", s.file.dump(), {"SCENE", good, "-o", recon}, "more than one"},
-        {"--bvh", s.file.dump(), {"SCENE", "-o", recon, "--bvh", dir}, "--bvh: BVH export is not available yet"},
+        {"--bvh to a missing folder", s.file.dump(), {"SCENE", "-o", recon, "--bvh", dir + "/none"}, "--bvh"},
+        {"--bvh without a value", s.file.dump(), {"SCENE", "-o", recon, "--bvh"}, "--bvh"},
         {"missing scene", "", {dir + "/none.json", "-o", recon}, "none.json"},
         {"not JSON", "{\"format\": ", {"SCENE", "-o", recon}, "scene.json"},
         {"unknown key-point", typo.dump(), {"SCENE", "-o", recon}, "l_wirst"},
@@ -312,6 +314,41 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         EXPECT_FALSE(exists(recon)) << c.name;
     }
     EXPECT_EQ(listDir(dir), (std::vector<std::string>{"good.json", "scene.json"}));
+}
+
+// CONTRACT 3.2 and 7: one BVH per player, every frame of the range, whose import gives back the reconstruction.
+TEST(Sportpose_CliFit, bvhExportHoldsEveryFrameAndGivesBackTheReconstructedJoints)
+{
+    std::mt19937 rng(65);
+    SyntheticScene s = makeScene(rng, {{0, 8}, {5}});
+    s.file["fps"] = 30;
+    const std::string dir = tempDir("cli_fit_bvh"), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    const std::string bvh_dir = dir + "/bvh";
+    ASSERT_EQ(::mkdir(bvh_dir.c_str(), 0755), 0);
+    writeFile(scene, s.file.dump(2));
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--bvh", bvh_dir});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find(bvh_dir + "/p1.bvh"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;  // the summary is over key-frames only
+    EXPECT_EQ(listDir(bvh_dir), (std::vector<std::string>{"p1.bvh", "p2.bvh"}));
+    const Reconstruction rec = readReconstruction(recon);
+    for (const ReconstructionPlayer& p : rec.players)
+    {
+        SCOPED_TRACE(p.id);
+        const BvhClip clip = readBvh(bvh_dir + "/" + p.id + ".bvh");
+        ASSERT_EQ(clip.frameCount(), rec.frame_range[1] - rec.frame_range[0] + 1);
+        ASSERT_EQ(clip.frameCount(), (int)p.frames.size());
+        EXPECT_NEAR(clip.frame_time, 1.0 / 30, 1e-12);
+        const BvhFeatureMap map = bvhFeatureMap(clip);
+        double worst = 0;
+        for (int f = 0; f < clip.frameCount(); ++f)
+        {
+            const std::vector<Vec3d> joints = bvhPosingFeatures(clip, f, map);
+            for (int j = 0; j < FEATURE_COUNT; ++j)
+                worst = std::max(worst, norm(joints[j] - p.frames[f].joints[j]));
+        }
+        EXPECT_LT(worst, 1e-4);  // 0.1 mm
+    }
 }
 
 TEST(Sportpose_CliFit, nothingSolvableExitsThreeAndLeavesTheOutputAlone)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <opencv2/sportpose/keyframe_interpolator.hpp>
+#include <opencv2/sportpose/skeleton.hpp>
 
 #include <cmath>
 
@@ -178,6 +179,94 @@ TEST(Sportpose_KeyframeInterpolator, interpolatedPosesAreFeasibleAndAboveTheFloo
                 EXPECT_LT(norm(f.joints[j] - kin.features[j]), 1e-12);
         }
     }
+}
+
+// A stance: the left foot planted while the body walks 25 cm over it and the right leg swings through.
+std::vector<ReconstructionPlayerFrame> stance(const BodyDimensions& body, bool contact_at_both_ends)
+{
+    const Ptr<ConstrainedIKSkeleton> skeleton = ConstrainedIKSkeleton::create(body);
+    ReconstructionPlayerFrame a, b;
+    a.frame = 0;
+    b.frame = 12;
+    a.keyframe = b.keyframe = true;
+    a.pose = BodyPose::rest(body);
+    // Heel strike: the left leg forward and the right behind, the pelvis lowered to keep both feet down.
+    std::vector<Vec3d> targets = posingFeatures(body, a.pose);
+    for (Vec3d& t : targets)
+        t[2] -= 0.03;
+    targets[FEATURE_L_KNEE] += Vec3d(0, 0.12, 0.03);
+    targets[FEATURE_L_ANKLE] += Vec3d(0, 0.20, 0.03);
+    targets[FEATURE_R_KNEE] += Vec3d(0, -0.08, 0.03);
+    targets[FEATURE_R_ANKLE] += Vec3d(0, -0.20, 0.05);
+    a.pose = skeleton->solve(targets, noArray(), a.pose);
+    a.joints = posingFeatures(body, a.pose);
+    // Toe-off: the body 25 cm further on, the left ankle where it was, the right leg swung ahead.
+    std::vector<Vec3d> later = a.joints;
+    for (Vec3d& t : later)
+        t[1] += 0.25;
+    later[FEATURE_L_ANKLE] = a.joints[FEATURE_L_ANKLE];
+    later[FEATURE_L_KNEE] = a.joints[FEATURE_L_KNEE] + Vec3d(0, 0.15, 0);
+    later[FEATURE_R_KNEE] += Vec3d(0, 0.2, 0.05);
+    later[FEATURE_R_ANKLE] += Vec3d(0, 0.35, 0.08);
+    b.pose = skeleton->solve(later, noArray(), a.pose);
+    b.joints = posingFeatures(body, b.pose);
+    a.contacts.assign(FEATURE_COUNT, 0);
+    a.contacts[FEATURE_L_ANKLE] = 1;
+    b.contacts = a.contacts;
+    if (!contact_at_both_ends)
+        b.contacts.clear();
+    return {a, b};
+}
+
+TEST(Sportpose_KeyframeInterpolator, footLockingKeepsAPlantedFootWithinAMillimetre)
+{
+    const BodyDimensions body(1.78);
+    const JointLimits limits;
+    const std::vector<ReconstructionPlayerFrame> keys = stance(body, true);
+    const Vec3d planted = keys[0].joints[FEATURE_L_ANKLE];
+    ASSERT_LT(norm(keys[1].joints[FEATURE_L_ANKLE] - planted), 1e-6);  // the stance itself is exact
+    for (int mode : {KeyframeInterpolator::INTERPOLATION_LINEAR, KeyframeInterpolator::INTERPOLATION_SMOOTH})
+    {
+        SCOPED_TRACE(mode);
+        KeyframeInterpolator::Params params = withMode(mode);
+        const std::vector<ReconstructionPlayerFrame> free =
+            KeyframeInterpolator::create(params)->interpolatePlayer(keys, body, Vec2i(0, 12));
+        params.foot_locking = true;
+        const std::vector<ReconstructionPlayerFrame> locked =
+            KeyframeInterpolator::create(params)->interpolatePlayer(keys, body, Vec2i(0, 12));
+        ASSERT_EQ(locked.size(), 13u);
+        double free_drift = 0, locked_drift = 0;
+        for (int i = 1; i < 12; ++i)
+        {
+            SCOPED_TRACE(i);
+            free_drift = std::max(free_drift, norm(free[i].joints[FEATURE_L_ANKLE] - planted));
+            locked_drift = std::max(locked_drift, norm(locked[i].joints[FEATURE_L_ANKLE] - planted));
+            EXPECT_TRUE(limits.isFeasible(locked[i].pose));
+            for (const Vec3d& q : forwardKinematics(body, locked[i].pose).floor_points)
+                EXPECT_GE(q[2], -1e-9);
+            // The rest of the body keeps the interpolated motion.
+            EXPECT_LT(norm(locked[i].joints[FEATURE_HEAD] - free[i].joints[FEATURE_HEAD]), 2e-3);
+        }
+        std::cout << "[ LOCK     ] planted ankle drift: " << free_drift * 1e3 << " mm interpolated, "
+                  << locked_drift * 1e3 << " mm locked\n";
+        EXPECT_GT(free_drift, 5e-3);  // without locking the foot slides: the test can tell
+        EXPECT_LT(locked_drift, 1e-3);
+    }
+}
+
+TEST(Sportpose_KeyframeInterpolator, footLockingNeedsTheContactAtBothEnds)
+{
+    const BodyDimensions body(1.78);
+    const std::vector<ReconstructionPlayerFrame> keys = stance(body, false);
+    KeyframeInterpolator::Params params;
+    const std::vector<ReconstructionPlayerFrame> free =
+        KeyframeInterpolator::create(params)->interpolatePlayer(keys, body, Vec2i(0, 12));
+    params.foot_locking = true;
+    const std::vector<ReconstructionPlayerFrame> locked =
+        KeyframeInterpolator::create(params)->interpolatePlayer(keys, body, Vec2i(0, 12));
+    for (size_t i = 0; i < free.size(); ++i)
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            EXPECT_EQ(free[i].joints[f], locked[i].joints[f]);
 }
 
 TEST(Sportpose_KeyframeInterpolator, smoothModeIsC1AtKeyframesWhereLinearIsNot)

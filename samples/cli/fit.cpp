@@ -9,6 +9,7 @@
 #include <iostream>
 #include <set>
 
+#include <opencv2/sportpose/bvh.hpp>
 #include <opencv2/sportpose/errors.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 #include <opencv2/sportpose/scene.hpp>
@@ -30,7 +31,9 @@ const char* kUsage =
     "A key-frame that cannot be solved is named on stderr (`warning: player p1, key-frame 12: why`) and in\n"
     "RECON (failed_keyframes); the rest is still solved. Exit 3 only when nothing at all could be solved.\n\n"
     "  -o, --output RECON  the reconstruction file to write (replaced atomically; untouched on failure)\n"
-    "  --bvh DIR           BVH export: not available yet (rejected)\n"
+    "  --bvh DIR           also write DIR/<player id>.bvh for every player with a solved key-frame: the\n"
+    "                      kinematic model's hierarchy, Y up, centimetres (BVH = 100 * world (x, z, -y)),\n"
+    "                      one motion line per frame of the range, Frame Time 1/fps (Blender imports it)\n"
     "  --json              print one JSON object on stdout:\n"
     "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"
     "                       \"keyframes\": distinct frame numbers that are a key-frame of any track (floor,\n"
@@ -42,7 +45,7 @@ const char* kUsage =
 
 struct FitOptions
 {
-    std::string scene, output;
+    std::string scene, output, bvh_dir;
     bool json = false;
 };
 
@@ -60,7 +63,7 @@ FitOptions parse(Args& args)
         else if (a == "-o" || a == "--output")
             o.output = args.value(a);
         else if (a == "--bvh")
-            throw CliError("--bvh: BVH export is not available yet");
+            o.bvh_dir = args.value(a);
         else if (a == "--json")
             o.json = true;
         else if (a.size() > 1 && a[0] == '-')
@@ -79,6 +82,8 @@ FitOptions parse(Args& args)
     const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : o.output.substr(0, slash));
     if (::access(dir.c_str(), W_OK) != 0)
         throw CliError("-o: " + o.output + ": the folder " + dir + " does not exist or is not writable");
+    if (!o.bvh_dir.empty() && ::access(o.bvh_dir.c_str(), W_OK) != 0)
+        throw CliError("--bvh: the folder " + o.bvh_dir + " does not exist or is not writable");
     return o;
 }
 
@@ -98,6 +103,56 @@ int countKeyframes(const cv::sportpose::Scene& scene)
     return (int)frames.size();
 }
 
+// A player id becomes a file name: it must not leave the folder or hide the file.
+void checkBvhName(const std::string& id)
+{
+    if (id.empty() || id == "." || id == ".." || id.find('/') != std::string::npos || id[0] == '.')
+        throw CliError("--bvh: player id \"" + id + "\" cannot be a file name (no '/', no leading '.')");
+}
+
+// Every player with something solved gets DIR/<id>.bvh; the names are checked before any file is written.
+std::vector<std::string> writeBvhFiles(const cv::sportpose::Reconstruction& recon, const std::string& dir)
+{
+    using namespace cv::sportpose;
+    for (const ReconstructionPlayer& p : recon.players)
+        checkBvhName(p.id);
+    std::vector<std::string> written;
+    for (const ReconstructionPlayer& p : recon.players)
+    {
+        if (p.frames.empty())
+        {
+            std::cerr << "warning: player " << p.id << ": nothing solved, no BVH written\n";
+            continue;
+        }
+        const std::string path = dir + "/" + p.id + ".bvh";
+        writeBvh(path, bvhFromPlayer(p, recon.fps));
+        written.push_back(path);
+    }
+    return written;
+}
+
+// Mean and largest reprojection error over a player's solved key-frames (the other frames have no marks).
+struct Reprojection
+{
+    int keyframes = 0;
+    double mean = 0, max = 0;
+};
+
+Reprojection reprojection(const cv::sportpose::ReconstructionPlayer& p)
+{
+    Reprojection r;
+    for (const auto& f : p.frames)
+        if (f.keyframe)
+        {
+            r.mean += f.reprojection_px;
+            r.max = std::max(r.max, f.reprojection_px);
+            ++r.keyframes;
+        }
+    if (r.keyframes)
+        r.mean /= r.keyframes;
+    return r;
+}
+
 }  // namespace
 
 int runFit(Args& args)
@@ -108,6 +163,8 @@ int runFit(Args& args)
     const Scene scene = readScene(o.scene);
     const Reconstruction recon = reconstructScene(scene);
     writeReconstruction(o.output, recon);
+    const std::vector<std::string> bvh_files = o.bvh_dir.empty() ? std::vector<std::string>()
+                                                                 : writeBvhFiles(recon, o.bvh_dir);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     for (const std::string& why : recon.camera_failures)
@@ -133,18 +190,9 @@ int runFit(Args& args)
         {
             nlohmann::json pj;
             pj["id"] = p.id;
-            // Over the player's solved key-frames: the frames in between have no marks to compare with.
-            double sum = 0, max = 0;
-            int n = 0;
-            for (const ReconstructionPlayerFrame& f : p.frames)
-                if (f.keyframe)
-                {
-                    sum += f.reprojection_px;
-                    max = std::max(max, f.reprojection_px);
-                    ++n;
-                }
-            pj["reprojection_px_mean"] = n ? nlohmann::json(sum / n) : nlohmann::json();
-            pj["reprojection_px_max"] = n ? nlohmann::json(max) : nlohmann::json();
+            const Reprojection r = reprojection(p);
+            pj["reprojection_px_mean"] = r.keyframes ? nlohmann::json(r.mean) : nlohmann::json();
+            pj["reprojection_px_max"] = r.keyframes ? nlohmann::json(r.max) : nlohmann::json();
             pj["failed_keyframes"] = p.failed_keyframes;
             j["players"].push_back(pj);
         }
@@ -156,29 +204,31 @@ int runFit(Args& args)
     std::cout << std::fixed << std::setprecision(2);
     std::cout << "scene        " << o.scene << ": frames " << scene.frame_range[0] << ".." << scene.frame_range[1]
               << " (" << frames << "), " << keyframes << " key-frames\n";
-    std::cout << "cameras      " << recon.cameras.size() << " of "
-              << recon.cameras.size() + recon.failed_camera_keyframes.size() << " key-frames solved; focal " << recon.cameras[0].camera.fx << " px at frame " << recon.cameras[0].frame << "\n";
+    const auto camera_keys =
+        std::count_if(recon.cameras.begin(), recon.cameras.end(), [](const auto& c) { return c.keyframe; });
+    std::cout << "cameras      " << camera_keys << " of " << camera_keys + (long)recon.failed_camera_keyframes.size()
+              << " key-frames solved; focal " << recon.cameras[0].camera.fx << " px at frame "
+              << recon.cameras[0].frame << "\n";
     for (const ReconstructionPlayer& p : recon.players)
     {
-        std::cout << "player " << std::left << std::setw(6) << p.id << std::right << " " << p.frames.size()
-                  << " of " << p.frames.size() + p.failed_keyframes.size() << " key-frames solved";
-        if (!p.frames.empty())
-        {
-            double sum = 0, max = 0;
-            for (const ReconstructionPlayerFrame& f : p.frames)
-            {
-                sum += f.reprojection_px;
-                max = std::max(max, f.reprojection_px);
-            }
-            std::cout << ", reprojection mean " << sum / p.frames.size() << " px, max " << max << " px, stature "
+        // Key-frames inside the range only: the frames list also holds every interpolated frame.
+        const Reprojection r = reprojection(p);
+        std::cout << "player " << std::left << std::setw(6) << p.id << std::right << " " << r.keyframes << " of "
+                  << r.keyframes + p.failed_keyframes.size() << " key-frames solved";
+        if (r.keyframes)
+            std::cout << ", reprojection mean " << r.mean << " px, max " << r.max << " px, stature "
                       << p.body.stature() << " m";
-        }
         std::cout << "\n";
     }
     for (const ReconstructionBall& b : recon.balls)
-        std::cout << "ball " << std::left << std::setw(8) << b.id << std::right << " " << b.frames.size() << " of "
-                  << b.frames.size() + b.failed_keyframes.size() << " key-frames placed\n";
+    {
+        const auto placed = std::count_if(b.frames.begin(), b.frames.end(), [](const auto& f) { return f.keyframe; });
+        std::cout << "ball " << std::left << std::setw(8) << b.id << std::right << " " << placed << " of "
+                  << placed + (long)b.failed_keyframes.size() << " key-frames placed\n";
+    }
     std::cout << "wrote        " << o.output << " in " << seconds << " s\n";
+    for (const std::string& path : bvh_files)
+        std::cout << "wrote        " << path << "\n";
     return EXIT_OK;
 }
 

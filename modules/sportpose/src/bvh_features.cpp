@@ -26,6 +26,8 @@ const SkeletonProfile kProfiles[] = {
              "RightArm", "LeftForeArm", "RightForeArm", "LeftHand", "RightHand"}},
     {"daz", {"head", "lThigh", "rThigh", "lShin", "rShin", "lFoot", "rFoot", "lShldr", "rShldr", "lForeArm",
              "rForeArm", "lHand", "rHand"}},
+    {"sportpose", {"head", "l_hip", "r_hip", "l_knee", "r_knee", "l_ankle", "r_ankle", "l_shoulder", "r_shoulder",
+                   "l_elbow", "r_elbow", "l_wrist", "r_wrist"}},
     {"bandai", {"Head", "UpperLeg_L", "UpperLeg_R", "LowerLeg_L", "LowerLeg_R", "Foot_L", "Foot_R", "UpperArm_L",
                 "UpperArm_R", "LowerArm_L", "LowerArm_R", "Hand_L", "Hand_R"}},
 };
@@ -72,12 +74,15 @@ BvhFeatureMap bvhFeatureMap(const BvhClip& clip, double unit)
             continue;
         const BvhJoint& head = clip.joints[map.joints[FEATURE_HEAD]];
         map.head_uses_end_site = head.has_end_site && norm(head.end_site) > 0;
-        map.unit = unit > 0 ? unit : detectUnit(clip, map);
+        // Our own files put the head feature at the head joint's End Site and are always in centimetres.
+        const bool ours = std::string(p.skeleton) == "sportpose";
+        map.head_end_site_weight = ours ? 1.0 : 0.5;
+        map.unit = unit > 0 ? unit : (ours ? 0.01 : detectUnit(clip, map));
         return map;
     }
     CV_Error(cv::Error::StsBadArg,
              format("BVH %s: unknown skeleton (expected the joint names of CMU, CMU 131, CMU martial arts "
-                    "or Bandai-Namco files)", clip.name.c_str()));
+                    "Bandai-Namco or sportpose files)", clip.name.c_str()));
 }
 
 std::vector<Vec3d> bvhPosingFeatures(const BvhClip& clip, int frame, const BvhFeatureMap& map)
@@ -94,7 +99,8 @@ std::vector<Vec3d> bvhPosingFeatures(const BvhClip& clip, int frame, const BvhFe
     {
         const std::vector<Vec3d> ends = bvhEndSitePositions(clip, frame);
         const int h = map.joints[FEATURE_HEAD];
-        features[FEATURE_HEAD] = bvhToWorld(0.5 * (joints[h] + ends[h]), map.unit);
+        const double w = map.head_end_site_weight;
+        features[FEATURE_HEAD] = bvhToWorld((1 - w) * joints[h] + w * ends[h], map.unit);
     }
     features[FEATURE_PELVIS] = 0.5 * (features[FEATURE_L_HIP] + features[FEATURE_R_HIP]);
     return features;

@@ -119,6 +119,33 @@ std::vector<Vec4d> fullRotations(const BodyPose& pose)
     return q;
 }
 
+// True when the posing feature is a marked floor contact of the key-frame.
+bool isContact(const ReconstructionPlayerFrame& key, int feature)
+{
+    return (int)key.contacts.size() > feature && key.contacts[feature] != 0;
+}
+
+// Foot locking: the ankles that are contacts at both ends of the segment keep to the straight line between their
+// key positions; the IK puts the body around them, every other feature where the interpolated pose has it.
+BodyPose lockFeet(const ConstrainedIKSkeleton& skeleton, const ReconstructionPlayerFrame& a,
+                  const ReconstructionPlayerFrame& b, double t, const BodyPose& pose)
+{
+    static const int kAnkles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+    std::vector<Vec3d> targets;
+    for (int ankle : kAnkles)
+    {
+        if (!isContact(a, ankle) || !isContact(b, ankle))
+            continue;
+        if (targets.empty())
+            targets = posingFeatures(skeleton.getBody(), pose);
+        targets[ankle] = a.joints[ankle] + t * (b.joints[ankle] - a.joints[ankle]);
+    }
+    if (targets.empty())
+        return pose;
+    const std::vector<uchar> present(FEATURE_COUNT, 1);
+    return skeleton.solve(targets, present, pose);
+}
+
 class KeyframeInterpolatorImpl CV_FINAL : public KeyframeInterpolator
 {
 public:
@@ -171,7 +198,7 @@ public:
         for (const ReconstructionPlayerFrame& k : keyframes)
             rotations.push_back(fullRotations(k.pose));
         Ptr<ConstrainedIKSkeleton> skeleton;
-        if (params_.apply_constraints)
+        if (params_.apply_constraints || params_.foot_locking)
             skeleton = ConstrainedIKSkeleton::create(body);
         for (int frame = frame_range[0]; frame <= frame_range[1]; ++frame)
         {
@@ -200,8 +227,10 @@ public:
                 for (int j = 0; j < JOINT_COUNT; ++j)
                     pose.rotations[j] = smoothRotation(frames, i, p.t, [&](int k) { return rotations[k][j]; });
             }
-            if (skeleton)
+            if (params_.apply_constraints)
                 pose = skeleton->enforceConstraints(pose);
+            if (params_.foot_locking)
+                pose = lockFeet(*skeleton, keyframes[i], keyframes[i + 1], p.t, pose);
             f.frame = frame;
             f.keyframe = false;
             f.pose = pose;

@@ -1,15 +1,13 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // The reconstruction file (CONTRACT section 5): writer and validating reader.
 #include "precomp.hpp"
+#include "atomic_file.hpp"
 #include "json_node.hpp"
 
-#include <atomic>
-#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
 
-#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -137,6 +135,13 @@ ojson playerFrameJson(const ReconstructionPlayerFrame& f, const std::string& fie
     j["rotations"] = rotations;
     if (f.keyframe)
         j["reprojection_px"] = finite(f.reprojection_px, field + ".reprojection_px");
+    // An addition to CONTRACT 5: the contacts the scene marked, so a reader of the file needs no scene.
+    ojson contacts = ojson::array();
+    for (size_t i = 0; i < f.contacts.size() && i < (size_t)FEATURE_COUNT; ++i)
+        if (f.contacts[i])
+            contacts.push_back(posingFeatureName((int)i));
+    if (f.keyframe && !contacts.empty())
+        j["contacts"] = contacts;
     return j;
 }
 
@@ -346,6 +351,19 @@ private:
                 }
                 else
                     rf.reprojection_px = std::numeric_limits<double>::quiet_NaN();
+                const Node contacts = f["contacts"];
+                if (contacts.exists())
+                {
+                    rf.contacts.assign(FEATURE_COUNT, 0);
+                    const std::vector<String> names = contacts.strings();
+                    for (size_t c = 0; c < names.size(); ++c)
+                    {
+                        const int feature = posingFeatureIndex(names[c]);
+                        if (feature < 0)
+                            contacts.at(c).fail("\"" + names[c] + "\" is not one of the 14 key-point names");
+                        rf.contacts[feature] = 1;
+                    }
+                }
                 rp.frames.push_back(rf);
             }
             out_.players.push_back(rp);
@@ -424,26 +442,7 @@ void writeReconstruction(const String& path, const Reconstruction& reconstructio
 {
     // Everything that can fail on the content (a NaN) fails before a file is touched.
     const String text = formatReconstruction(reconstruction);
-    static std::atomic<int> counter(0);
-    const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            CV_Error(Error::StsError, path + ": cannot open a temporary file beside it for writing");
-        out << text;
-        out.flush();
-        if (!out)
-        {
-            out.close();
-            std::remove(tmp.c_str());
-            CV_Error(Error::StsError, path + ": write failed");
-        }
-    }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0)
-    {
-        std::remove(tmp.c_str());
-        CV_Error(Error::StsError, path + ": cannot rename the temporary file into place");
-    }
+    detail::writeFileAtomically(path, text);
 }
 
 Reconstruction parseReconstruction(const String& text, const String& name)

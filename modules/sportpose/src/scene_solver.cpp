@@ -45,6 +45,9 @@ ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCamera
             f.joints = k.features;
             f.pose = k.pose;
             f.reprojection_px = k.reprojection_px;
+            for (const ScenePlayerKeyframe& marked : player.keyframes)
+                if (marked.frame == k.frame && std::count(marked.contacts.begin(), marked.contacts.end(), 1) > 0)
+                    f.contacts = marked.contacts;
             out.frames.push_back(f);
         }
         return out;
@@ -188,6 +191,8 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
     KeyframeInterpolator::Params interpolation;
     interpolation.mode = scene.interpolation == Scene::INTERPOLATION_SMOOTH ? KeyframeInterpolator::INTERPOLATION_SMOOTH
                                                                            : KeyframeInterpolator::INTERPOLATION_LINEAR;
+    // Foot locking belongs to the scene's "smooth" choice: the "linear" default stays the paper's method.
+    interpolation.foot_locking = scene.interpolation == Scene::INTERPOLATION_SMOOTH;
     fillFrameRange(out, *KeyframeInterpolator::create(interpolation));
     return out;
 }

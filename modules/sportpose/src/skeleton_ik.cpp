@@ -112,8 +112,14 @@ public:
     BodyPose enforceConstraints(const BodyPose& pose) const CV_OVERRIDE
     {
         const BodyPose feasible = limits_.project(pose);
-        const std::vector<Vec3d> f = posingFeatures(body_, feasible);
-        return solve(f, noArray(), feasible);
+        // Most poses (an interpolated frame between two feasible key-frames) are above the floor once inside the
+        // limits; solving them again with their own features as targets would give them back, at the cost of a
+        // full solve.
+        const BodyKinematics kin = forwardKinematics(body_, feasible);
+        if (!params_.use_floor ||
+            std::all_of(kin.floor_points.begin(), kin.floor_points.end(), [](const Vec3d& p) { return p[2] >= 0; }))
+            return feasible;
+        return solve(kin.features, noArray(), feasible);
     }
 
     void write(FileStorage& fs) const CV_OVERRIDE

@@ -6,6 +6,9 @@
 
 #include <vector>
 
+#include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/reconstruction.hpp"
+
 namespace cv {
 namespace sportpose {
 
@@ -86,7 +89,9 @@ Recognised skeletons (by joint names; the first that matches):
 - "cmu": CMU cgspeed and cmuGolf (`LeftUpLeg, LeftLeg, LeftFoot, LeftArm, LeftForeArm, LeftHand, Head`): the hip
   is `LeftUpLeg`, the upper-leg joint's origin (the femoral head), not `LHipJoint` (which sits at the root);
 - "daz": CMU martial arts (`lThigh, lShin, lFoot, lShldr, lForeArm, lHand, head`);
-- "bandai": Bandai-Namco (`UpperLeg_L, LowerLeg_L, Foot_L, UpperArm_L, LowerArm_L, Hand_L, Head`).
+- "bandai": Bandai-Namco (`UpperLeg_L, LowerLeg_L, Foot_L, UpperArm_L, LowerArm_L, Hand_L, Head`);
+- "sportpose": what bvhFromPoses() writes, the kinematic model's own joints (`l_hip, l_knee, ..., head`), in
+  centimetres; its head feature is the head joint's End Site (the head centre), exactly as in the model.
 pelvis = midpoint of the two hip joints. head = the midpoint of the head joint and its End Site when that End
 Site is not at the joint (CMU: upper neck to the top of the skull, so the midpoint is the skull's centre);
 otherwise the head joint itself (Bandai, whose head End Site is zero; martial arts, whose head ends in eyes).
@@ -95,7 +100,8 @@ struct CV_EXPORTS BvhFeatureMap
 {
     String skeleton;             //!< "cmu-131", "cmu", "daz" or "bandai"
     std::vector<int> joints;     //!< FEATURE_COUNT BVH joint indices (for FEATURE_PELVIS: -1, midpoint of hips)
-    bool head_uses_end_site = false;  //!< true: head = midpoint of the head joint and its End Site
+    bool head_uses_end_site = false;  //!< true: head = a point between the head joint and its End Site
+    double head_end_site_weight = 0.5; //!< where between them, 0 the joint, 1 the End Site (1 for "sportpose")
     double unit = 0;             //!< metres per BVH unit
 };
 
@@ -111,6 +117,34 @@ CV_EXPORTS BvhFeatureMap bvhFeatureMap(const BvhClip& clip, double unit = 0);
 CV_EXPORTS std::vector<Vec3d> bvhPosingFeatures(const BvhClip& clip, int frame, const BvhFeatureMap& map);
 /** @brief The 14 posing features of every frame (world frame, metres); @p unit as in bvhFeatureMap(). */
 CV_EXPORTS std::vector<std::vector<Vec3d> > bvhClipFeatures(const BvhClip& clip, double unit = 0);
+
+/** @brief The kinematic model and its poses as a BVH clip (CONTRACT §7).
+
+The hierarchy is the model's (JOINT_PELVIS the ROOT, joints named by jointName(), End Sites at the head centre,
+the hand tips and the toes), with OFFSETs from @p body. Axes and units are BVH's usual ones: Y up, centimetres,
+BVH (x, y, z) = 100 · world (x, z, −y), so every joint frame is the model's turned by that change of axes. The
+ROOT has the channels `Xposition Yposition Zposition Yrotation Xrotation Zrotation` (heading first, so a player
+turning round never meets the Euler singularity), every other joint `Zrotation Yrotation Xrotation` (the middle
+angle, the twist about a limb at rest, stays well inside ±90°). One motion row per pose.
+@param body the body dimensions (the OFFSETs)
+@param poses one pose per frame (an empty `rotations` is the rest pose), at least one; every value finite
+@param frame_time seconds per frame (> 0), 1 / fps
+@param name the clip's name (BvhClip::name) */
+CV_EXPORTS BvhClip bvhFromPoses(const BodyDimensions& body, const std::vector<BodyPose>& poses, double frame_time,
+                                const String& name = "sportpose");
+/** @brief One reconstructed player as a BVH clip: bvhFromPoses() of its body and of the pose of every frame.
+@param player a player of a Reconstruction, with at least one frame
+@param fps the reconstruction's frames per second (> 0) */
+CV_EXPORTS BvhClip bvhFromPlayer(const ReconstructionPlayer& player, double fps);
+
+/** @brief The BVH text of a clip: HIERARCHY with every joint's OFFSET, CHANNELS and End Site, then MOTION.
+Any clip readBvh() returns can be written back; the joints must be in file order (a parent before its children,
+depth first) and the motion must be frames × channels CV_64F with finite values. Numbers are written with 6
+decimals (1e-6 cm, 1e-6 degrees). Throws cv::Exception (StsBadArg) naming the clip and the problem. */
+CV_EXPORTS String formatBvh(const BvhClip& clip);
+/** @brief Writes formatBvh() of @p clip to @p path: to a temporary file beside it, then renamed, so @p path is
+never left half-written. */
+CV_EXPORTS void writeBvh(const String& path, const BvhClip& clip);
 
 //! @}
 

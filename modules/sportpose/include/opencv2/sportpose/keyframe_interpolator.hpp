@@ -25,6 +25,13 @@ fx, fy, cx, cy are always linear. A player interpolates its root position, root 
 rotation; the kinematic constraints (joint limits, then the floor) are then applied again with
 ConstrainedIKSkeleton::enforceConstraints() and the joints recomputed from the result.
 
+Foot locking (beyond the paper, Params::foot_locking): where the same ankle is a floor contact
+(ReconstructionPlayerFrame::contacts) at two consecutive key-frames, the foot is planted in between. Its ankle
+moves on the straight segment between its two key positions, which is standing still when they coincide, instead
+of swinging along the arc that interpolated leg rotations draw; the pose is then solved again by
+ConstrainedIKSkeleton with every other posing feature where the interpolated pose put it, so the rest of the
+body keeps its motion and the leg bends to keep the foot down.
+
 Every method returns one entry per frame of @p frame_range, in frame order. A key-frame inside the range is copied
 as it is (`keyframe` = true); every other frame has `keyframe` = false (and, for players, `reprojection_px` =
 NaN). Before the first and after the last key-frame a track holds its end value. Key-frames outside the range
@@ -47,6 +54,7 @@ public:
         CV_WRAP Params() {}
         CV_PROP_RW int mode = INTERPOLATION_LINEAR;  //!< a Mode value
         CV_PROP_RW bool apply_constraints = true;    //!< put interpolated player poses back into the limits, floor
+        CV_PROP_RW bool foot_locking = false;        //!< plant an ankle that is a contact at both ends of a segment
     };
 
     /** @brief Creates an interpolator.

@@ -32,6 +32,9 @@ struct CV_EXPORTS_W_SIMPLE ReconstructionPlayerFrame
     CV_PROP_RW std::vector<Vec3d> joints;    //!< FEATURE_COUNT posing features, world, metres
     CV_PROP_RW BodyPose pose;                //!< root and local joint rotations
     CV_PROP_RW double reprojection_px = 0;   //!< key-frames: mean marked-to-reprojected distance; else NaN
+    /** Key-frames: FEATURE_COUNT flags, 1 where the scene marks the key-point touching the floor (the scene's
+    `contacts`); empty when none is marked. The interpolator's foot locking reads it. */
+    CV_PROP_RW std::vector<uchar> contacts;
 };
 
 //! @brief A player in a reconstruction.
