@@ -85,6 +85,12 @@ Reconstruction makeReconstruction(std::mt19937& rng)
             for (int j = 0; j < JOINT_COUNT; ++j)
                 frame.pose.rotations.push_back(randomQuaternion(rng));
             frame.reprojection_px = frame.keyframe ? 3 * u(rng) : std::numeric_limits<double>::quiet_NaN();
+            if (f == 30)  // marked contacts travel with the key-frame
+            {
+                frame.contacts.assign(FEATURE_COUNT, 0);
+                frame.contacts[FEATURE_R_ANKLE] = 1;
+                frame.contacts[FEATURE_L_WRIST] = 1;
+            }
             player.frames.push_back(frame);
         }
         if (p == 1)
@@ -148,6 +154,7 @@ void expectEqual(const Reconstruction& a, const Reconstruction& b)
             EXPECT_EQ(fa.pose.root_position, fb.pose.root_position);
             for (int j = 0; j < JOINT_COUNT; ++j)
                 EXPECT_EQ(fa.pose.rotation(j), fb.pose.rotation(j)) << jointName(j);
+            EXPECT_EQ(fa.contacts, fb.contacts);
             if (fa.keyframe)
                 EXPECT_EQ(fa.reprojection_px, fb.reprojection_px);
             else
