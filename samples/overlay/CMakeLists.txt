@@ -1,0 +1,63 @@
+# sportpose_overlay (CONTRACT §6): the libav sample, built from samples/sportpose_overlay.cpp and the pieces here.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBAV IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+if(NOT LIBAV_FOUND)
+  message(WARNING "libavformat/libavcodec/libavutil/libswscale not found: sportpose_overlay is not built")
+  return()
+endif()
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+
+add_executable(sportpose_overlay
+  ${CMAKE_CURRENT_SOURCE_DIR}/../sportpose_overlay.cpp
+  clipped_projection.cpp
+  interrupt.cpp
+  overlay_error.cpp
+  overlay_options.cpp
+  overlay_painter.cpp
+  progress_bar.cpp
+  video_input.cpp
+  video_output.cpp
+  yuv_canvas.cpp)
+target_link_libraries(sportpose_overlay PRIVATE opencv_sportpose opencv_imgproc PkgConfig::LIBAV)
+install(TARGETS sportpose_overlay RUNTIME DESTINATION bin)
+
+# Test and benchmark helpers: a synthetic reconstruction and scene that match a generated clip, and a checker
+# that decodes an overlay output and compares it with its input.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(sportpose_overlay_fixture test/overlay_fixture.cpp)
+target_link_libraries(sportpose_overlay_fixture PRIVATE opencv_sportpose nlohmann_json::nlohmann_json)
+add_executable(sportpose_overlay_check test/overlay_check.cpp clipped_projection.cpp)
+target_link_libraries(sportpose_overlay_check PRIVATE opencv_sportpose opencv_imgproc opencv_imgcodecs PkgConfig::LIBAV)
+
+if(SPORTPOSE_BUILD_TESTS)
+  # This folder is added before the top level's enable_testing(): enable it here too so that add_test counts.
+  enable_testing()
+  # ctest reaches this folder's tests only through samples/CTestTestfile.cmake, which exists only when samples/
+  # enables testing itself; until it does, the top level includes them directly (never both).
+  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/overlay_tests.cmake
+       "if(NOT EXISTS \"${CMAKE_BINARY_DIR}/samples/CTestTestfile.cmake\")\n"
+       "  include(\"${CMAKE_CURRENT_BINARY_DIR}/CTestTestfile.cmake\")\n"
+       "endif()\n")
+  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES
+               ${CMAKE_CURRENT_BINARY_DIR}/overlay_tests.cmake)
+  find_program(SPORTPOSE_FFMPEG ffmpeg)
+  if(NOT SPORTPOSE_FFMPEG)
+    message(WARNING "ffmpeg not found: the Sportpose_Overlay tests are not added")
+    return()
+  endif()
+  set(work ${CMAKE_CURRENT_BINARY_DIR}/overlay_test)
+  set(script ${CMAKE_CURRENT_SOURCE_DIR}/test/overlay_test.sh)
+  set(env "OVERLAY=$<TARGET_FILE:sportpose_overlay>" "FIXTURE=$<TARGET_FILE:sportpose_overlay_fixture>"
+          "CHECK=$<TARGET_FILE:sportpose_overlay_check>" "FFMPEG=${SPORTPOSE_FFMPEG}" "WORK=${work}")
+  foreach(name IN ITEMS setup drawsAndKeepsFramesAudioAndTimestamps drawsSceneMarks missingVideoIsAnError sizeMismatchIsAnError corruptVideoIsAnError
+                        badReconstructionIsAnError badUsageIsAnError truncatedVideoGivesAShorterValidFile
+                        interruptGivesAShorterValidFile)
+    add_test(NAME Sportpose_Overlay.${name} COMMAND sh ${script} ${name})
+    set_tests_properties(Sportpose_Overlay.${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+    if(name STREQUAL "setup")
+      set_tests_properties(Sportpose_Overlay.${name} PROPERTIES FIXTURES_SETUP sportpose_overlay_clips)
+    else()
+      set_tests_properties(Sportpose_Overlay.${name} PROPERTIES FIXTURES_REQUIRED sportpose_overlay_clips)
+    endif()
+  endforeach()
+endif()
