@@ -61,7 +61,8 @@ const char* kUsage =
     "                         \"focal_error_pct\" (|mean key-frame focal / true - 1|), \"seconds\" (parsing and\n"
     "                         solving the scene), and diagnostics: keyframe_/inbetween_ figures, per-joint\n"
     "                         root-relative errors, errors along and across the line of sight, trunk rotation\n"
-    "                         errors and flips (> 30 degrees), focal_px, stature_m, the set-up}\n\n"
+    "                         errors, key-frames off by > 30 degrees and planar trunk flips, focal_px,\n"
+    "                         stature_m, the set-up}\n\n"
     "exit codes: 0 success, 2 bad usage or input (also a clip that does not fit in the view), 3 unsolvable\n";
 
 struct Options
@@ -189,7 +190,8 @@ void printSummary(const Options& o, const MocapScene& ms, const nlohmann::json& 
     std::cout << "camera fit   focal " << num("focal_px") << " px (" << num("focal_error_pct") << " % off)\n";
     std::cout << "trunk        rotation error median " << num("trunk_rotation_error_deg_median") << " deg, max "
               << num("trunk_rotation_error_deg_max") << " deg, " << j["trunk_flip_keyframes"]
-              << " key-frames off by more than 30 deg\n";
+              << " key-frames off by more than 30 deg, " << j["trunk_planar_flip_keyframes"]
+              << " with the planar ambiguity's other branch\n";
     std::cout << "per joint    root-relative mm:";
     for (int i = 1; i < cv::sportpose::FEATURE_COUNT; ++i)
     {

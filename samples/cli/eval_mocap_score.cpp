@@ -56,6 +56,25 @@ double trunkRotationDeg(const std::vector<Vec3d>& predicted, const std::vector<V
     return std::acos(c) * 180 / CV_PI;
 }
 
+// The trunk's forward direction: (l_hip - r_hip) x (shoulder midpoint - pelvis) points where
+// the chest faces (facing +Y with Z up: (-X) x Z = +Y).
+Vec3d trunkForward(const std::vector<Vec3d>& p)
+{
+    const Vec3d up = 0.5 * (p[FEATURE_L_SHOULDER] + p[FEATURE_R_SHOULDER]) - p[FEATURE_PELVIS];
+    return normalize((p[FEATURE_L_HIP] - p[FEATURE_R_HIP]).cross(up));
+}
+
+/* The planar ambiguity of a trunk seen from afar (the two solutions IPPE gives): the trunk's forward direction keeps
+its component along the line of sight and reverses the component across it. A key-frame counts as flipped when
+those across components, both clearly there (> sin 15 deg), point more than 90 degrees apart. */
+bool trunkPlanarFlip(const std::vector<Vec3d>& predicted, const std::vector<Vec3d>& truth, const Vec3d& sight)
+{
+    const Vec3d fp = trunkForward(predicted), ft = trunkForward(truth);
+    const Vec3d lp = fp - fp.dot(sight) * sight, lt = ft - ft.dot(sight) * sight;
+    const double min_lateral = std::sin(15 * CV_PI / 180);
+    return norm(lp) > min_lateral && norm(lt) > min_lateral && lp.dot(lt) < 0;
+}
+
 const int kBones[][2] = {{FEATURE_L_HIP, FEATURE_L_KNEE},       {FEATURE_R_HIP, FEATURE_R_KNEE},
                          {FEATURE_L_KNEE, FEATURE_L_ANKLE},     {FEATURE_R_KNEE, FEATURE_R_ANKLE},
                          {FEATURE_L_SHOULDER, FEATURE_L_ELBOW}, {FEATURE_R_SHOULDER, FEATURE_R_ELBOW},
@@ -81,7 +100,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     const Vec3d C = ms.camera.position();
     Sums all, key, between;
     std::vector<double> trunk_deg;
-    int trunk_flips = 0, missing = 0;
+    int trunk_flips = 0, planar_flips = 0, missing = 0;
     double bone_truth[9] = {0}, bone_fit[9] = {0};
     int bone_fit_n = 0;
     for (size_t f = 0; f < ms.truth.size(); ++f)
@@ -131,6 +150,8 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
             trunk_deg.push_back(trunkRotationDeg(p, t));
             if (trunk_deg.back() > 30)
                 ++trunk_flips;
+            if (trunkPlanarFlip(p, t, normalize(t[FEATURE_PELVIS] - C)))
+                ++planar_flips;
             for (int b = 0; b < 9; ++b)
                 bone_fit[b] += norm(p[kBones[b][0]] - p[kBones[b][1]]);
             ++bone_fit_n;
@@ -195,6 +216,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
         trunk_deg.empty() ? json() : json(trunk_deg[trunk_deg.size() / 2]);
     j["trunk_rotation_error_deg_max"] = trunk_deg.empty() ? json() : json(trunk_deg.back());
     j["trunk_flip_keyframes"] = trunk_flips;  // key-frames whose trunk is more than 30 degrees off
+    j["trunk_planar_flip_keyframes"] = planar_flips;  // of those counted, the planar (IPPE) ambiguity taken wrongly
     j["reprojection_px_mean"] = reproj_n ? json(reproj / reproj_n) : json();
     j["failed_keyframes"] = player.failed_keyframes;
     j["unscored_frames"] = missing;
