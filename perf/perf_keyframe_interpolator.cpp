@@ -42,6 +42,7 @@ std::vector<ReconstructionPlayerFrame> keyframes(const BodyDimensions& body)
             }
             f.pose.setRotation(j, l.compose(c));
         }
+        f.pose = limits.project(f.pose);  // the clavicles' and shoulders' limits are not boxes in these coordinates
         f.pose.root_position = Vec3d(0.4 * k, 0.3 * std::sin(0.7 * k), f.pose.root_position[2]);
         double lowest = 1e9;
         for (const Vec3d& p : forwardKinematics(body, f.pose).floor_points)

@@ -130,19 +130,24 @@ bool isContact(const ReconstructionPlayerFrame& key, int feature)
 BodyPose lockFeet(const ConstrainedIKSkeleton& skeleton, const ReconstructionPlayerFrame& a,
                   const ReconstructionPlayerFrame& b, double t, const BodyPose& pose)
 {
-    static const int kAnkles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+    static const int kLegs[2][2] = {{FEATURE_L_KNEE, FEATURE_L_ANKLE}, {FEATURE_R_KNEE, FEATURE_R_ANKLE}};
     std::vector<Vec3d> targets;
-    for (int ankle : kAnkles)
+    // Only the hips and the locked legs are targets: the rest of the body is missing from the solve and so keeps
+    // the interpolated pose exactly, and the hips (already where the targets are) hold the trunk still.
+    std::vector<uchar> present(FEATURE_COUNT, 0);
+    for (const auto& leg : kLegs)
     {
+        const int knee = leg[0], ankle = leg[1];
         if (!isContact(a, ankle) || !isContact(b, ankle))
             continue;
         if (targets.empty())
             targets = posingFeatures(skeleton.getBody(), pose);
         targets[ankle] = a.joints[ankle] + t * (b.joints[ankle] - a.joints[ankle]);
+        present[knee] = present[ankle] = 1;
     }
     if (targets.empty())
         return pose;
-    const std::vector<uchar> present(FEATURE_COUNT, 1);
+    present[FEATURE_L_HIP] = present[FEATURE_R_HIP] = 1;
     return skeleton.solve(targets, present, pose);
 }
 

@@ -112,14 +112,32 @@ public:
     BodyPose enforceConstraints(const BodyPose& pose) const CV_OVERRIDE
     {
         const BodyPose feasible = limits_.project(pose);
-        // Most poses (an interpolated frame between two feasible key-frames) are above the floor once inside the
-        // limits; solving them again with their own features as targets would give them back, at the cost of a
-        // full solve.
-        const BodyKinematics kin = forwardKinematics(body_, feasible);
-        if (!params_.use_floor ||
-            std::all_of(kin.floor_points.begin(), kin.floor_points.end(), [](const Vec3d& p) { return p[2] >= 0; }))
+        if (!params_.use_floor)
             return feasible;
-        return solve(kin.features, noArray(), feasible);
+        PoseQ q = toPoseQ(feasible);
+        Kin kin;
+        forward(table_, q, kin);
+        if (lowestPoint(table_, kin, 0, JOINT_COUNT - 1) >= 0)
+            return feasible;
+        // What solve() does with the pose's own features as targets, without solving the trunk again: inside the
+        // limits it already matches its own features, and a trunk solve from a pose whose limbs imply infeasible
+        // roots may slide the trunk away (by decimetres, in milliseconds) instead of giving the pose back.
+        Targets targets;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            targets.has[f] = true;
+            targets.p[f] = featurePosition(table_, kin, f);
+        }
+        const IKModel model{table_, limits_.joints, params_};
+        liftTrunkAboveFloor(q, kin);
+        for (const LimbChain& limb : kLimbs)
+            if (lowestPoint(table_, kin, limb.root, limb.end) < 0)  // only the limbs through the floor move
+            {
+                solveLimb(model, limb, targets, q, kin);
+                forward(table_, q, kin);
+            }
+        liftBodyAboveFloor(q, kin);
+        return fromPoseQ(q);
     }
 
     void write(FileStorage& fs) const CV_OVERRIDE
@@ -172,31 +190,40 @@ private:
         // Chain 1, the trunk (rules 1-3).
         solveTrunk(model, targets, pose, kin);
         if (params_.use_floor)
-        {
-            // A trunk below the floor lifts the whole body (the pelvis feature corrected).
-            double lowest = std::numeric_limits<double>::infinity();
-            const int trunk_ranges[][2] = {{JOINT_PELVIS, JOINT_L_SHOULDER}, {JOINT_R_CLAVICLE, JOINT_R_SHOULDER},
-                                           {JOINT_L_HIP, JOINT_L_HIP}, {JOINT_R_HIP, JOINT_R_HIP}};
-            for (const auto& r : trunk_ranges)
-                lowest = std::min(lowest, lowestPoint(table_, kin, r[0], r[1]));
-            if (lowest < 0)
-            {
-                pose.root.z() += -lowest;
-                forward(table_, pose, kin);
-            }
-        }
+            liftTrunkAboveFloor(pose, kin);
         // Chains 2-5 (rules 4-5): left leg, left arm, right leg, right arm.
         for (const LimbChain& limb : kLimbs)
             solveLimb(model, limb, targets, pose, kin);
         forward(table_, pose, kin);
         if (params_.use_floor)
-        {
-            // Whatever is still below the floor (a limb that could not be raised enough) lifts the body.
-            const double lowest = lowestPoint(table_, kin, 0, JOINT_COUNT - 1);
-            if (lowest < 0)
-                pose.root.z() += -lowest;
-        }
+            liftBodyAboveFloor(pose, kin);
         return fromPoseQ(pose);
+    }
+
+    // A trunk below the floor lifts the whole body (the pelvis feature corrected).
+    void liftTrunkAboveFloor(PoseQ& pose, Kin& kin) const
+    {
+        double lowest = std::numeric_limits<double>::infinity();
+        const int trunk_ranges[][2] = {{JOINT_PELVIS, JOINT_L_SHOULDER}, {JOINT_R_CLAVICLE, JOINT_R_SHOULDER},
+                                       {JOINT_L_HIP, JOINT_L_HIP}, {JOINT_R_HIP, JOINT_R_HIP}};
+        for (const auto& r : trunk_ranges)
+            lowest = std::min(lowest, lowestPoint(table_, kin, r[0], r[1]));
+        if (lowest < 0)
+        {
+            pose.root.z() += -lowest;
+            forward(table_, pose, kin);
+        }
+    }
+
+    // Whatever is still below the floor (a limb that could not be raised enough) lifts the body.
+    void liftBodyAboveFloor(PoseQ& pose, Kin& kin) const
+    {
+        const double lowest = lowestPoint(table_, kin, 0, JOINT_COUNT - 1);
+        if (lowest < 0)
+        {
+            pose.root.z() += -lowest;
+            forward(table_, pose, kin);
+        }
     }
 
     BodyDimensions body_;
