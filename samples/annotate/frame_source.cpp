@@ -1,0 +1,50 @@
+// This file is part of sportpose. Frames through cv::VideoCapture (see frame_source.hpp).
+#include "frame_source.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace sportpose_annotate {
+
+FrameSource::FrameSource(const std::string& path) : path_(path)
+{
+    if (!capture_.open(path) || !capture_.read(frame_) || frame_.empty())
+        throw std::runtime_error(path + ": cannot read it as a video, an image sequence or an image");
+    current_ = 0;
+    next_ = 1;
+    size_ = frame_.size();
+    const double count = capture_.get(cv::CAP_PROP_FRAME_COUNT);
+    frame_count_ = std::isfinite(count) && count >= 1 ? static_cast<int>(count) : 1;
+    const double fps = capture_.get(cv::CAP_PROP_FPS);
+    if (std::isfinite(fps) && fps > 0 && fps < 1000)
+        fps_ = fps;
+}
+
+const cv::Mat& FrameSource::frame(int index, std::string* error)
+{
+    if (index == current_)
+        return frame_;
+    cv::Mat f;
+    // Reading on is much cheaper than seeking (which decodes from the previous key-frame of the codec).
+    if (index != next_)
+        capture_.set(cv::CAP_PROP_POS_FRAMES, index);
+    const bool ok = capture_.read(f) && !f.empty();
+    next_ = index + 1;
+    current_ = index;
+    if (!ok || f.size() != size_)
+    {
+        frame_ = cv::Mat(size_, CV_8UC3, cv::Scalar(64, 64, 64));
+        if (error)
+            *error = path_ + ": cannot decode frame " + std::to_string(index);
+        next_ = -1;
+    }
+    else
+    {
+        frame_ = f;
+        if (error)
+            error->clear();
+    }
+    return frame_;
+}
+
+}  // namespace sportpose_annotate
