@@ -523,6 +523,49 @@ TEST(Sportpose_ConstrainedIK, enforceConstraintsRepairsAnyPose)
     EXPECT_LT(maxFeatureError(posingFeatures(body, same), posingFeatures(body, ok)), 1e-9);
 }
 
+// Bug fixed in session 2: a feasible pose a little below the floor had its trunk solved again from its own
+// features, which could slide the trunk by decimetres (and took milliseconds). Only the limbs through the floor
+// may move, and then upwards, never the trunk more than the lift.
+TEST(Sportpose_ConstrainedIK, enforceConstraintsMovesOnlyTheLimbsThroughTheFloor)
+{
+    const BodyDimensions body;
+    const JointLimits limits;
+    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits);
+    std::mt19937 rng(81);
+    const int trunk[] = {FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_L_SHOULDER,
+                         FEATURE_R_SHOULDER};
+    std::uniform_real_distribution<double> u(-0.6, 0.6);
+    for (int i = 0; i < 100; ++i)
+    {
+        SCOPED_TRACE(i);
+        // Clavicles and limbs anywhere in a box of their swing-twist coordinates, then projected: arms raised or
+        // crossed whose shoulders sit at the edge of what the trunk allows.
+        BodyPose pose = BodyPose::rest(body);
+        for (int j = JOINT_L_CLAVICLE; j < JOINT_COUNT; ++j)
+        {
+            const JointLimit& l = limits.joints[j];
+            Vec3d c(0, 0, 0.5 * (l.twist[0] + l.twist[1]) + 0.5 * u(rng) * (l.twist[1] - l.twist[0]));
+            if (l.type != JointLimit::HINGE)
+                c = Vec3d((u(rng) > 0 ? l.swing1[1] : -l.swing1[0]) * std::abs(u(rng)),
+                          (u(rng) > 0 ? l.swing2[1] : -l.swing2[0]) * std::abs(u(rng)), c[2]);
+            pose.setRotation(j, l.compose(c));
+        }
+        pose = limits.project(pose);
+        pose.root_position[2] -= lowest(body, pose) + 0.02;  // 2 cm through the floor
+        const std::vector<Vec3d> before = posingFeatures(body, pose);
+        const BodyPose fixed = ik->enforceConstraints(pose);
+        EXPECT_TRUE(limits.isFeasible(fixed));
+        EXPECT_GE(lowest(body, fixed), -1e-9);
+        const std::vector<Vec3d> after = posingFeatures(body, fixed);
+        const Vec3d lift = after[FEATURE_PELVIS] - before[FEATURE_PELVIS];
+        EXPECT_LT(std::abs(lift[0]) + std::abs(lift[1]), 1e-9);  // the trunk moves straight up if at all
+        EXPECT_GE(lift[2], -1e-9);
+        EXPECT_LE(lift[2], 0.02 + 1e-9);
+        for (int f : trunk)
+            EXPECT_LT(norm(after[f] - before[f] - lift), 1e-9) << posingFeatureName(f);
+    }
+}
+
 TEST(Sportpose_ConstrainedIK, namedFeaturesAndBadInput)
 {
     const BodyDimensions body;
