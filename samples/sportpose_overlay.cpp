@@ -111,7 +111,7 @@ int run(const OverlayOptions& options)
             output.writeAudio(packet.get());
             continue;
         }
-        if (painter.draws(frames))
+        if (options.draw && painter.draws(frames))
         {
             // Decoded frames are shared with the decoder's reference pictures: draw on a copy.
             if (av_frame_make_writable(frame.get()) < 0)

@@ -12,7 +12,7 @@ std::string overlayUsage()
 {
     return "usage: sportpose_overlay -i INPUT_VIDEO -r RECON [-s SCENE] -o OUTPUT.mp4\n"
            "                         [--codec libx264] [--preset veryfast] [--crf 20] [--threads N]\n"
-           "                         [--grid-margin M] [--quiet] [--verbose]\n"
+           "                         [--grid-margin M] [--no-draw] [--quiet] [--verbose]\n"
            "\n"
            "Draws a reconstruction (`sportpose fit`) on its video and encodes the result as MP4 (H.264):\n"
            "for every frame of the reconstruction's frame range, the floor rectangle and a 1 m floor grid, every\n"
@@ -30,6 +30,7 @@ std::string overlayUsage()
            "  --crf X            constant rate factor (default 20)\n"
            "  --threads N        decoder and encoder threads, 0 = automatic (default 0)\n"
            "  --grid-margin M    metres the grid reaches beyond the floor rectangle (default 5)\n"
+           "  --no-draw          draw nothing: a plain transcode, to measure what the drawing costs\n"
            "  --quiet            no progress bar on stderr\n"
            "  --verbose          also show libav's own messages\n"
            "  --help             this text\n"
@@ -95,6 +96,8 @@ OverlayOptions parseOverlayOptions(const std::vector<std::string>& words)
             if (o.grid_margin < 0 || o.grid_margin > 1000)
                 throw OverlayError("--grid-margin: must be within [0, 1000] metres");
         }
+        else if (w == "--no-draw")
+            o.draw = false;
         else if (w == "--quiet")
             o.quiet = true;
         else if (w == "--verbose")

@@ -19,6 +19,7 @@ struct OverlayOptions
     double crf = 20;                 //!< --crf: constant rate factor
     int threads = 0;                 //!< --threads: codec threads, 0 = as many as libav chooses
     double grid_margin = 5;          //!< --grid-margin: metres the floor grid reaches beyond the rectangle
+    bool draw = true;                //!< --no-draw: pass every frame through (measures the codecs alone)
     bool quiet = false;              //!< --quiet: no progress bar
     bool verbose = false;            //!< --verbose: libav's own warnings on stderr
     bool help = false;               //!< --help

@@ -35,27 +35,12 @@ inline void discSpan(cv::Point2d c, double r, double y, double& lo, double& hi)
     hi = std::max(hi, c.x + w);
 }
 
-// The x interval where lo_v <= k * x + m <= hi_v, intersected into [lo, hi] (k may be ~0).
-inline void slab(double k, double m, double lo_v, double hi_v, double& lo, double& hi)
-{
-    if (std::abs(k) < 1e-12)
-    {
-        if (m < lo_v || m > hi_v)
-            lo = kInf, hi = -kInf;
-        return;
-    }
-    double a = (lo_v - m) / k, b = (hi_v - m) / k;
-    if (a > b)
-        std::swap(a, b);
-    lo = std::max(lo, a);
-    hi = std::min(hi, b);
-}
-
 //! A segment with round ends: every sample within `half` of the segment is covered.
 struct Capsule
 {
     cv::Point2d a, b, d;  // ends and unit direction
     double length, half, outer, peak;
+    double inv_dx, inv_dy;  // 1 / d.x, 1 / d.y (when not ~0)
 
     Capsule(cv::Point2d a_, cv::Point2d b_, double half_width) : a(a_), b(b_), half(half_width)
     {
@@ -64,6 +49,8 @@ struct Capsule
         d = length > 1e-12 ? ab * (1.0 / length) : cv::Point2d(1, 0);
         outer = half + 0.5;
         peak = std::min(1.0, 2 * half);
+        inv_dx = std::abs(d.x) > 1e-9 ? 1.0 / d.x : 0.0;
+        inv_dy = std::abs(d.y) > 1e-9 ? 1.0 / d.y : 0.0;
     }
     Capsule chroma() const { return Capsule(toChroma(a), toChroma(b), 0.5 * half); }
     void rows(double& y0, double& y1) const
@@ -76,21 +63,53 @@ struct Capsule
         lo = kInf, hi = -kInf;
         discSpan(a, outer, y, lo, hi);
         discSpan(b, outer, y, lo, hi);
-        // The straight part: |n . (p - a)| <= outer and 0 <= d . (p - a) <= length, with n = (-d.y, d.x).
-        double l = -kInf, h = kInf;
+        // The straight part: |s| <= outer and 0 <= t <= length, with t = d . (p - a) and s = n . (p - a),
+        // n = (-d.y, d.x); both linear in x along the row, so their bounds are a multiplication away (this runs
+        // once per row of every line: divisions here would cost more than the pixels).
         const double ry = y - a.y;
-        slab(-d.y, d.x * ry - (-d.y) * a.x, -outer, outer, l, h);
-        slab(d.x, d.y * ry - d.x * a.x, 0.0, length, l, h);
+        double l = -kInf, h = kInf;
+        if (std::abs(d.y) > 1e-9)
+        {
+            double x0 = (d.x * ry - outer) * inv_dy, x1 = (d.x * ry + outer) * inv_dy;
+            if (x0 > x1)
+                std::swap(x0, x1);
+            l = x0, h = x1;
+        }
+        else if (std::abs(d.x * ry) > outer)
+            return lo <= hi;
+        if (std::abs(d.x) > 1e-9)
+        {
+            double x0 = -d.y * ry * inv_dx, x1 = (length - d.y * ry) * inv_dx;
+            if (x0 > x1)
+                std::swap(x0, x1);
+            l = std::max(l, x0), h = std::min(h, x1);
+        }
+        else if (d.y * ry < 0 || d.y * ry > length)
+            return lo <= hi;
         if (l <= h)
-            lo = std::min(lo, l), hi = std::max(hi, h);
+            lo = std::min(lo, a.x + l), hi = std::max(hi, a.x + h);
         return lo <= hi;
     }
-    double coverage(double x, double y) const
+    // The samples x0..x1 of row y, walking the segment's frame (t along it, s across it) incrementally: only the
+    // round ends need a square root.
+    template <class Blend>
+    void scan(int y, int x0, int x1, Blend& blend) const
     {
-        const double px = x - a.x, py = y - a.y;
-        const double t = std::min(length, std::max(0.0, px * d.x + py * d.y));
-        const double qx = px - t * d.x, qy = py - t * d.y;
-        return ramp(outer - std::sqrt(qx * qx + qy * qy), peak);
+        const double px = x0 - a.x, py = y - a.y;
+        double t = px * d.x + py * d.y, s = -px * d.y + py * d.x;
+        for (int x = x0; x <= x1; ++x, t += d.x, s -= d.y)
+        {
+            double distance;
+            if (t < 0)
+                distance = std::sqrt(t * t + s * s);
+            else if (t > length)
+                distance = std::sqrt((t - length) * (t - length) + s * s);
+            else
+                distance = std::abs(s);
+            const double c = ramp(outer - distance, peak);
+            if (c > 0)
+                blend(x, y, c);
+        }
     }
 };
 
@@ -118,6 +137,16 @@ struct Round
         lo = kInf, hi = -kInf;
         discSpan(c, outer, y, lo, hi);
         return lo <= hi;
+    }
+    template <class Blend>
+    void scan(int y, int x0, int x1, Blend& blend) const
+    {
+        for (int x = x0; x <= x1; ++x)
+        {
+            const double c = coverage(x, y);
+            if (c > 0)
+                blend(x, y, c);
+        }
     }
     double coverage(double x, double y) const
     {
@@ -151,6 +180,16 @@ struct Box
         hi = p1.x + 0.5;
         return true;
     }
+    template <class Blend>
+    void scan(int y, int x0, int x1, Blend& blend) const
+    {
+        for (int x = x0; x <= x1; ++x)
+        {
+            const double c = coverage(x, y);
+            if (c > 0)
+                blend(x, y, c);
+        }
+    }
     double coverage(double x, double y) const
     {
         const double cx = std::min(1.0, std::max(0.0, std::min(x - p0.x, p1.x - x) + 0.5));
@@ -174,12 +213,7 @@ void rasterise(const Shape& s, int w, int h, Blend blend)
         if (!s.span(y, lo, hi) || !(lo <= hi))
             continue;
         const int x0 = (int)std::ceil(std::max(0.0, lo)), x1 = (int)std::floor(std::min(w - 1.0, hi));
-        for (int x = x0; x <= x1; ++x)
-        {
-            const double c = s.coverage(x, y);
-            if (c > 0)
-                blend(x, y, c);
-        }
+        s.scan(y, x0, x1, blend);
     }
 }
 
@@ -229,12 +263,13 @@ YuvColor YuvCanvas::color(int r, int g, int b) const
 template <class Shape>
 void YuvCanvas::fill(const Shape& luma, const Shape& chroma, const YuvColor& color, double opacity)
 {
+    const double scale = 256 * opacity;  // coverage to an 8-bit alpha in one multiplication
     rasterise(luma, y_.width, y_.height, [&](int x, int y, double c) {
         uint8_t& p = y_.data[(size_t)y * y_.stride + x];
-        p = mix(p, color.y, alpha256(c, opacity));
+        p = mix(p, color.y, (int)(c * scale + 0.5));
     });
     rasterise(chroma, u_.width, u_.height, [&](int x, int y, double c) {
-        const int a = alpha256(c, opacity);
+        const int a = (int)(c * scale + 0.5);
         uint8_t& pu = u_.data[(size_t)y * u_.stride + x];
         uint8_t& pv = v_.data[(size_t)y * v_.stride + x];
         pu = mix(pu, color.u, a);
