@@ -20,6 +20,7 @@
 #include "frame_view.hpp"
 #include "live_fit.hpp"
 #include "replay.hpp"
+#include "scene_writer.hpp"
 #include "session.hpp"
 #include "synthetic_scene.hpp"
 
@@ -33,7 +34,8 @@ const char* kUsage =
     "usage: sportpose_annotate VIDEO [-s SCENE] [-o OUT] [--recon RECON] [--autosave-seconds N]\n"
     "                          [--full-fit background|sync|save] [--replay EVENTS.json]\n"
     "                          [--screenshot FILE] [--screenshot-3d FILE]\n"
-    "       sportpose_annotate --measure-fit SCENE|synthetic:N [--repeat R] [--no-full]\n\n"
+    "       sportpose_annotate --measure-fit SCENE|synthetic:N [--repeat R] [--no-full]\n"
+    "       sportpose_annotate --synthetic-scene N FILE\n\n"
     "Marks a clip for `sportpose fit` and shows the fit live: the floor rectangle, the players' 14 key-points\n"
     "(CONTRACT order, occluded ones skipped), depth hints and floor contacts, balls. After every change the scene\n"
     "is solved again and drawn on the frame (skeleton, residual per point, 1.8 m height-check poles); a second\n"
@@ -54,7 +56,9 @@ const char* kUsage =
     "  --screenshot-3d FILE  after a replay: write the 3D view as an image\n"
     "  --measure-fit SCENE   no window: time the live fit of SCENE (or of a synthetic scene of N player\n"
     "                        key-frames) R times (default 10), each after moving one key-point, then the full\n"
-    "                        solve once (not with --no-full), and print the figures\n\n"
+    "                        solve once (not with --no-full), and print the figures\n"
+    "  --synthetic-scene N FILE  write the synthetic scene of --measure-fit synthetic:N (1280x720, frames\n"
+    "                        0..5N-1, a 20 x 10 m floor, one walking player, a ball) to FILE\n\n"
     "Environment: SPORTPOSE_ANNOTATE_TRACE=1 prints every mouse and key event of the window on stderr.\n\n"
     "exit codes: 0 done, 2 bad arguments or unreadable input\n";
 
@@ -64,6 +68,8 @@ struct Options
     double autosave_seconds = 60;
     int repeat = 10;
     bool recon_given = false, measure_full = true;
+    std::string synthetic_out;  // --synthetic-scene N FILE
+    int synthetic_keyframes = 0;
     std::string full_fit;  // background, sync or save; empty: background in the window, save in a replay
 };
 
@@ -121,6 +127,14 @@ Options parseOptions(int argc, char** argv)
             o.screenshot_3d = value();
         else if (a == "--measure-fit")
             o.measure = value();
+        else if (a == "--synthetic-scene")
+        {
+            const double n = parseNumber(a, value());
+            if (n < 1 || n > 1000 || n != std::floor(n))
+                throw UsageError("--synthetic-scene needs N from 1 to 1000");
+            o.synthetic_keyframes = static_cast<int>(n);
+            o.synthetic_out = value();
+        }
         else if (a == "--no-full")
             o.measure_full = false;
         else if (a == "--full-fit")
@@ -143,7 +157,7 @@ Options parseOptions(int argc, char** argv)
         else
             throw UsageError("one VIDEO only, got \"" + o.video + "\" and \"" + a + "\"");
     }
-    if (o.measure.empty() && o.video.empty())
+    if (o.measure.empty() && o.video.empty() && o.synthetic_out.empty())
         throw UsageError("no VIDEO given (see --help)");
     if (o.replay.empty() && (!o.screenshot.empty() || !o.screenshot_3d.empty()))
         throw UsageError("--screenshot and --screenshot-3d need --replay");
@@ -364,6 +378,11 @@ int runAnnotator(int argc, char** argv)
         const Options o = parseOptions(argc, argv);
         if (!o.measure.empty())
             return measureFit(o);
+        if (!o.synthetic_out.empty())
+        {
+            writeTextAtomically(o.synthetic_out, formatScene(syntheticScene(o.synthetic_keyframes)));
+            return 0;
+        }
 
         FrameSource frames(o.video);
         Scene scene;
