@@ -49,7 +49,7 @@ if(SPORTPOSE_BUILD_TESTS)
   set(script ${CMAKE_CURRENT_SOURCE_DIR}/test/overlay_test.sh)
   set(env "OVERLAY=$<TARGET_FILE:sportpose_overlay>" "FIXTURE=$<TARGET_FILE:sportpose_overlay_fixture>"
           "CHECK=$<TARGET_FILE:sportpose_overlay_check>" "FFMPEG=${SPORTPOSE_FFMPEG}" "WORK=${work}")
-  foreach(name IN ITEMS setup drawsAndKeepsFramesAudioAndTimestamps drawsSceneMarks missingVideoIsAnError sizeMismatchIsAnError corruptVideoIsAnError
+  foreach(name IN ITEMS setup drawsAndKeepsFramesAudioAndTimestamps clipsTheGridBehindTheCamera drawsSceneMarks missingVideoIsAnError sizeMismatchIsAnError corruptVideoIsAnError
                         badReconstructionIsAnError badUsageIsAnError truncatedVideoGivesAShorterValidFile
                         interruptGivesAShorterValidFile)
     add_test(NAME Sportpose_Overlay.${name} COMMAND sh ${script} ${name})

@@ -3,9 +3,10 @@
 // so that a clip generated with ffmpeg's lavfi sources has something to be drawn on it.
 //
 //   sportpose_overlay_fixture --size W H --frames FIRST LAST [--fps F] [--players N] [--keyframe-step K]
-//                             -r RECON [-s SCENE]
+//                             [--camera X Y Z FOCAL] -r RECON [-s SCENE]
 //
-// A 10 m x 6 m floor rectangle filmed from 7 m up and 14 m behind its near side by a camera that pans slowly;
+// A 10 m x 6 m floor rectangle filmed from 7 m up and 14 m behind its near side (or from X Y Z with a focal of
+// FOCAL image widths) by a camera that pans slowly;
 // N players walk across it swinging arms and legs; a ball bounces between them. Every frame of the range is in
 // the reconstruction; every K-th is a key-frame of the camera, the floor, the players and the ball, and the scene
 // marks there the projected key-points (a few of them 3 px off, so the residuals show).
@@ -66,6 +67,8 @@ int main(int argc, char** argv)
     int first = 0, last = 49, players = 2, step = 10;
     double fps = 25;
     std::string recon_path, scene_path;
+    Vec3d eye(5, -14, 7);
+    double focal_widths = 1.1;
     for (int i = 1; i < argc; ++i)
     {
         const std::string a = argv[i];
@@ -83,6 +86,9 @@ int main(int argc, char** argv)
             need(1), players = std::atoi(argv[++i]);
         else if (a == "--keyframe-step")
             need(1), step = std::max(1, std::atoi(argv[++i]));
+        else if (a == "--camera")
+            need(4), eye = Vec3d(std::atof(argv[i + 1]), std::atof(argv[i + 2]), std::atof(argv[i + 3])),
+                focal_widths = std::atof(argv[i + 4]), i += 4;
         else if (a == "-r")
             need(1), recon_path = argv[++i];
         else if (a == "-s")
@@ -102,7 +108,7 @@ int main(int argc, char** argv)
         const Size2d rect(10, 6);
         r.world_corners = {Vec3d(0, 0, 0), Vec3d(rect.width, 0, 0), Vec3d(rect.width, rect.height, 0),
                            Vec3d(0, rect.height, 0)};
-        const double focal = 1.1 * size.width;
+        const double focal = focal_widths * size.width;
         auto isKey = [&](int frame) { return (frame - first) % step == 0 || frame == last; };
         for (int f = first; f <= last; ++f)
         {
@@ -110,7 +116,7 @@ int main(int argc, char** argv)
             ReconstructionCamera c;
             c.frame = f;
             c.keyframe = isKey(f);
-            c.camera = lookAt(focal, size, Vec3d(5, -14, 7), Vec3d(5 + 0.8 * std::sin(0.4 * t), 3, 0));
+            c.camera = lookAt(focal, size, eye, Vec3d(5 + 0.8 * std::sin(0.4 * t), 3, 0));
             r.cameras.push_back(c);
         }
         for (int p = 0; p < players; ++p)

@@ -32,6 +32,8 @@ setup)
         -c:v libx264 -preset veryfast -pix_fmt yuv420p -c:a aac -shortest flat.mp4 || exit 1
     "$FIXTURE" --size 640 360 --frames 5 44 --keyframe-step 10 -r recon.json -s scene.json || exit 1
     "$FIXTURE" --size 320 240 --frames 0 49 -r recon_320x240.json || exit 1
+    # A telephoto camera 3 m up, 50 m away: the horizon is in the picture, a wide grid reaches behind the camera.
+    "$FIXTURE" --size 640 360 --frames 5 44 --camera 5 -47 3 4 -r recon_telephoto.json || exit 1
     # The same clip as MPEG-TS cut after 60 % of its bytes (a truncated download); random bytes as a "video".
     "$FFMPEG" -v error -y -i flat.mp4 -c copy -f mpegts flat.ts || exit 1
     head -c $(( $(wc -c <flat.ts) * 6 / 10 )) flat.ts >truncated.ts
@@ -47,6 +49,13 @@ drawsAndKeepsFramesAudioAndTimestamps)
     rm -f plain.mp4
     "$OVERLAY" -i flat.mp4 -r recon.json -o plain.mp4 --grid-margin 1 --threads 2 || fail "exit $?"
     "$CHECK" flat.mp4 plain.mp4 recon.json --grid-margin 1 || fail "the output is not what was asked"
+    ;;
+clipsTheGridBehindTheCamera)
+    # Grid lines that pass under the camera must be cut at it: projected whole, their part behind the camera
+    # would be mirrored into the sky, which the checker sees as pixels changed away from anything drawn.
+    rm -f telephoto.mp4
+    "$OVERLAY" -i flat.mp4 -r recon_telephoto.json -o telephoto.mp4 --grid-margin 60 --quiet || fail "exit $?"
+    "$CHECK" flat.mp4 telephoto.mp4 recon_telephoto.json --grid-margin 60 || fail "the output is not what was asked"
     ;;
 drawsSceneMarks)
     rm -f marks.mp4 nomarks.mp4
