@@ -26,6 +26,7 @@ ProgressBar::ProgressBar(long total_frames, bool enabled)
     : total_(total_frames), enabled_(enabled), terminal_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now())
 {
+    next_draw_ = terminal_ ? 0.0 : 5.0;  // a log gets its first line after a while, not at frame 1
 }
 
 std::string ProgressBar::line(long frames, double seconds) const
