@@ -46,8 +46,10 @@ The method of @cite Unzueta2014 with the homography decomposition of @cite Hartl
    the image plane, as in the centred midfield view);
 3. R and t from \f$K^{-1}H\f$, orthonormalised by SVD, with the sign that puts the floor in front of the camera
    and the world Z axis on the camera's side;
-4. Levenberg-Marquardt (cv::LMSolver) on the reprojection error over the focal, R and t of every view; over
-   several key-frames of one clip the focal is shared unless Params::per_view_focal is set (zoom).
+4. Levenberg-Marquardt on the reprojection error over the focal, R and t of every view; over
+   several key-frames of one clip the focal is shared unless Params::per_view_focal is set (zoom). One view is
+   refined by a fixed-size, allocation-free LM that follows cv::LMSolver's damping and stopping rules; several
+   views by cv::LMSolver itself.
 
 Throws cv::Exception with code ERROR_UNSOLVABLE_GEOMETRY for collinear or repeated points and for views in
 which the focal length cannot be observed (the floor parallel to the image plane) unless it is fixed; any other
