@@ -91,6 +91,19 @@ void indent(std::ostringstream& out, int depth)
     out << std::string(2 * depth, ' ');
 }
 
+// "NAME\n{\n  OFFSET x y z\n", the opening of a joint or an End Site at nesting depth `depth`.
+void openBlock(std::ostringstream& out, int depth, const std::string& name, const Vec3d& offset)
+{
+    indent(out, depth);
+    out << name << "\n";
+    indent(out, depth);
+    out << "{\n";
+    indent(out, depth + 1);
+    out << "OFFSET ";
+    vec3(out, offset);
+    out << "\n";
+}
+
 // Closes the joints of the open chain down to (not including) depth `keep`, End Sites included.
 void close(std::ostringstream& out, const BvhClip& clip, std::vector<int>& open, size_t keep)
 {
@@ -100,14 +113,7 @@ void close(std::ostringstream& out, const BvhClip& clip, std::vector<int>& open,
         const int depth = (int)open.size();
         if (j.has_end_site)
         {
-            indent(out, depth);
-            out << "End Site\n";
-            indent(out, depth);
-            out << "{\n";
-            indent(out, depth + 1);
-            out << "OFFSET ";
-            vec3(out, j.end_site);
-            out << "\n";
+            openBlock(out, depth, "End Site", j.end_site);
             indent(out, depth);
             out << "}\n";
         }
@@ -133,14 +139,7 @@ String formatBvh(const BvhClip& clip)
             --keep;
         close(out, clip, open, keep);
         const int depth = (int)open.size();
-        indent(out, depth);
-        out << (j.parent < 0 ? "ROOT " : "JOINT ") << j.name << "\n";
-        indent(out, depth);
-        out << "{\n";
-        indent(out, depth + 1);
-        out << "OFFSET ";
-        vec3(out, j.offset);
-        out << "\n";
+        openBlock(out, depth, (j.parent < 0 ? "ROOT " : "JOINT ") + j.name, j.offset);
         indent(out, depth + 1);
         out << "CHANNELS " << j.channels.size();
         for (int c : j.channels)
