@@ -270,9 +270,10 @@ cv::Mat drawFrameView(const cv::Mat& frame, const Editor& editor, const FitResul
             cv::Point(pt.thick(8), line), cv::Scalar(255, 255, 255));
     std::string fit_text;
     if (fit.ok)
-        fit_text = cv::format("fit %.0f ms", fit.milliseconds);
+        fit_text = fit.complete ? cv::format("full fit %.0f ms", fit.milliseconds)
+                                : cv::format("frame fit %.0f ms%s", fit.milliseconds, fit.pending ? ", full..." : "");
     pt.text(fit_text + (editor.document().dirty() ? "   unsaved" : ""),
-            cv::Point(img.cols - pt.thick(190), line), cv::Scalar(200, 200, 200), 0.45);
+            cv::Point(img.cols - pt.thick(260), line), cv::Scalar(200, 200, 200), 0.45);
     pt.text(editor.prompt(), cv::Point(pt.thick(8), line * 2), cv::Scalar(0, 255, 255), 0.45);
 
     std::vector<std::pair<std::string, cv::Scalar>> bottom;

@@ -247,6 +247,7 @@ const FitResult& LiveFit::update(const Scene& scene, int frame)
             }
         }
     }
+    quick_.pending = mode_ == FULL_BACKGROUND && !full_current_;
     return result();
 }
 

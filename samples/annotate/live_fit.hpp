@@ -27,6 +27,7 @@ struct FitResult
     std::vector<std::string> warnings;   //!< failed key-frames, parts of the scene left out
     double milliseconds = 0;             //!< wall time of this solve
     int solves = 0;                      //!< results so far (quick and full): a new one means "redraw"
+    bool pending = false;                //!< a quick result while the full solve of this scene runs
 };
 
 /** @brief Solves the scene again when it changed, in two stages.
