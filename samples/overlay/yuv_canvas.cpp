@@ -206,13 +206,16 @@ void rasterise(const Shape& s, int w, int h, Blend blend)
     s.rows(fy0, fy1);
     if (!(fy0 <= fy1))  // also NaN
         return;
-    const int y0 = (int)std::ceil(std::max(0.0, fy0)), y1 = (int)std::floor(std::min(h - 1.0, fy1));
+    // Clamped on both sides before the conversion: a shape far outside must not overflow an int.
+    const int y0 = (int)std::ceil(std::min((double)h, std::max(0.0, fy0)));
+    const int y1 = (int)std::floor(std::max(-1.0, std::min(h - 1.0, fy1)));
     for (int y = y0; y <= y1; ++y)
     {
         double lo, hi;
         if (!s.span(y, lo, hi) || !(lo <= hi))
             continue;
-        const int x0 = (int)std::ceil(std::max(0.0, lo)), x1 = (int)std::floor(std::min(w - 1.0, hi));
+        const int x0 = (int)std::ceil(std::min((double)w, std::max(0.0, lo)));
+        const int x1 = (int)std::floor(std::max(-1.0, std::min(w - 1.0, hi)));
         s.scan(y, x0, x1, blend);
     }
 }
