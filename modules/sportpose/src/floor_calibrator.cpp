@@ -284,9 +284,9 @@ public:
 
     FloorCalibration calibrateFloorPoints(InputArray image_points, InputArray floor_points) const CV_OVERRIDE
     {
-        const std::vector<Point2d> floor = readPoints(floor_points, "floor_points");
-        const std::vector<Point2d> image = readPoints(image_points, "image_points");
-        return solveOne(FloorView{floor, image}, "image_points");
+        std::vector<Point2d> floor = readPoints(floor_points, "floor_points");
+        std::vector<Point2d> image = readPoints(image_points, "image_points");
+        return solveOne(FloorView{std::move(floor), std::move(image)}, "image_points");
     }
 
     std::vector<FloorCalibration> calibrateViews(InputArrayOfArrays image_points,
