@@ -1,6 +1,8 @@
 // This file is part of sportpose. Tests of the multibody fit of a player (paper section 3.3) on synthetic truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <opencv2/sportpose/player_fitter.hpp>
 
 #include "synthetic_players.hpp"
@@ -209,4 +211,43 @@ TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
     EXPECT_GT(table_max, 1.0);
     EXPECT_LT(fitted_max, 0.5 * table_max);
     EXPECT_NEAR(fit.body.stature(), s.player.stature, 0.02 * s.player.stature);
+}
+
+TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
+{
+    // A player whose trunk is a fifth smaller than the anthropometric table says (as the CMU and Bandai skeletons'
+    // trunks are), under a telephoto lens: the trunk's size alone puts it metres off in depth. The adjustment on
+    // the rays takes its depth from the ankles on the floor, and the trunk's size from there.
+    std::mt19937 rng(26);
+    PlayerFitter::Params params;
+    params.adjust_on_rays = true;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    std::vector<double> depth_error_pct;
+    for (int trial = 0; trial < 2; ++trial)
+    {
+        SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.4, false);
+        for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar,
+                                          &BodyDimensions::thoracic, &BodyDimensions::sternum,
+                                          &BodyDimensions::clavicle})
+            s.body.*m *= 0.8;
+        const JointLimits limits;
+        const PinholeCamera camera = s.cameras.cameras[0].camera;
+        for (size_t k = 0; k < s.poses.size(); ++k)
+        {
+            s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.4, 8 * CV_PI / 180);
+            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.05, rng);
+        }
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            const Vec3d truth = posingFeatures(s.body, s.poses[k])[FEATURE_PELVIS];
+            depth_error_pct.push_back(100 * norm(fit.keyframes[k].features[FEATURE_PELVIS] - truth) /
+                                      norm(truth - camera.position()));
+        }
+    }
+    std::sort(depth_error_pct.begin(), depth_error_pct.end());
+    std::printf("adjustment on the rays: median pelvis error %.2f %% of the distance\n",
+                depth_error_pct[depth_error_pct.size() / 2]);
+    EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 2.0);
 }

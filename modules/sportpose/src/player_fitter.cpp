@@ -3,9 +3,11 @@
 // dimensions by LM over all key-frames.
 #include "precomp.hpp"
 #include "limb_rays.hpp"
+#include "ray_bundle.hpp"
 
 #include <array>
 
+#include "opencv2/sportpose/interpolation.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
 #include "opencv2/sportpose/skeleton.hpp"
 #include "opencv2/sportpose/trunk_fitter.hpp"
@@ -41,8 +43,54 @@ double contactHeight(int feature, const BodyDimensions& body)
 struct KeyframeChoices
 {
     std::array<int, FEATURE_COUNT> root{};
-    TrunkFit trunk;
+    TrunkFit trunk;                 // after the contacts' depth correction
+    std::vector<Vec3d> targets;     // the IK targets: trunk features, limb joints on their rays
+    std::vector<uchar> present;
 };
+
+// The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
+// that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
+// only to a few metres; the contacts are absolute.
+void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                   TrunkFit& trunk)
+{
+    const Vec3d eye = camera.position();
+    const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
+    std::vector<std::pair<Vec3d, Vec3d> > legs;  // (hip at the fitted depth, ankle on the floor)
+    for (int side = 0; side < 2; ++side)
+    {
+        const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
+        Vec3d on_floor;
+        if (kf.marked[ankle] && kf.contacts[ankle] &&
+            detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+            legs.emplace_back(trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis, on_floor);
+    }
+    if (legs.empty())
+        return;
+    const double reach = body.thigh + body.shank;
+    const Vec3d away = trunk.world_t_pelvis - eye;
+    auto excess = [&](double scale) {
+        double e = -std::numeric_limits<double>::infinity();
+        for (const auto& l : legs)
+            e = std::max(e, norm(l.first + (scale - 1) * away - l.second) - reach);
+        return e;
+    };
+    if (excess(1.0) <= 0)
+        return;
+    // The scale nearest 1 that reaches (steps of 0.05 %, up to a factor 1.75 either way), else the one that
+    // comes closest.
+    double best = 1.0, best_excess = excess(1.0);
+    for (int i = 1; i <= 1500 && best_excess > 0; ++i)
+        for (double scale : {1.0 - 0.0005 * i, 1.0 + 0.0005 * i})
+        {
+            const double e = excess(scale);
+            if (e < best_excess && (best_excess > 0))
+                best = scale, best_excess = e;
+            if (e <= 0)
+                break;
+        }
+    trunk.world_t_pelvis = eye + best * away;
+}
 
 class PlayerFitterImpl CV_FINAL : public PlayerFitter
 {
@@ -67,11 +115,18 @@ public:
     PlayerKeyframeFit fitKeyframe(const ScenePlayerKeyframe& keyframe, const PinholeCamera& camera,
                                   const BodyDimensions& body, const BodyPose& initial) const CV_OVERRIDE
     {
-        KeyframeChoices choices;
-        return solveKeyframe(keyframe, camera, body, initial, nullptr, &choices);
+        if (!params_.adjust_on_rays)
+        {
+            KeyframeChoices choices;
+            return solveKeyframe(keyframe, camera, body, initial, nullptr, &choices);
+        }
+        BodyDimensions fixed_body = body;
+        return fitTogether({&keyframe}, {camera}, fixed_body, body.stature(), 1.0, false, initial)[0];
     }
 
     PlayerFit fit(const ScenePlayer& player, const KeyframeCameras& cameras) const CV_OVERRIDE;
+    // fit() with Params::adjust_on_rays.
+    PlayerFit fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const;
 
     // One key-frame. With `fixed`, the trunk is refined from its stored pose and the roots are those stored;
     // otherwise everything is chosen afresh and written to `chosen`. Never throws: a failure is reported in
@@ -79,6 +134,18 @@ public:
     PlayerKeyframeFit solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                     const BodyDimensions& body, const BodyPose& initial, const KeyframeChoices* fixed,
                                     KeyframeChoices* chosen) const;
+
+    // The constrained IK on given targets, and the residuals of the marks.
+    PlayerKeyframeFit finishKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                     const BodyDimensions& body, const std::vector<Vec3d>& targets,
+                                     const std::vector<uchar>& present, const BodyPose& start) const;
+
+    // Key-frames solved one by one, then adjusted together (with the body when `fit_body`); `body` in: the start,
+    // out: the fitted body.
+    std::vector<PlayerKeyframeFit> fitTogether(const std::vector<const ScenePlayerKeyframe*>& kfs,
+                                               const std::vector<PinholeCamera>& cameras, BodyDimensions& body,
+                                               double stature_prior, double stature_sigma, bool fit_body,
+                                               const BodyPose& initial) const;
 
 private:
     // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
@@ -139,8 +206,10 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
     out.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
     try
     {
-        const TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
-                                     : trunk_->fit(camera, kf.keypoints, kf.marked, body);
+        TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
+                               : trunk_->fit(camera, kf.keypoints, kf.marked, body);
+        if (!fixed && params_.adjust_on_rays)
+            reachContacts(kf, camera, body, trunk);
         if (chosen)
             chosen->trunk = trunk;
 
@@ -264,6 +333,11 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             }
         }
 
+        if (chosen)
+        {
+            chosen->targets = targets;
+            chosen->present = present;
+        }
         out.pose = ik->solve(targets, present, start);
         out.features = posingFeatures(body, out.pose);
         double sum = 0;
@@ -290,6 +364,194 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
         out.failure = e.err;
         out.pose = BodyPose();
         out.features.clear();
+    }
+    return out;
+}
+
+PlayerKeyframeFit PlayerFitterImpl::finishKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                                   const BodyDimensions& body, const std::vector<Vec3d>& targets,
+                                                   const std::vector<uchar>& present, const BodyPose& start) const
+{
+    PlayerKeyframeFit out;
+    out.frame = kf.frame;
+    out.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
+    try
+    {
+        const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits_);
+        out.pose = ik->solve(targets, present, start);
+        // No feature sees a foot, and one that follows its shank's tilt puts a toe or heel through the floor, which
+        // lifts the leg off its targets: the feet are levelled (heading kept) and the IK run again.
+        {
+            const BodyKinematics kin = forwardKinematics(body, out.pose);
+            BodyPose level = out.pose;
+            for (int side = 0; side < 2; ++side)
+            {
+                const int knee = side ? JOINT_R_KNEE : JOINT_L_KNEE, ankle = side ? JOINT_R_ANKLE : JOINT_L_ANKLE;
+                Matx33d world_R_knee;
+                Rodrigues(rvecFromQuaternion(kin.orientations[knee]), world_R_knee);
+                const Vec3d forward = world_R_knee * Vec3d(0, 1, 0);
+                if (std::hypot(forward[0], forward[1]) < 1e-6)
+                    continue;
+                const double heading = std::atan2(-forward[0], forward[1]);
+                Matx33d world_R_foot;
+                Rodrigues(Vec3d(0, 0, heading), world_R_foot);
+                Vec3d local;
+                Rodrigues(Matx33d(world_R_knee.t() * world_R_foot), local);
+                level.setRotation(ankle, quaternionFromRvec(local));
+            }
+            out.pose = ik->solve(targets, present, level);
+        }
+        out.features = posingFeatures(body, out.pose);
+        double sum = 0;
+        int n = 0;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (!kf.marked[f])
+                continue;
+            if (!(camera.toCamera(out.features[f])[2] > 0))
+                CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("key-point %s ends up behind the camera", posingFeatureName(f).c_str()));
+            out.residuals_px[f] = norm(camera.project(out.features[f]) - kf.keypoints[f]);
+            sum += out.residuals_px[f];
+            ++n;
+        }
+        out.reprojection_px = n ? sum / n : 0.0;
+        out.ok = std::isfinite(out.reprojection_px);
+        if (!out.ok)
+            out.failure = "the fit is not finite";
+    }
+    catch (const cv::Exception& e)
+    {
+        out.ok = false;
+        out.failure = e.err;
+        out.pose = BodyPose();
+        out.features.clear();
+    }
+    return out;
+}
+
+std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<const ScenePlayerKeyframe*>& kfs,
+                                                             const std::vector<PinholeCamera>& cameras,
+                                                             BodyDimensions& body, double stature_prior,
+                                                             double stature_sigma, bool fit_body,
+                                                             const BodyPose& initial) const
+{
+    // First pass with the starting body: the trunk's branch of the planar ambiguity, the limb roots and a start
+    // for every key-frame; the key-frames that cannot be solved at all are found here.
+    std::vector<KeyframeChoices> choices(kfs.size());
+    std::vector<PlayerKeyframeFit> fits;
+    BodyPose previous = initial;
+    for (size_t k = 0; k < kfs.size(); ++k)
+    {
+        fits.push_back(solveKeyframe(*kfs[k], cameras[k], body, previous, nullptr, &choices[k]));
+        if (fits.back().ok)
+            previous = fits.back().pose;
+    }
+    // All solvable key-frames adjusted together on the rays of their marks, with the body.
+    std::vector<detail::RayBundleKeyframe> bundle;
+    std::vector<size_t> index;
+    for (size_t k = 0; k < kfs.size(); ++k)
+    {
+        if (!fits[k].ok)
+            continue;
+        detail::RayBundleKeyframe b;
+        b.marks = kfs[k];
+        b.camera = cameras[k];
+        b.world_R_pelvis = choices[k].trunk.world_R_pelvis;
+        b.world_t_pelvis = choices[k].trunk.world_t_pelvis;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            if (kfs[k]->marked[f] && choices[k].present[f])
+                b.points[f] = choices[k].targets[f];
+        bundle.push_back(b);
+        index.push_back(k);
+    }
+    if (bundle.empty())
+        return fits;
+    detail::RayBundleOptions o;
+    o.fit_body = fit_body;
+    o.point_sigma_px = params_.point_sigma_px;
+    o.proportion_sigma = params_.proportion_sigma;
+    o.stature = stature_prior;
+    o.stature_sigma = stature_sigma;
+    body = detail::adjustRayBundle(bundle, body, o);
+
+    // Final pass: the constrained IK on the adjusted targets.
+    const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
+    for (size_t i = 0; i < bundle.size(); ++i)
+    {
+        const size_t k = index[i];
+        std::vector<Vec3d> targets(FEATURE_COUNT);
+        std::vector<uchar> present(FEATURE_COUNT, 0);
+        for (int f : trunkFeatures())
+        {
+            targets[f] = bundle[i].world_R_pelvis * rest[f] + bundle[i].world_t_pelvis;
+            present[f] = 1;
+        }
+        // Each limb joint at its bone's exact length from its parent, on its ray (so that the IK can reproduce its
+        // mark), at the ray-sphere root nearer the adjusted point; where the ray passes out of reach, its point
+        // nearest the parent.
+        const Vec3d eye = cameras[k].position();
+        for (const LimbSpec& limb : kLimbs)
+        {
+            const double upper = body.*limb.upper, lower = body.*limb.lower;
+            for (int f : {limb.mid, limb.end})
+            {
+                if (!kfs[k]->marked[f])
+                    continue;
+                const Vec3d adjusted = bundle[i].points[f];
+                const int parent = f == limb.mid ? limb.root : limb.mid;
+                targets[f] = adjusted;
+                present[f] = 1;
+                if (!present[parent])
+                    continue;
+                const Vec3d d = cameras[k].rayDirection(kfs[k]->keypoints[f]);
+                const detail::RaySphereRoots r =
+                    detail::raySphere(eye, d, targets[parent], f == limb.mid ? upper : lower);
+                targets[f] = norm(r.nearer - adjusted) < norm(r.farther - adjusted) ? r.nearer : r.farther;
+                // The IK lifts a sole below the floor (and the whole leg with it): keep the ankle above its height.
+                const double lowest = (f == FEATURE_L_ANKLE || f == FEATURE_R_ANKLE) ? body.ankle_height : 0.0;
+                Vec3d raised;
+                if (targets[f][2] < lowest && detail::rayAtHeight(eye, d, lowest, raised))
+                    targets[f] = raised;
+            }
+        }
+        PlayerKeyframeFit f = finishKeyframe(*kfs[k], cameras[k], body, targets, present, fits[k].pose);
+        if (f.ok)
+            fits[k] = f;
+    }
+    return fits;
+}
+
+PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const
+{
+    PlayerFit out;
+    out.id = player.id;
+    const bool given = player.stature > 0;
+    const double stature = given ? player.stature : params_.stature_prior;
+    out.body = BodyDimensions(stature);
+    std::vector<const ScenePlayerKeyframe*> kfs;
+    std::vector<PinholeCamera> kf_cameras;
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+    {
+        kfs.push_back(&kf);
+        kf_cameras.push_back(cameras.nearest(kf.frame));
+    }
+    std::vector<PlayerKeyframeFit> fits =
+        fitTogether(kfs, kf_cameras, out.body, stature, given ? params_.given_stature_sigma : params_.stature_sigma,
+                    params_.fit_body && params_.max_body_iterations > 0, BodyPose());
+    bool any = false;
+    for (const PlayerKeyframeFit& f : fits)
+        any = any || f.ok;
+    if (!any)
+    {
+        std::string why = fits.empty() ? "no key-frames" : fits[0].failure;
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("player \"%s\": no key-frame could be solved (key-frame %d: %s)",
+                                             player.id.c_str(), fits.empty() ? -1 : fits[0].frame, why.c_str()));
+    }
+    for (const PlayerKeyframeFit& f : fits)
+    {
+        if (!f.ok)
+            out.failed_keyframes.push_back(f.frame);
+        out.keyframes.push_back(f);
     }
     return out;
 }
@@ -430,6 +692,8 @@ private:
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     CV_Assert(!cameras.cameras.empty());
+    if (params_.adjust_on_rays)
+        return fitOnRays(player, cameras);
     PlayerFit out;
     out.id = player.id;
     out.body = BodyDimensions(player.stature > 0 ? player.stature : params_.stature_prior);

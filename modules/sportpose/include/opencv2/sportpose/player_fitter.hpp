@@ -62,6 +62,11 @@ public:
         CV_PROP_RW double given_stature_sigma = 0.01;  //!< relative spread of a given stature
         CV_PROP_RW double proportion_sigma = 0.08;   //!< relative spread of a segment around its share of the stature
         CV_PROP_RW double point_sigma_px = 2.0;      //!< assumed key-point noise, weighs marks against the priors
+        /** Experimental (doc/multibody_fit.md, "Adjustment on the rays"): instead of the stature search and the
+        body LM around per-key-frame IK, adjust every key-frame's trunk pose and limb depths along the rays of the
+        marks together with the body, the floor contacts as ankle heights in a band (absolute depth), then one IK
+        per key-frame. Off by default until it passes every synthetic test. */
+        CV_PROP_RW bool adjust_on_rays = false;
     };
 
     /** @brief Creates a fitter.
