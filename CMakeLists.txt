@@ -44,11 +44,15 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt_cxx)
 
 add_subdirectory(modules/sportpose)
 
+# Before samples/: the samples register their own ctest entries (the overlay's, the annotator's), and add_test
+# counts only in a folder below one that enabled testing before adding it.
+if(SPORTPOSE_BUILD_TESTS)
+  enable_testing()
+endif()
 if(SPORTPOSE_BUILD_SAMPLES)
   add_subdirectory(samples)
 endif()
 if(SPORTPOSE_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(test)
 endif()
 if(SPORTPOSE_BUILD_PERF)

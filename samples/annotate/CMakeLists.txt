@@ -36,29 +36,20 @@ find_program(XVFB_RUN xvfb-run)
 find_program(XDOTOOL xdotool)
 find_program(FFMPEG ffmpeg)
 
-# ctest reaches a folder's tests only through the CTestTestfile.cmake of every folder above it, and samples/ is
-# added before the top level calls enable_testing(), so samples/ has none: the tests are registered on the top
-# level instead, at its end (deferred, when testing is enabled there). gtest discovery runs before the tests
-# (PRE_TEST) since a POST_BUILD step cannot be attached from another folder.
-function(sportpose_annotate_add_tests source_dir binary_dir discover_script)
-  set(_GOOGLETEST_DISCOVER_TESTS_SCRIPT ${discover_script})  # what include(GoogleTest) set in this folder
-  gtest_discover_tests(sportpose_annotate_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 300)
-  # The real window under Xvfb, driven by xdotool: clicks the floor corners, types the rectangle size, drags a
-  # corner, marks a ball and a player, saves, and the saved scene is checked. Not in the sanitizer build: GTK/Qt
-  # allocate for the process's lifetime, which LeakSanitizer reports as leaks (the replay tests above cover the
-  # same handlers under the sanitizers).
-  if(NOT SPORTPOSE_SANITIZE)
-    if(XVFB_RUN AND XDOTOOL AND FFMPEG)
-      add_test(NAME Sportpose_Annotate.xvfb_window_clicks_and_saves
-               COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
-                       ${CMAKE_COMMAND} -DANNOTATE=$<TARGET_FILE:sportpose_annotate> -DFFMPEG=${FFMPEG}
-                       -DXDOTOOL=${XDOTOOL} -DWORK_DIR=${binary_dir}/xvfb_test
-                       -P ${source_dir}/xvfb_test.cmake)
-      set_tests_properties(Sportpose_Annotate.xvfb_window_clicks_and_saves PROPERTIES TIMEOUT 240)
-    else()
-      message(STATUS "sportpose_annotate: xvfb-run, xdotool or ffmpeg missing, the window test is not registered")
-    endif()
+gtest_discover_tests(sportpose_annotate_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# The real window under Xvfb, driven by xdotool: clicks the floor corners, types the rectangle size, drags a
+# corner, marks a ball and a player, saves, and the saved scene is checked. Not in the sanitizer build: GTK/Qt
+# allocate for the process's lifetime, which LeakSanitizer reports as leaks (the replay tests above cover the
+# same handlers under the sanitizers).
+if(NOT SPORTPOSE_SANITIZE)
+  if(XVFB_RUN AND XDOTOOL AND FFMPEG)
+    add_test(NAME Sportpose_Annotate.xvfb_window_clicks_and_saves
+             COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+                     ${CMAKE_COMMAND} -DANNOTATE=$<TARGET_FILE:sportpose_annotate> -DFFMPEG=${FFMPEG}
+                     -DXDOTOOL=${XDOTOOL} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/xvfb_test
+                     -P ${CMAKE_CURRENT_SOURCE_DIR}/xvfb_test.cmake)
+    set_tests_properties(Sportpose_Annotate.xvfb_window_clicks_and_saves PROPERTIES TIMEOUT 240)
+  else()
+    message(STATUS "sportpose_annotate: xvfb-run, xdotool or ffmpeg missing, the window test is not registered")
   endif()
-endfunction()
-cmake_language(EVAL CODE "cmake_language(DEFER DIRECTORY [[${PROJECT_SOURCE_DIR}]] CALL sportpose_annotate_add_tests [[${CMAKE_CURRENT_SOURCE_DIR}]] [[${CMAKE_CURRENT_BINARY_DIR}]] [[${_GOOGLETEST_DISCOVER_TESTS_SCRIPT}]])")
+endif()

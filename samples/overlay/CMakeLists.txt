@@ -30,16 +30,6 @@ add_executable(sportpose_overlay_check test/overlay_check.cpp clipped_projection
 target_link_libraries(sportpose_overlay_check PRIVATE opencv_sportpose opencv_imgproc opencv_imgcodecs PkgConfig::LIBAV)
 
 if(SPORTPOSE_BUILD_TESTS)
-  # This folder is added before the top level's enable_testing(): enable it here too so that add_test counts.
-  enable_testing()
-  # ctest reaches this folder's tests only through samples/CTestTestfile.cmake, which exists only when samples/
-  # enables testing itself; until it does, the top level includes them directly (never both).
-  file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/overlay_tests.cmake
-       "if(NOT EXISTS \"${CMAKE_BINARY_DIR}/samples/CTestTestfile.cmake\")\n"
-       "  include(\"${CMAKE_CURRENT_BINARY_DIR}/CTestTestfile.cmake\")\n"
-       "endif()\n")
-  set_property(DIRECTORY ${PROJECT_SOURCE_DIR} APPEND PROPERTY TEST_INCLUDE_FILES
-               ${CMAKE_CURRENT_BINARY_DIR}/overlay_tests.cmake)
   find_program(SPORTPOSE_FFMPEG ffmpeg)
   if(NOT SPORTPOSE_FFMPEG)
     message(WARNING "ffmpeg not found: the Sportpose_Overlay tests are not added")
