@@ -19,6 +19,7 @@
 #include "opencv2/sportpose/reconstruction.hpp"
 #include "opencv2/sportpose/reconstruction_io.hpp"
 #include "opencv2/sportpose/scene_solver.hpp"
+#include "opencv2/sportpose/evaluation.hpp"
 
 /**
 @defgroup sportpose 3D posing of sports players from uncalibrated monocular footage

@@ -23,10 +23,9 @@ struct CV_EXPORTS_W_SIMPLE SimilarityTransform
 
 /** @brief The least-squares similarity (or rigid) transform that maps @p source onto @p target.
 
-Umeyama's closed form (S. Umeyama, "Least-squares estimation of transformation parameters between two point
-patterns", IEEE TPAMI 13(4), 1991): both point sets centred, the rotation from the SVD of their
+Umeyama's closed form (@cite Umeyama1991): both point sets centred, the rotation from the SVD of their
 cross-covariance with the reflection removed (det R = +1 always), the scale from the singular values. This is the
-"Procrustes analysis" of the PA-MPJPE (Human3.6M protocol 2: C. Ionescu et al., "Human3.6M", IEEE TPAMI 36(7), 2014).
+"Procrustes analysis" of the PA-MPJPE (Human3.6M protocol 2 @cite Ionescu2014).
 @param source N >= 1 3D points (`std::vector<Vec3d>`, Nx3 or Nx1 3-channel CV_64F/CV_32F), finite; the rotation is
        unique when at least three of them are not collinear
 @param target the same number of points
@@ -45,9 +44,8 @@ CV_EXPORTS_W void jointErrors(InputArray predicted, InputArray target, OutputArr
 points (absolute, no alignment). */
 CV_EXPORTS_W double mpjpe(InputArray predicted, InputArray target);
 
-/** @brief Root-relative MPJPE (Human3.6M protocol 1, Ionescu et al. 2014, as VideoPose3D computes it:
-D. Pavllo et al., "3D human pose estimation in video with temporal convolutions and semi-supervised training",
-CVPR 2019): both poses translated so that their @p root joints coincide, then the mean distance over all N
+/** @brief Root-relative MPJPE (Human3.6M protocol 1 @cite Ionescu2014, as VideoPose3D computes it
+@cite Pavllo2019): both poses translated so that their @p root joints coincide, then the mean distance over all N
 joints (the root included, with its zero error).
 @param predicted N 3D points
 @param target N 3D points
