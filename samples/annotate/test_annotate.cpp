@@ -575,10 +575,13 @@ TEST(Sportpose_Annotate, replay_names_the_event_that_is_malformed)
 }
 
 // The program itself: bad arguments, and a replay that marks, saves and writes screenshots.
-int run(const std::string& args, std::string* err = nullptr)
+// `system_leaks`: the run probes cv::VideoCapture's back-ends with a file that does not exist, and the system's
+// libusb and GStreamer leak there (LeakSanitizer in the sanitizer build): leak checking is off for that run only.
+int run(const std::string& args, std::string* err = nullptr, bool system_leaks = false)
 {
     const std::string log = "/tmp/sportpose_annotate_test_" + std::to_string(getpid()) + ".log";
-    const int status = std::system((std::string(SPORTPOSE_ANNOTATE_EXE) + " " + args + " 2>" + log).c_str());
+    const std::string env = system_leaks ? "ASAN_OPTIONS=detect_leaks=0 " : "";
+    const int status = std::system((env + SPORTPOSE_ANNOTATE_EXE + " " + args + " 2>" + log).c_str());
     if (err)
         *err = readText(log);
     std::remove(log.c_str());
@@ -593,7 +596,7 @@ TEST(Sportpose_Annotate, the_program_refuses_bad_arguments_and_unreadable_input_
     EXPECT_EQ(err.rfind("error:", 0), 0u) << err;
     EXPECT_EQ(run("--no-such-option x", &err), 2);
     EXPECT_NE(err.find("error: unknown option"), std::string::npos);
-    EXPECT_EQ(run(dir.file("missing.mp4"), &err), 2);
+    EXPECT_EQ(run(dir.file("missing.mp4"), &err, true), 2);
     EXPECT_NE(err.find("error: " + dir.file("missing.mp4")), std::string::npos) << err;
     EXPECT_EQ(run(std::string(SPORTPOSE_SAMPLE_IMAGE) + " -s " + dir.file("missing.json"), &err), 2);
     EXPECT_NE(err.find("error:"), std::string::npos);
