@@ -223,7 +223,8 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
     params.adjust_on_rays = true;
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
     std::vector<double> depth_error_pct;
-    for (int trial = 0; trial < 2; ++trial)
+    // The adjustment is used only for a player with a floor contact: players without one are drawn again.
+    for (int trial = 0, drawn = 0; trial < 2 && drawn < 10; ++drawn)
     {
         SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.4, false);
         for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar,
@@ -237,6 +238,12 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
             s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.4, 8 * CV_PI / 180);
             s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.05, rng);
         }
+        int contacts = 0;
+        for (const ScenePlayerKeyframe& kf : s.player.keyframes)
+            contacts += (int)std::count(kf.contacts.begin(), kf.contacts.end(), 1);
+        if (contacts == 0)
+            continue;
+        ++trial;
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
         for (size_t k = 0; k < fit.keyframes.size(); ++k)
         {
@@ -246,8 +253,10 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
                                       norm(truth - camera.position()));
         }
     }
+    ASSERT_EQ(depth_error_pct.size(), 8u);
     std::sort(depth_error_pct.begin(), depth_error_pct.end());
     std::printf("adjustment on the rays: median pelvis error %.2f %% of the distance\n",
                 depth_error_pct[depth_error_pct.size() / 2]);
-    EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 2.0);
+    // Measured: 0.79 % with the adjustment, 1.90 % without it.
+    EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 1.2);
 }

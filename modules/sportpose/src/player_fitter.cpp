@@ -692,7 +692,12 @@ private:
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     CV_Assert(!cameras.cameras.empty());
-    if (params_.adjust_on_rays)
+    // Without a floor contact nothing pins the scale of the adjustment but the priors, and it can run away
+    // (eval-mocap automatic mode: a 12 m body): the adjustment is only used with contacts.
+    bool contacts = false;
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+        contacts = contacts || std::count(kf.contacts.begin(), kf.contacts.end(), 1) > 0;
+    if (params_.adjust_on_rays && contacts)
         return fitOnRays(player, cameras);
     PlayerFit out;
     out.id = player.id;
