@@ -113,6 +113,8 @@ TEST(Sportpose_Scene, defaultsAndSorting)
     EXPECT_EQ(s.intrinsics, Scene::INTRINSICS_FIXED);
     EXPECT_EQ(s.interpolation, Scene::INTERPOLATION_LINEAR);
     EXPECT_FALSE(s.has_principal_point);
+    // Key-frames of every track, each frame once, sorted: floor 0, player 0/12/40, ball 0/7.
+    EXPECT_EQ(sceneKeyframeFrames(s), (std::vector<int>{0, 7, 12, 40}));
 }
 
 TEST(Sportpose_Scene, readsTheInterpolationMode)

@@ -109,18 +109,8 @@ SceneBallKeyframe& ballKeyframe(Scene& scene, int ball, int frame)
 
 std::set<int> keyframeFrames(const Scene& scene)
 {
-    std::set<int> frames;
-    for (const auto& k : scene.floor_keyframes)
-        frames.insert(k.frame);
-    for (const auto& k : scene.camera_keyframes)
-        frames.insert(k.frame);
-    for (const auto& p : scene.players)
-        for (const auto& k : p.keyframes)
-            frames.insert(k.frame);
-    for (const auto& b : scene.balls)
-        for (const auto& k : b.keyframes)
-            frames.insert(k.frame);
-    return frames;
+    const std::vector<int> frames = cv::sportpose::sceneKeyframeFrames(scene);
+    return std::set<int>(frames.begin(), frames.end());
 }
 
 bool pointPosition(const Scene& scene, const PointRef& ref, cv::Point2d& position)

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
-#include <set>
 
 #include <opencv2/sportpose/bvh.hpp>
 #include <opencv2/sportpose/errors.hpp>
@@ -87,22 +86,6 @@ FitOptions parse(Args& args)
     return o;
 }
 
-int countKeyframes(const cv::sportpose::Scene& scene)
-{
-    std::set<int> frames;
-    for (const auto& k : scene.floor_keyframes)
-        frames.insert(k.frame);
-    for (const auto& k : scene.camera_keyframes)
-        frames.insert(k.frame);
-    for (const auto& p : scene.players)
-        for (const auto& k : p.keyframes)
-            frames.insert(k.frame);
-    for (const auto& b : scene.balls)
-        for (const auto& k : b.keyframes)
-            frames.insert(k.frame);
-    return (int)frames.size();
-}
-
 // A player id becomes a file name: it must not leave the folder or hide the file.
 void checkBvhName(const std::string& id)
 {
@@ -179,7 +162,7 @@ int runFit(Args& args)
                       << (i < b.failures.size() ? b.failures[i] : std::string("not solved")) << "\n";
 
     const int frames = scene.frame_range[1] - scene.frame_range[0] + 1;
-    const int keyframes = countKeyframes(scene);
+    const int keyframes = (int)sceneKeyframeFrames(scene).size();
     if (o.json)
     {
         nlohmann::json j;

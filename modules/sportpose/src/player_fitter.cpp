@@ -33,6 +33,27 @@ const std::array<LimbSpec, 4> kLimbs = {{
 }};
 
 // Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
+// The residual of every marked key-point and their mean, for a solved key-frame (out.features set).
+void scoreReprojection(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, PlayerKeyframeFit& out)
+{
+    double sum = 0;
+    int n = 0;
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+    {
+        if (!kf.marked[f])
+            continue;
+        if (!(camera.toCamera(out.features[f])[2] > 0))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("key-point %s ends up behind the camera", posingFeatureName(f).c_str()));
+        out.residuals_px[f] = norm(camera.project(out.features[f]) - kf.keypoints[f]);
+        sum += out.residuals_px[f];
+        ++n;
+    }
+    out.reprojection_px = n ? sum / n : 0.0;
+    out.ok = std::isfinite(out.reprojection_px);
+    if (!out.ok)
+        out.failure = "the fit is not finite";
+}
+
 double contactHeight(int feature, const BodyDimensions& body)
 {
     return (feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE) ? body.ankle_height : 0.05;
@@ -340,23 +361,7 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
         }
         out.pose = ik->solve(targets, present, start);
         out.features = posingFeatures(body, out.pose);
-        double sum = 0;
-        int n = 0;
-        for (int f = 0; f < FEATURE_COUNT; ++f)
-        {
-            if (!kf.marked[f])
-                continue;
-            const Vec3d in_camera = camera.toCamera(out.features[f]);
-            if (!(in_camera[2] > 0))
-                CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("key-point %s ends up behind the camera", posingFeatureName(f).c_str()));
-            out.residuals_px[f] = norm(camera.project(out.features[f]) - kf.keypoints[f]);
-            sum += out.residuals_px[f];
-            ++n;
-        }
-        out.reprojection_px = n ? sum / n : 0.0;
-        out.ok = std::isfinite(out.reprojection_px);
-        if (!out.ok)
-            out.failure = "the fit is not finite";
+        scoreReprojection(kf, camera, out);
     }
     catch (const cv::Exception& e)
     {
@@ -402,22 +407,7 @@ PlayerKeyframeFit PlayerFitterImpl::finishKeyframe(const ScenePlayerKeyframe& kf
             out.pose = ik->solve(targets, present, level);
         }
         out.features = posingFeatures(body, out.pose);
-        double sum = 0;
-        int n = 0;
-        for (int f = 0; f < FEATURE_COUNT; ++f)
-        {
-            if (!kf.marked[f])
-                continue;
-            if (!(camera.toCamera(out.features[f])[2] > 0))
-                CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("key-point %s ends up behind the camera", posingFeatureName(f).c_str()));
-            out.residuals_px[f] = norm(camera.project(out.features[f]) - kf.keypoints[f]);
-            sum += out.residuals_px[f];
-            ++n;
-        }
-        out.reprojection_px = n ? sum / n : 0.0;
-        out.ok = std::isfinite(out.reprojection_px);
-        if (!out.ok)
-            out.failure = "the fit is not finite";
+        scoreReprojection(kf, camera, out);
     }
     catch (const cv::Exception& e)
     {

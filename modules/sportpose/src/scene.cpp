@@ -406,5 +406,23 @@ Scene readScene(const String& path)
     return parseScene(text.str(), yaml, path);
 }
 
+std::vector<int> sceneKeyframeFrames(const Scene& scene)
+{
+    std::vector<int> frames;
+    for (const SceneFloorKeyframe& k : scene.floor_keyframes)
+        frames.push_back(k.frame);
+    for (const SceneCameraKeyframe& k : scene.camera_keyframes)
+        frames.push_back(k.frame);
+    for (const ScenePlayer& p : scene.players)
+        for (const ScenePlayerKeyframe& k : p.keyframes)
+            frames.push_back(k.frame);
+    for (const SceneBall& b : scene.balls)
+        for (const SceneBallKeyframe& k : b.keyframes)
+            frames.push_back(k.frame);
+    std::sort(frames.begin(), frames.end());
+    frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+    return frames;
+}
+
 }  // namespace sportpose
 }  // namespace cv

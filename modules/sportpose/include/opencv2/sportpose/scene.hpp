@@ -126,6 +126,10 @@ CV_EXPORTS_W Scene readScene(const String& path);
 */
 CV_EXPORTS_W Scene parseScene(const String& text, bool yaml, const String& name = "scene");
 
+/** @brief Every frame that is a key-frame of any track of @p scene (floor, given camera, player, ball), sorted,
+each once. */
+CV_EXPORTS_W std::vector<int> sceneKeyframeFrames(const Scene& scene);
+
 /** @brief The parent of a key-point for depth hints (CONTRACT §2): elbow -> shoulder, wrist -> elbow,
 knee -> hip, ankle -> knee; -1 for a key-point that cannot carry a depth hint.
 @param feature a PosingFeature */
