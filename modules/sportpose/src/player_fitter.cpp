@@ -3,6 +3,7 @@
 // dimensions by LM over all key-frames.
 #include "precomp.hpp"
 #include "limb_rays.hpp"
+#include "body_parameters.hpp"
 #include "ray_bundle.hpp"
 
 #include <array>
@@ -33,6 +34,15 @@ const std::array<LimbSpec, 4> kLimbs = {{
 }};
 
 // Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
+// A key-frame that could not be solved: why, and nothing half-solved left in it.
+void markFailed(const cv::Exception& e, PlayerKeyframeFit& out)
+{
+    out.ok = false;
+    out.failure = e.err;
+    out.pose = BodyPose();
+    out.features.clear();
+}
+
 // The residual of every marked key-point and their mean, for a solved key-frame (out.features set).
 void scoreReprojection(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, PlayerKeyframeFit& out)
 {
@@ -365,10 +375,7 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
     }
     catch (const cv::Exception& e)
     {
-        out.ok = false;
-        out.failure = e.err;
-        out.pose = BodyPose();
-        out.features.clear();
+        markFailed(e, out);
     }
     return out;
 }
@@ -411,10 +418,7 @@ PlayerKeyframeFit PlayerFitterImpl::finishKeyframe(const ScenePlayerKeyframe& kf
     }
     catch (const cv::Exception& e)
     {
-        out.ok = false;
-        out.failure = e.err;
-        out.pose = BodyPose();
-        out.features.clear();
+        markFailed(e, out);
     }
     return out;
 }
@@ -559,46 +563,27 @@ public:
         : fitter_(fitter), params_(params), player_(player), keyframes_(keyframes), cameras_(cameras),
           choices_(choices), poses_(poses)
     {
-        const BodyDimensions unit(1.0);
-        const double unit_stature = unit.stature();
-        const std::vector<String> names = BodyDimensions::segmentNames();
-        const std::vector<double> lengths = unit.toVector();
-        for (size_t i = 0; i < names.size(); ++i)
-        {
-            log_share_.push_back(std::log(lengths[i] / unit_stature));
-            if (names[i] != "hand" && names[i] != "foot_length" && names[i] != "heel")
-                free_.push_back((int)i);
-        }
         const bool given = player.stature > 0;
         log_stature_prior_ = std::log(given ? player.stature : params.stature_prior);
         stature_sigma_ = given ? params.given_stature_sigma : params.stature_sigma;
-        n_residuals_ = (int)free_.size() + 2;
+        n_residuals_ = (int)shape_.free.size() + 2;
         for (int k : keyframes_)
             n_residuals_ += 2 * player_.keyframes[k].markedCount();
     }
 
-    int parameterCount() const { return (int)free_.size() + 1; }
+    int parameterCount() const { return shape_.count(); }
 
     //! The LM start of a body.
     Mat parametersOf(const BodyDimensions& body) const
     {
-        const std::vector<double> lengths = body.toVector();
         Mat param(parameterCount(), 1, CV_64F);
-        for (size_t i = 0; i < free_.size(); ++i)
-            param.at<double>((int)i) = std::log(lengths[free_[i]]);
-        param.at<double>((int)free_.size()) = std::log(body.stature());
+        shape_.fromBody(body, param.ptr<double>());
         return param;
     }
 
     BodyDimensions bodyOf(const Mat& param) const
     {
-        const double log_stature = param.at<double>((int)free_.size());
-        std::vector<double> lengths(log_share_.size());
-        for (size_t i = 0; i < log_share_.size(); ++i)
-            lengths[i] = std::exp(log_share_[i] + log_stature);
-        for (size_t i = 0; i < free_.size(); ++i)
-            lengths[free_[i]] = std::exp(param.at<double>((int)i));
-        return BodyDimensions::fromVector(lengths);
+        return shape_.toBody(param.ptr<double>());
     }
 
     bool residuals(const Mat& param, double* r) const
@@ -629,9 +614,9 @@ public:
                 r[row++] = d.y / params_.point_sigma_px;
             }
         }
-        const double log_stature = param.at<double>((int)free_.size());
-        for (size_t i = 0; i < free_.size(); ++i)
-            r[row++] = (param.at<double>((int)i) - log_share_[free_[i]] - log_stature) / params_.proportion_sigma;
+        const double log_stature = param.at<double>(shape_.count() - 1);
+        for (size_t i = 0; i < shape_.free.size(); ++i)
+            r[row++] = shape_.proportion(param.ptr<double>(), (int)i) / params_.proportion_sigma;
         // The stature parameter is the body's own stature, and near the given (or typical) one.
         r[row++] = (std::log(body.stature()) - log_stature) / 0.005;
         r[row++] = (log_stature - log_stature_prior_) / stature_sigma_;
@@ -673,8 +658,7 @@ private:
     const std::vector<PinholeCamera>& cameras_;
     const std::vector<KeyframeChoices>& choices_;
     const std::vector<BodyPose>& poses_;
-    std::vector<double> log_share_;
-    std::vector<int> free_;
+    detail::BodyParameters shape_;
     double log_stature_prior_ = 0, stature_sigma_ = 1;
     int n_residuals_ = 0;
 };

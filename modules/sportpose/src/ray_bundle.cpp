@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // The joint adjustment of a player's key-frames on the camera rays of the marks (doc/multibody_fit.md).
 #include "ray_bundle.hpp"
+#include "body_parameters.hpp"
 
 #include "opencv2/sportpose/trunk_fitter.hpp"
 
@@ -49,23 +50,15 @@ public:
                       const RayBundleOptions& o)
         : kfs_(keyframes), fixed_body_(body), o_(o)
     {
-        const BodyDimensions unit(1.0);
-        const double unit_stature = unit.stature();
         const std::vector<String> names = BodyDimensions::segmentNames();
-        const std::vector<double> lengths = unit.toVector();
-        for (size_t i = 0; i < names.size(); ++i)
+        for (int i : shape_.free)
         {
-            log_share_.push_back(std::log(lengths[i] / unit_stature));
-            if (names[i] != "hand" && names[i] != "foot_length" && names[i] != "heel")
-            {
-                free_.push_back((int)i);
-                const bool limb = names[i] == "upper_arm" || names[i] == "forearm" || names[i] == "thigh" ||
-                                  names[i] == "shank" || names[i] == "ankle_height";
-                sigma_.push_back(limb ? o.proportion_sigma : o.trunk_proportion_sigma);
-            }
+            const bool limb = names[i] == "upper_arm" || names[i] == "forearm" || names[i] == "thigh" ||
+                              names[i] == "shank" || names[i] == "ankle_height";
+            sigma_.push_back(limb ? o.proportion_sigma : o.trunk_proportion_sigma);
         }
-        n_body_ = o.fit_body ? (int)free_.size() + 1 : 0;
-        int col = n_body_, row = o.fit_body ? (int)free_.size() + 2 : 0;
+        n_body_ = o.fit_body ? shape_.count() : 0;
+        int col = n_body_, row = o.fit_body ? shape_.count() + 1 : 0;
         for (const RayBundleKeyframe& k : kfs_)
         {
             col0_.push_back(col);
@@ -104,10 +97,7 @@ public:
         Mat p(n_params_, 1, CV_64F, Scalar(0));
         if (o_.fit_body)
         {
-            const std::vector<double> lengths = body.toVector();
-            for (size_t i = 0; i < free_.size(); ++i)
-                p.at<double>((int)i) = std::log(lengths[free_[i]]);
-            p.at<double>((int)free_.size()) = std::log(body.stature());
+            shape_.fromBody(body, p.ptr<double>());
         }
         for (size_t k = 0; k < kfs_.size(); ++k)
             for (int f = 0; f < FEATURE_COUNT; ++f)
@@ -122,13 +112,7 @@ public:
     {
         if (!o_.fit_body)
             return fixed_body_;
-        const double log_stature = p[free_.size()];
-        std::vector<double> lengths(log_share_.size());
-        for (size_t i = 0; i < log_share_.size(); ++i)
-            lengths[i] = std::exp(log_share_[i] + log_stature);
-        for (size_t i = 0; i < free_.size(); ++i)
-            lengths[free_[i]] = std::exp(p[i]);
-        return BodyDimensions::fromVector(lengths);
+        return shape_.toBody(p);
     }
 
     //! Writes the adjusted parameters back into the key-frames.
@@ -223,9 +207,9 @@ private:
         int row = 0;
         if (o_.fit_body)
         {
-            const double log_stature = p[free_.size()];
-            for (size_t i = 0; i < free_.size(); ++i)
-                r[row++] = (p[i] - log_share_[free_[i]] - log_stature) / sigma_[i];
+            const double log_stature = p[shape_.count() - 1];
+            for (size_t i = 0; i < shape_.free.size(); ++i)
+                r[row++] = shape_.proportion(p, (int)i) / sigma_[i];
             r[row++] = (std::log(cache.body.stature()) - log_stature) / 0.005;
             r[row++] = (log_stature - std::log(o_.stature)) / o_.stature_sigma;
         }
@@ -314,8 +298,7 @@ private:
     const std::vector<RayBundleKeyframe>& kfs_;
     BodyDimensions fixed_body_;
     RayBundleOptions o_;
-    std::vector<double> log_share_;
-    std::vector<int> free_;
+    BodyParameters shape_;
     std::vector<double> sigma_;  // of each free segment's proportion
     std::vector<int> col0_, row0_;
     std::vector<std::array<int, FEATURE_COUNT> > offsets_;  // per key-frame: a limb joint's first parameter, or -1

@@ -1,0 +1,44 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#include "precomp.hpp"
+#include "body_parameters.hpp"
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+BodyParameters::BodyParameters()
+{
+    const BodyDimensions unit(1.0);
+    const double unit_stature = unit.stature();
+    const std::vector<String> names = BodyDimensions::segmentNames();
+    const std::vector<double> lengths = unit.toVector();
+    for (size_t i = 0; i < names.size(); ++i)
+    {
+        log_share.push_back(std::log(lengths[i] / unit_stature));
+        if (names[i] != "hand" && names[i] != "foot_length" && names[i] != "heel")
+            free.push_back((int)i);
+    }
+}
+
+void BodyParameters::fromBody(const BodyDimensions& body, double* p) const
+{
+    const std::vector<double> lengths = body.toVector();
+    for (size_t i = 0; i < free.size(); ++i)
+        p[i] = std::log(lengths[free[i]]);
+    p[free.size()] = std::log(body.stature());
+}
+
+BodyDimensions BodyParameters::toBody(const double* p) const
+{
+    const double log_stature = p[free.size()];
+    std::vector<double> lengths(log_share.size());
+    for (size_t i = 0; i < log_share.size(); ++i)
+        lengths[i] = std::exp(log_share[i] + log_stature);
+    for (size_t i = 0; i < free.size(); ++i)
+        lengths[free[i]] = std::exp(p[i]);
+    return BodyDimensions::fromVector(lengths);
+}
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv
