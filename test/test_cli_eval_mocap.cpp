@@ -34,9 +34,11 @@ void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
 }
 
 /* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
-broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release): rr-MPJPE 125.6 mm,
-key-frames 101.7 mm, PA-MPJPE 97.1 mm, pelvis 280 mm, bones 10.2 %, focal 0.1 %. The thresholds leave room for
-noise in the solver's choices, not for a broken harness or solver. */
+broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release, with the whole-body
+refinement): rr-MPJPE 147.5 mm, key-frames 122.1 mm, PA-MPJPE 100.6 mm, pelvis 165 mm, bones 5.8 %, focal 0.1 %
+(the sequence alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %; with two key-frames the refinement trades the
+root-relative pose for depth and bones here, while on the 19 clips of doc/accuracy.md it lowers every figure).
+The thresholds leave room for noise in the solver's choices, not for a broken harness or solver. */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_thresholds)
 {
     const std::string dir = tempDir("eval_mocap");
@@ -54,8 +56,8 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 135.0);
     EXPECT_LT(j["pa_mpjpe_mm"].get<double>(), 125.0);
     EXPECT_LT(j["mpjpe_mm"].get<double>(), 400.0);
-    EXPECT_LT(j["root_error_mm"].get<double>(), 450.0);
-    EXPECT_LT(j["bone_length_error_pct"].get<double>(), 15.0);
+    EXPECT_LT(j["root_error_mm"].get<double>(), 300.0);
+    EXPECT_LT(j["bone_length_error_pct"].get<double>(), 10.0);
     EXPECT_LT(j["focal_error_pct"].get<double>(), 1.5);
     // Scores are consistent with one another: PA aligns more freely than the root alone, absolute not at all.
     EXPECT_LE(j["pa_mpjpe_mm"].get<double>(), j["rr_mpjpe_mm"].get<double>() + 1e-9);

@@ -54,10 +54,18 @@ double maxJointError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
 
 }  // namespace
 
+// The paper's sequence alone (no whole-body refinement) reproduces noise-free marks exactly.
+PlayerFitter::Params sequenceOnly()
+{
+    PlayerFitter::Params p;
+    p.refine_whole_body = false;
+    return p;
+}
+
 TEST(Sportpose_PlayerFitter, noiseFreeWithHintsRecoversEveryJoint)
 {
     std::mt19937 rng(21);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(sequenceOnly());
     int checked = 0;
     for (int trial = 0; trial < 8; ++trial)
     {
@@ -145,7 +153,7 @@ TEST(Sportpose_PlayerFitter, occludedPointsAndFailedKeyframes)
     s.player.keyframes[0].depth_hints[FEATURE_R_KNEE] = 0;
     for (int f : {FEATURE_PELVIS, FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_HEAD})
         s.player.keyframes[1].marked[f] = 0;
-    const PlayerFit fit = PlayerFitter::create()->fit(s.player, s.cameras);
+    const PlayerFit fit = PlayerFitter::create(sequenceOnly())->fit(s.player, s.cameras);
     ASSERT_EQ(fit.keyframes.size(), 3u);
     EXPECT_EQ(fit.failed_keyframes, std::vector<int>{10});
     EXPECT_FALSE(fit.keyframes[1].ok);
@@ -196,8 +204,9 @@ TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
         s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 0.0, 1e-6, 1e-6, rng);
     }
     s.player.stature = s.body.stature();
-    const PlayerFit fit = PlayerFitter::create()->fit(s.player, s.cameras);
-    PlayerFitter::Params table_only;
+    // The sequence only: the whole-body refinement bends the spine to absorb some of the table's error.
+    const PlayerFit fit = PlayerFitter::create(sequenceOnly())->fit(s.player, s.cameras);
+    PlayerFitter::Params table_only = sequenceOnly();
     table_only.fit_body = false;
     const PlayerFit table = PlayerFitter::create(table_only)->fit(s.player, s.cameras);
     double fitted_max = 0, table_max = 0;

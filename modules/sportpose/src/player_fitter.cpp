@@ -5,6 +5,7 @@
 #include "limb_rays.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
+#include "whole_body_refinement.hpp"
 
 #include <array>
 
@@ -62,6 +63,23 @@ void scoreReprojection(const ScenePlayerKeyframe& kf, const PinholeCamera& camer
     out.ok = std::isfinite(out.reprojection_px);
     if (!out.ok)
         out.failure = "the fit is not finite";
+}
+
+// The pose with each foot level (its heading that of the shank): no feature sees a foot.
+BodyPose levelFeet(const BodyDimensions& body, const BodyPose& pose)
+{
+    const BodyKinematics kin = forwardKinematics(body, pose);
+    BodyPose level = pose;
+    for (int side = 0; side < 2; ++side)
+    {
+        const int knee = side ? JOINT_R_KNEE : JOINT_L_KNEE, ankle = side ? JOINT_R_ANKLE : JOINT_L_ANKLE;
+        Matx33d world_R_knee;
+        Rodrigues(rvecFromQuaternion(kin.orientations[knee]), world_R_knee);
+        Vec4d knee_R_ankle;
+        if (detail::levelFootRotation(world_R_knee, knee_R_ankle))
+            level.setRotation(ankle, knee_R_ankle);
+    }
+    return level;
 }
 
 double contactHeight(int feature, const BodyDimensions& body)
@@ -149,7 +167,13 @@ public:
         if (!params_.adjust_on_rays)
         {
             KeyframeChoices choices;
-            return solveKeyframe(keyframe, camera, body, initial, nullptr, &choices);
+            std::vector<PlayerKeyframeFit> fits = {solveKeyframe(keyframe, camera, body, initial, nullptr, &choices)};
+            if (params_.refine_whole_body)
+            {
+                BodyDimensions fixed_body = body;
+                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, body.stature(), 1.0, false);
+            }
+            return fits[0];
         }
         BodyDimensions fixed_body = body;
         return fitTogether({&keyframe}, {camera}, fixed_body, body.stature(), 1.0, false, initial)[0];
@@ -177,6 +201,13 @@ public:
                                                const std::vector<PinholeCamera>& cameras, BodyDimensions& body,
                                                double stature_prior, double stature_sigma, bool fit_body,
                                                const BodyPose& initial) const;
+
+    // The whole-body refinement (Params::refine_whole_body) of the solved key-frames of @p fits, with the body
+    // when `fit_body`. Where it fails (a joint behind the camera, a foot through the floor), the sequential fit is
+    // kept.
+    void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
+                         std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, double stature_prior,
+                         double stature_sigma, bool fit_body) const;
 
 private:
     // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
@@ -393,26 +424,7 @@ PlayerKeyframeFit PlayerFitterImpl::finishKeyframe(const ScenePlayerKeyframe& kf
         out.pose = ik->solve(targets, present, start);
         // No feature sees a foot, and one that follows its shank's tilt puts a toe or heel through the floor, which
         // lifts the leg off its targets: the feet are levelled (heading kept) and the IK run again.
-        {
-            const BodyKinematics kin = forwardKinematics(body, out.pose);
-            BodyPose level = out.pose;
-            for (int side = 0; side < 2; ++side)
-            {
-                const int knee = side ? JOINT_R_KNEE : JOINT_L_KNEE, ankle = side ? JOINT_R_ANKLE : JOINT_L_ANKLE;
-                Matx33d world_R_knee;
-                Rodrigues(rvecFromQuaternion(kin.orientations[knee]), world_R_knee);
-                const Vec3d forward = world_R_knee * Vec3d(0, 1, 0);
-                if (std::hypot(forward[0], forward[1]) < 1e-6)
-                    continue;
-                const double heading = std::atan2(-forward[0], forward[1]);
-                Matx33d world_R_foot;
-                Rodrigues(Vec3d(0, 0, heading), world_R_foot);
-                Vec3d local;
-                Rodrigues(Matx33d(world_R_knee.t() * world_R_foot), local);
-                level.setRotation(ankle, quaternionFromRvec(local));
-            }
-            out.pose = ik->solve(targets, present, level);
-        }
+        out.pose = ik->solve(targets, present, levelFeet(body, out.pose));
         out.features = posingFeatures(body, out.pose);
         scoreReprojection(kf, camera, out);
     }
@@ -515,6 +527,71 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
     return fits;
 }
 
+void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
+                                       const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
+                                       BodyDimensions& body, double stature_prior, double stature_sigma,
+                                       bool fit_body) const
+{
+    std::vector<detail::WholeBodyKeyframe> refined;
+    std::vector<size_t> index;
+    for (size_t k = 0; k < kfs.size(); ++k)
+    {
+        if (!fits[k].ok)
+            continue;
+        detail::WholeBodyKeyframe w;
+        w.marks = kfs[k];
+        w.camera = cameras[k];
+        w.pose = fits[k].pose;
+        refined.push_back(w);
+        index.push_back(k);
+    }
+    if (refined.empty())
+        return;
+    detail::WholeBodyOptions o;
+    o.fit_body = fit_body;
+    o.point_sigma_px = params_.point_sigma_px;
+    o.proportion_sigma = params_.proportion_sigma;
+    o.stature = stature_prior;
+    o.stature_sigma = stature_sigma;
+    o.scale_body = stature_sigma > 0.05;  // an unknown stature: the contacts may rescale it
+    BodyDimensions new_body = body;
+    try
+    {
+        detail::refineWholeBody(refined, new_body, limits_, o);
+    }
+    catch (const cv::Exception&)
+    {
+        return;  // keep the sequential fit
+    }
+    std::vector<PlayerKeyframeFit> new_fits = fits;
+    for (size_t i = 0; i < refined.size(); ++i)
+    {
+        PlayerKeyframeFit& f = new_fits[index[i]];
+        // Each foot level within its ankle's limits, as the refinement held it above the floor.
+        f.pose = limits_.project(levelFeet(new_body, refined[i].pose));
+        // The floor is a stiff penalty in the refinement, and a foot that cannot be level within its ankle's limits
+        // may still dip: the IK's floor step re-solves only the limbs through the floor.
+        double lowest = 0;
+        for (const Vec3d& p : forwardKinematics(new_body, f.pose).floor_points)
+            lowest = std::min(lowest, p[2]);
+        if (lowest < 0)
+            f.pose = ConstrainedIKSkeleton::create(new_body, limits_)->enforceConstraints(f.pose);
+        f.features = posingFeatures(new_body, f.pose);
+        try
+        {
+            scoreReprojection(*kfs[index[i]], cameras[index[i]], f);
+        }
+        catch (const cv::Exception&)
+        {
+            return;  // a joint behind the camera: keep the sequential fit
+        }
+        if (!f.ok)
+            return;
+    }
+    fits = new_fits;
+    body = new_body;
+}
+
 PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     PlayerFit out;
@@ -532,6 +609,9 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
     std::vector<PlayerKeyframeFit> fits =
         fitTogether(kfs, kf_cameras, out.body, stature, given ? params_.given_stature_sigma : params_.stature_sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
+    if (params_.refine_whole_body)
+        refineWholeBody(kfs, kf_cameras, fits, out.body, stature,
+                        given ? params_.given_stature_sigma : params_.stature_sigma, params_.fit_body);
     bool any = false;
     for (const PlayerKeyframeFit& f : fits)
         any = any || f.ok;
@@ -754,6 +834,16 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     if (out.failed_keyframes.size() == out.keyframes.size())
         CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("player \"%s\": no key-frame could be solved with the fitted body (%s)",
                                              player.id.c_str(), out.keyframes[0].failure.c_str()));
+    if (params_.refine_whole_body)
+    {
+        std::vector<const ScenePlayerKeyframe*> kfs;
+        for (const ScenePlayerKeyframe& kf : player.keyframes)
+            kfs.push_back(&kf);
+        const bool given = player.stature > 0;
+        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body,
+                        given ? player.stature : params_.stature_prior,
+                        given ? params_.given_stature_sigma : params_.stature_sigma, params_.fit_body);
+    }
     return out;
 }
 

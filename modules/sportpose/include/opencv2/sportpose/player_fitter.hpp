@@ -67,6 +67,11 @@ public:
         marks together with the body, the floor contacts as ankle heights in a band (absolute depth), then one IK
         per key-frame. Off by default until it passes every synthetic test. */
         CV_PROP_RW bool adjust_on_rays = false;
+        /** Last, refine every key-frame's root pose and joint angles and the body dimensions together in the
+        image, under the joint limits, hints, contacts and floor (doc/multibody_fit.md, "Whole-body refinement").
+        The paper's sequence fits the trunk rigidly first; on a trunk a few dozen pixels wide its turn and depth
+        are badly conditioned, and the limbs' marks say much about them. */
+        CV_PROP_RW bool refine_whole_body = true;
     };
 
     /** @brief Creates a fitter.

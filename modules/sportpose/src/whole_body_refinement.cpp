@@ -1,0 +1,612 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#include "precomp.hpp"
+#include "whole_body_refinement.hpp"
+#include "body_parameters.hpp"
+
+#include <Eigen/Dense>
+
+#include "opencv2/sportpose/interpolation.hpp"
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle)
+{
+    const Vec3d forward = world_R_knee * Vec3d(0, 1, 0);
+    if (std::hypot(forward[0], forward[1]) < 1e-6)
+        return false;
+    const double heading = std::atan2(-forward[0], forward[1]);
+    Matx33d world_R_foot;
+    Rodrigues(Vec3d(0, 0, heading), world_R_foot);
+    Vec3d local;
+    Rodrigues(Matx33d(world_R_knee.t() * world_R_foot), local);
+    knee_R_ankle = quaternionFromRvec(local);
+    return true;
+}
+
+namespace {
+
+// The joints whose rotation moves a posing feature. The wrists and ankles move only the hands and feet, which
+// nothing sees (the feet are levelled after).
+const int kPosedJoints[] = {JOINT_LUMBAR,     JOINT_THORACIC, JOINT_NECK,       JOINT_HEAD,       JOINT_L_CLAVICLE,
+                            JOINT_L_SHOULDER, JOINT_L_ELBOW,  JOINT_R_CLAVICLE, JOINT_R_SHOULDER, JOINT_R_ELBOW,
+                            JOINT_L_HIP,      JOINT_L_KNEE,   JOINT_R_HIP,      JOINT_R_KNEE};
+
+// The parent feature of a feature that may carry a depth hint, else -1.
+int hintParent(int feature)
+{
+    switch (feature)
+    {
+    case FEATURE_L_ELBOW: return FEATURE_L_SHOULDER;
+    case FEATURE_R_ELBOW: return FEATURE_R_SHOULDER;
+    case FEATURE_L_WRIST: return FEATURE_L_ELBOW;
+    case FEATURE_R_WRIST: return FEATURE_R_ELBOW;
+    case FEATURE_L_KNEE: return FEATURE_L_HIP;
+    case FEATURE_R_KNEE: return FEATURE_R_HIP;
+    case FEATURE_L_ANKLE: return FEATURE_L_KNEE;
+    case FEATURE_R_ANKLE: return FEATURE_R_KNEE;
+    default: return -1;
+    }
+}
+
+bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
+
+// Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual.
+const double kHintSlack = 0.02;        // m along the line of sight
+const double kContactBand = 0.05;      // m above the contact height
+const double kContactSlack = 0.01;     // m
+const double kFloorSlack = 0.005;      // m
+const double kLimitSlack = 0.01;       // rad (twist, hinge), relative (swing cone)
+const double kSpinePriorSigma = 0.35;  // rad, lumbar, thoracic and clavicles, towards the start
+const double kNeckPriorSigma = 0.35;   // rad, neck and head
+const double kLimbPriorSigma = 1.5;    // rad, shoulders, elbows, hips and knees
+const double kBehindCamera = 1e3;      // the residual of a mark whose joint is behind the camera
+
+double hinge(double x) { return x > 0 ? x : 0.0; }
+
+// The parameters of one key-frame: root position, a rotation increment of the root (applied on the left of its
+// current orientation, so it is zero at every linearisation), then each posed joint's limit coordinates.
+struct Block
+{
+    int joint;
+    int type;    // JointLimit::BALL or HINGE
+    int offset;  // into the key-frame's parameters
+};
+
+class KeyframeModel
+{
+public:
+    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits) : kf_(kf), limits_(limits)
+    {
+        int offset = 6;
+        for (int j : kPosedJoints)
+        {
+            const int type = limits.joints[j].type;
+            CV_Assert(type == JointLimit::BALL || type == JointLimit::HINGE);
+            blocks_.push_back({j, type, offset});
+            offset += type == JointLimit::BALL ? 3 : 1;
+        }
+        n_params_ = offset;
+        const ScenePlayerKeyframe& m = *kf.marks;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (!m.marked[f])
+                continue;
+            n_residuals_ += 2;
+            if (m.depth_hints[f] != 0 && hintParent(f) >= 0)
+                ++n_residuals_;
+            if (m.contacts[f])
+                ++n_residuals_;
+        }
+        n_residuals_ += JOINT_COUNT + 3 + 4;  // the floor: every joint, the head centre, hand tips, toes and heels
+        for (const Block& b : blocks_)
+            n_residuals_ += b.type == JointLimit::BALL ? 2 + 3 : 1 + 1;  // limits, then the priors
+        eye_ = kf.camera.position();
+        // The prior pulls towards the start (the paper's sequential fit): where the marks do not tell, the pose
+        // stays as that fit left it; exact marks keep an exact start.
+        prior_centre_ = parametersOf(kf.pose);
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            rays_[f] = m.marked[f] ? kf.camera.rayDirection(m.keypoints[f]) : Vec3d();
+    }
+
+    int parameterCount() const { return n_params_; }
+    int residualCount() const { return n_residuals_; }
+
+    //! The parameters of a pose: root position, zero increment, limit coordinates.
+    Eigen::VectorXd parametersOf(const BodyPose& pose) const
+    {
+        Eigen::VectorXd x(n_params_);
+        for (int i = 0; i < 3; ++i)
+            x[i] = pose.root_position[i], x[3 + i] = 0;
+        for (const Block& b : blocks_)
+        {
+            const Vec3d c = limits_.joints[b.joint].decompose(pose.rotation(b.joint));
+            if (b.type == JointLimit::BALL)
+                x[b.offset] = c[0], x[b.offset + 1] = c[1], x[b.offset + 2] = c[2];
+            else
+                x[b.offset] = c[2];
+        }
+        return x;
+    }
+
+    //! The pose of parameters @p x about the root orientation @p world_R_pelvis; other joints from @p base.
+    BodyPose poseOf(const Eigen::VectorXd& x, const Matx33d& world_R_pelvis, const BodyPose& base) const
+    {
+        BodyPose pose = base;
+        if (pose.rotations.empty())
+            pose.setRotation(JOINT_PELVIS, Vec4d(1, 0, 0, 0));
+        pose.root_position = Vec3d(x[0], x[1], x[2]);
+        Matx33d increment;
+        Rodrigues(Vec3d(x[3], x[4], x[5]), increment);
+        Vec3d rvec;
+        Rodrigues(Matx33d(increment * world_R_pelvis), rvec);
+        pose.setRootOrientation(quaternionFromRvec(rvec));
+        for (const Block& b : blocks_)
+        {
+            const Vec3d c = b.type == JointLimit::BALL ? Vec3d(x[b.offset], x[b.offset + 1], x[b.offset + 2])
+                                                       : Vec3d(0, 0, x[b.offset]);
+            pose.setRotation(b.joint, limits_.joints[b.joint].compose(c));
+        }
+        return pose;
+    }
+
+    //! All residuals of this key-frame for @p pose (its coordinates @p x) and @p body.
+    void residuals(const Eigen::VectorXd& x, const BodyPose& pose, const BodyDimensions& body, double sigma_px,
+                   double* r) const
+    {
+        const ScenePlayerKeyframe& m = *kf_.marks;
+        const BodyKinematics kin = forwardKinematics(body, pose);
+        int row = 0;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (!m.marked[f])
+                continue;
+            const Vec3d& p = kin.features[f];
+            if (kf_.camera.toCamera(p)[2] > 1e-3)
+            {
+                const Point2d d = kf_.camera.project(p) - m.keypoints[f];
+                r[row++] = d.x / sigma_px;
+                r[row++] = d.y / sigma_px;
+            }
+            else
+            {
+                r[row++] = kBehindCamera;
+                r[row++] = kBehindCamera;
+            }
+            const int parent = hintParent(f);
+            if (m.depth_hints[f] != 0 && parent >= 0)
+            {
+                // +1: nearer than the point of the joint's line of sight closest to the parent (the solver's
+                // meaning of a hint, doc/multibody_fit.md).
+                const double depth = rays_[f].dot(p - eye_), parent_depth = rays_[f].dot(kin.features[parent] - eye_);
+                const double wrong_side = m.depth_hints[f] > 0 ? depth - parent_depth : parent_depth - depth;
+                r[row++] = hinge(wrong_side) / kHintSlack;
+            }
+            if (m.contacts[f])
+            {
+                const double contact_height = isAnkle(f) ? body.ankle_height : 0.05;
+                r[row++] = hinge(p[2] - contact_height - kContactBand) / kContactSlack;
+            }
+        }
+        for (int j = 0; j < JOINT_COUNT; ++j)
+        {
+            // A level foot has its sole on the floor when the ankle is at its height.
+            const double lowest = (j == JOINT_L_ANKLE || j == JOINT_R_ANKLE) ? body.ankle_height : 0.0;
+            r[row++] = hinge(lowest - kin.positions[j][2]) / kFloorSlack;
+        }
+        r[row++] = hinge(-kin.features[FEATURE_HEAD][2]) / kFloorSlack;
+        for (int wrist : {JOINT_L_WRIST, JOINT_R_WRIST})
+        {
+            Matx33d world_R_hand;
+            Rodrigues(rvecFromQuaternion(kin.orientations[wrist]), world_R_hand);
+            const Vec3d tip = kin.positions[wrist] + world_R_hand * endSiteOffset(body, wrist);
+            r[row++] = hinge(-tip[2]) / kFloorSlack;
+        }
+        for (int side = 0; side < 2; ++side)
+        {
+            // The foot as it will be levelled: where the ankle's limits do not let it be level, toe or heel dips.
+            const int knee = side ? JOINT_R_KNEE : JOINT_L_KNEE, ankle = side ? JOINT_R_ANKLE : JOINT_L_ANKLE;
+            Matx33d world_R_knee, knee_R_ankle, world_R_foot;
+            Rodrigues(rvecFromQuaternion(kin.orientations[knee]), world_R_knee);
+            Vec4d level;
+            if (levelFootRotation(world_R_knee, level))
+            {
+                Rodrigues(rvecFromQuaternion(limits_.joints[ankle].project(level)), knee_R_ankle);
+                world_R_foot = world_R_knee * knee_R_ankle;
+            }
+            else
+                Rodrigues(rvecFromQuaternion(kin.orientations[ankle]), world_R_foot);
+            const Vec3d toe = kin.positions[ankle] + world_R_foot * endSiteOffset(body, ankle);
+            const Vec3d heel = kin.positions[ankle] + world_R_foot * Vec3d(0, -body.heel, -body.ankle_height);
+            r[row++] = hinge(-toe[2]) / kFloorSlack;
+            r[row++] = hinge(-heel[2]) / kFloorSlack;
+        }
+        for (const Block& b : blocks_)
+        {
+            const JointLimit& l = limits_.joints[b.joint];
+            const bool spine = b.joint == JOINT_LUMBAR || b.joint == JOINT_THORACIC ||
+                               b.joint == JOINT_L_CLAVICLE || b.joint == JOINT_R_CLAVICLE;
+            const bool neck = b.joint == JOINT_NECK || b.joint == JOINT_HEAD;
+            const double prior = spine ? kSpinePriorSigma : neck ? kNeckPriorSigma : kLimbPriorSigma;
+            if (b.type == JointLimit::BALL)
+            {
+                const double s1 = x[b.offset], s2 = x[b.offset + 1], twist = x[b.offset + 2];
+                const double a1 = std::max(s1 >= 0 ? l.swing1[1] : -l.swing1[0], 1e-3);
+                const double a2 = std::max(s2 >= 0 ? l.swing2[1] : -l.swing2[0], 1e-3);
+                r[row++] = hinge(std::hypot(s1 / a1, s2 / a2) - 1) / kLimitSlack;
+                r[row++] = (hinge(twist - l.twist[1]) + hinge(l.twist[0] - twist)) / kLimitSlack;
+                r[row++] = (s1 - prior_centre_[b.offset]) / prior;
+                r[row++] = (s2 - prior_centre_[b.offset + 1]) / prior;
+                r[row++] = (twist - prior_centre_[b.offset + 2]) / prior;
+            }
+            else
+            {
+                const double angle = x[b.offset];
+                r[row++] = (hinge(angle - l.twist[1]) + hinge(l.twist[0] - angle)) / kLimitSlack;
+                r[row++] = (angle - prior_centre_[b.offset]) / prior;
+            }
+        }
+        CV_DbgAssert(row == n_residuals_);
+    }
+
+private:
+    const WholeBodyKeyframe& kf_;
+    const JointLimits& limits_;
+    std::vector<Block> blocks_;
+    int n_params_ = 0, n_residuals_ = 0;
+    Vec3d eye_;
+    Vec3d rays_[FEATURE_COUNT];
+    Eigen::VectorXd prior_centre_;  // the coordinates the prior pulls towards
+};
+
+// The body's own residuals: each free segment against its share of the stature, the stature parameter against the
+// body's stature, and against its prior (PlayerFitter's body fit).
+struct BodyPrior
+{
+    BodyParameters shape;
+    double log_stature_prior = 0, stature_sigma = 0.1, proportion_sigma = 0.08;
+
+    int residualCount() const { return (int)shape.free.size() + 2; }
+    void residuals(const Eigen::VectorXd& p, const BodyDimensions& body, double* r) const
+    {
+        int row = 0;
+        for (size_t i = 0; i < shape.free.size(); ++i)
+            r[row++] = shape.proportion(p.data(), (int)i) / proportion_sigma;
+        const double log_stature = p[shape.count() - 1];
+        r[row++] = (std::log(body.stature()) - log_stature) / 0.005;
+        r[row++] = (log_stature - log_stature_prior) / stature_sigma;
+    }
+};
+
+// The state of the LM: every key-frame's parameters and root orientation, and the body parameters.
+struct State
+{
+    std::vector<Eigen::VectorXd> x;
+    std::vector<Matx33d> world_R_pelvis;
+    Eigen::VectorXd body;
+};
+
+class Problem
+{
+public:
+    Problem(std::vector<WholeBodyKeyframe>& kfs, const BodyDimensions& body, const JointLimits& limits,
+            const WholeBodyOptions& o)
+        : kfs_(kfs), options_(o), fixed_body_(body)
+    {
+        for (const WholeBodyKeyframe& kf : kfs)
+            models_.emplace_back(kf, limits);
+        prior_.log_stature_prior = std::log(o.stature);
+        prior_.stature_sigma = o.stature_sigma;
+        prior_.proportion_sigma = o.proportion_sigma;
+    }
+
+    State start() const
+    {
+        State s;
+        for (size_t k = 0; k < kfs_.size(); ++k)
+        {
+            s.x.push_back(models_[k].parametersOf(kfs_[k].pose));
+            Matx33d R;
+            Rodrigues(rvecFromQuaternion(kfs_[k].pose.rootOrientation()), R);
+            s.world_R_pelvis.push_back(R);
+        }
+        s.body.resize(prior_.shape.count());
+        prior_.shape.fromBody(fixed_body_, s.body.data());
+        return s;
+    }
+
+    BodyDimensions bodyOf(const Eigen::VectorXd& p) const
+    {
+        return options_.fit_body ? prior_.shape.toBody(p.data()) : fixed_body_;
+    }
+
+    BodyPose poseOf(const State& s, size_t k) const
+    {
+        return models_[k].poseOf(s.x[k], s.world_R_pelvis[k], kfs_[k].pose);
+    }
+
+    // Residuals of key-frame k for its parameters @p x and @p body.
+    void keyframeResiduals(const State& s, size_t k, const Eigen::VectorXd& x, const BodyDimensions& body,
+                           Eigen::VectorXd& r) const
+    {
+        r.resize(models_[k].residualCount());
+        const BodyPose pose = models_[k].poseOf(x, s.world_R_pelvis[k], kfs_[k].pose);
+        models_[k].residuals(x, pose, body, options_.point_sigma_px, r.data());
+    }
+
+    double cost(const State& s) const
+    {
+        const BodyDimensions body = bodyOf(s.body);
+        double c = 0;
+        Eigen::VectorXd r;
+        for (size_t k = 0; k < kfs_.size(); ++k)
+        {
+            keyframeResiduals(s, k, s.x[k], body, r);
+            c += r.squaredNorm();
+        }
+        if (options_.fit_body)
+        {
+            r.resize(prior_.residualCount());
+            prior_.residuals(s.body, body, r.data());
+            c += r.squaredNorm();
+        }
+        return 0.5 * c;
+    }
+
+    // One damped Gauss-Newton step (Marquardt scaling) for every key-frame and the body, with the key-frame blocks
+    // eliminated (Schur complement): the normal equations are block-arrow shaped.
+    struct Linearisation
+    {
+        std::vector<Eigen::MatrixXd> B, E;  // per key-frame: J_k^T J_k, J_k^T J_kb
+        std::vector<Eigen::VectorXd> g;     // per key-frame: J_k^T r_k
+        Eigen::MatrixXd C;                  // body: sum J_kb^T J_kb + J_b^T J_b
+        Eigen::VectorXd g_body;
+    };
+
+    Linearisation linearise(const State& s) const
+    {
+        const double h = 1e-6;
+        const BodyDimensions body = bodyOf(s.body);
+        const int nb = options_.fit_body ? (int)s.body.size() : 0;
+        Linearisation L;
+        L.C = Eigen::MatrixXd::Zero(nb, nb);
+        L.g_body = Eigen::VectorXd::Zero(nb);
+        std::vector<BodyDimensions> shifted_bodies;
+        for (int j = 0; j < nb; ++j)
+        {
+            Eigen::VectorXd p = s.body;
+            p[j] += h;
+            shifted_bodies.push_back(bodyOf(p));
+        }
+        for (size_t k = 0; k < kfs_.size(); ++k)
+        {
+            Eigen::VectorXd r0, r1;
+            keyframeResiduals(s, k, s.x[k], body, r0);
+            const int n = models_[k].parameterCount(), m = (int)r0.size();
+            Eigen::MatrixXd J(m, n), Jb(m, nb);
+            for (int j = 0; j < n; ++j)
+            {
+                Eigen::VectorXd x = s.x[k];
+                x[j] += h;
+                keyframeResiduals(s, k, x, body, r1);
+                J.col(j) = (r1 - r0) / h;
+            }
+            for (int j = 0; j < nb; ++j)
+            {
+                keyframeResiduals(s, k, s.x[k], shifted_bodies[j], r1);
+                Jb.col(j) = (r1 - r0) / h;
+            }
+            L.B.push_back(J.transpose() * J);
+            L.E.push_back(J.transpose() * Jb);
+            L.g.push_back(J.transpose() * r0);
+            L.C += Jb.transpose() * Jb;
+            L.g_body += Jb.transpose() * r0;
+        }
+        if (nb > 0)
+        {
+            Eigen::VectorXd r0(prior_.residualCount()), r1(prior_.residualCount());
+            prior_.residuals(s.body, body, r0.data());
+            Eigen::MatrixXd Jp(r0.size(), nb);
+            for (int j = 0; j < nb; ++j)
+            {
+                Eigen::VectorXd p = s.body;
+                p[j] += h;
+                prior_.residuals(p, shifted_bodies[j], r1.data());
+                Jp.col(j) = (r1 - r0) / h;
+            }
+            L.C += Jp.transpose() * Jp;
+            L.g_body += Jp.transpose() * r0;
+        }
+        return L;
+    }
+
+    // The state after the damped step; false when a damped system cannot be solved.
+    bool step(const State& s, const Linearisation& L, double lambda, State& next) const
+    {
+        auto damped = [lambda](const Eigen::MatrixXd& A) {
+            Eigen::MatrixXd D = A;
+            for (int i = 0; i < A.rows(); ++i)
+                D(i, i) += lambda * std::max(A(i, i), 1e-6);
+            return D;
+        };
+        const int nb = (int)L.C.rows();
+        std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv;
+        Eigen::MatrixXd S = damped(L.C);
+        Eigen::VectorXd rhs = -L.g_body;
+        for (size_t k = 0; k < kfs_.size(); ++k)
+        {
+            B_inv.emplace_back(damped(L.B[k]));
+            if (B_inv.back().info() != Eigen::Success)
+                return false;
+            if (nb > 0)
+            {
+                const Eigen::MatrixXd BiE = B_inv.back().solve(L.E[k]);
+                S -= L.E[k].transpose() * BiE;
+                rhs += L.E[k].transpose() * B_inv.back().solve(L.g[k]);
+            }
+        }
+        Eigen::VectorXd delta_body = Eigen::VectorXd::Zero(nb);
+        if (nb > 0)
+        {
+            Eigen::LLT<Eigen::MatrixXd> S_inv(S);
+            if (S_inv.info() != Eigen::Success)
+                return false;
+            delta_body = S_inv.solve(rhs);
+        }
+        next = s;
+        if (nb > 0)
+            next.body += delta_body;
+        for (size_t k = 0; k < kfs_.size(); ++k)
+        {
+            Eigen::VectorXd rhs_k = -L.g[k];
+            if (nb > 0)
+                rhs_k -= L.E[k] * delta_body;
+            const Eigen::VectorXd delta = B_inv[k].solve(rhs_k);
+            if (!delta.allFinite())
+                return false;
+            next.x[k] += delta;
+            Matx33d increment;
+            Rodrigues(Vec3d(next.x[k][3], next.x[k][4], next.x[k][5]), increment);
+            next.world_R_pelvis[k] = increment * s.world_R_pelvis[k];
+            next.x[k][3] = next.x[k][4] = next.x[k][5] = 0;
+        }
+        if (!delta_body.allFinite())
+            return false;
+        if (options_.fit_body)
+        {
+            try
+            {
+                bodyOf(next.body);
+            }
+            catch (const cv::Exception&)
+            {
+                return false;  // a length that is not finite and > 0
+            }
+        }
+        return true;
+    }
+
+private:
+    std::vector<WholeBodyKeyframe>& kfs_;
+    WholeBodyOptions options_;
+    BodyDimensions fixed_body_;
+    std::vector<KeyframeModel> models_;
+    BodyPrior prior_;
+};
+
+// The factor by which key-frame @p kf's distance from the camera must be scaled to put its marked contacts at
+// their contact height (the mean over its contacts), or 0 when it has none.
+double contactDepthRatio(const WholeBodyKeyframe& kf, const BodyDimensions& body)
+{
+    const ScenePlayerKeyframe& m = *kf.marks;
+    const std::vector<Vec3d> features = posingFeatures(body, kf.pose);
+    const Vec3d eye = kf.camera.position();
+    double sum = 0;
+    int n = 0;
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+    {
+        if (!m.marked[f] || !m.contacts[f])
+            continue;
+        const double height = isAnkle(f) ? body.ankle_height : 0.05;
+        const Vec3d d = features[f] - eye;
+        if (!(d[2] < -1e-9) || !(eye[2] > height))
+            continue;  // the joint is not below the camera: no floor point on its line of sight
+        sum += (height - eye[2]) / d[2];
+        ++n;
+    }
+    return n ? sum / n : 0.0;
+}
+
+// WholeBodyOptions::start_on_contacts.
+void startOnContacts(std::vector<WholeBodyKeyframe>& kfs, BodyDimensions& body, bool scale_body)
+{
+    std::vector<double> ratios;
+    for (const WholeBodyKeyframe& kf : kfs)
+        ratios.push_back(contactDepthRatio(kf, body));
+    std::vector<double> seen;
+    for (double r : ratios)
+        if (r > 0)
+            seen.push_back(r);
+    if (seen.empty())
+        return;
+    std::nth_element(seen.begin(), seen.begin() + seen.size() / 2, seen.end());
+    const double median = std::min(std::max(seen[seen.size() / 2], 0.5), 2.0);
+    const double body_scale = scale_body ? median : 1.0;
+    if (body_scale != 1.0)
+    {
+        std::vector<double> lengths = body.toVector();
+        for (double& l : lengths)
+            l *= body_scale;
+        body = BodyDimensions::fromVector(lengths);
+    }
+    for (size_t k = 0; k < kfs.size(); ++k)
+    {
+        // Features scale about the camera centre with the body; a key-frame's own factor beyond that moves it
+        // along the line of sight to its pelvis.
+        const double ratio = std::min(std::max(ratios[k] > 0 ? ratios[k] : median, 0.5), 2.0);
+        const Vec3d eye = kfs[k].camera.position();
+        kfs[k].pose.root_position = eye + ratio * (kfs[k].pose.root_position - eye);
+    }
+}
+
+}  // namespace
+
+WholeBodySummary refineWholeBody(std::vector<WholeBodyKeyframe>& keyframes, BodyDimensions& body,
+                                 const JointLimits& limits, const WholeBodyOptions& options)
+{
+    WholeBodySummary summary;
+    if (keyframes.empty())
+        return summary;
+    CV_Assert(limits.joints.size() == (size_t)JOINT_COUNT);
+    for (const WholeBodyKeyframe& kf : keyframes)
+        CV_Assert(kf.marks && kf.marks->marked.size() == (size_t)FEATURE_COUNT);
+    if (options.start_on_contacts)
+        startOnContacts(keyframes, body, options.scale_body && options.fit_body);
+    Problem problem(keyframes, body, limits, options);
+    State state = problem.start();
+    double cost = problem.cost(state);
+    summary.initial_cost = cost;
+    double lambda = 1e-3;
+    for (int it = 0; it < options.max_iterations; ++it)
+    {
+        summary.iterations = it + 1;
+        const Problem::Linearisation L = problem.linearise(state);
+        bool improved = false;
+        double new_cost = cost;
+        while (lambda < 1e10)
+        {
+            State next;
+            if (problem.step(state, L, lambda, next))
+            {
+                new_cost = problem.cost(next);
+                if (std::isfinite(new_cost) && new_cost < cost)
+                {
+                    state = next;
+                    lambda = std::max(lambda * 0.3, 1e-9);
+                    improved = true;
+                    break;
+                }
+            }
+            lambda *= 10;
+        }
+        if (!improved)
+            break;
+        const double decrease = cost - new_cost;
+        cost = new_cost;
+        if (decrease < 1e-9 * std::max(cost, 1.0))
+            break;
+    }
+    summary.final_cost = cost;
+    body = problem.bodyOf(state.body);
+    for (size_t k = 0; k < keyframes.size(); ++k)
+    {
+        BodyPose pose = problem.poseOf(state, k);
+        keyframes[k].pose = limits.project(pose);
+    }
+    return summary;
+}
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv

@@ -1,0 +1,73 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// Internal: the whole-body refinement of a player's key-frames in the image (every joint angle, the root pose
+// and the body dimensions together, under the joint limits).
+#ifndef OPENCV_SPORTPOSE_WHOLE_BODY_REFINEMENT_HPP
+#define OPENCV_SPORTPOSE_WHOLE_BODY_REFINEMENT_HPP
+
+#include <vector>
+
+#include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/joint_limits.hpp"
+#include "opencv2/sportpose/scene.hpp"
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+//! One key-frame of the refinement.
+struct WholeBodyKeyframe
+{
+    const ScenePlayerKeyframe* marks = nullptr;  //!< what the user marked (not owned)
+    PinholeCamera camera;                        //!< the key-frame's camera
+    BodyPose pose;                               //!< in: the start; out: the refined pose (feasible)
+};
+
+//! Options (the PlayerFitter::Params meaning).
+struct WholeBodyOptions
+{
+    bool fit_body = true;            //!< refine the body dimensions too (else they stay as given)
+    double point_sigma_px = 2.0;     //!< key-point noise
+    double proportion_sigma = 0.08;  //!< relative spread of a segment around its share of the stature
+    double stature = 1.75;           //!< the stature prior (given or typical), metres
+    double stature_sigma = 0.10;     //!< its relative spread
+    int max_iterations = 200;        //!< LM iterations at most
+    /** Before the LM, put the marked floor contacts on the floor: each key-frame moved along the lines of sight
+    (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
+    bool start_on_contacts = true;
+    bool scale_body = false;         //!< see start_on_contacts (for an unknown stature)
+};
+
+//! What the refinement did.
+struct WholeBodySummary
+{
+    double initial_cost = 0;  //!< half the sum of squared residuals at the start
+    double final_cost = 0;    //!< and at the end
+    int iterations = 0;       //!< LM iterations taken
+};
+
+/** The local rotation of an ankle that makes its foot level with the heading of its shank (world_R_knee), or
+false when the shank is vertical along its forward axis (no heading). No feature sees a foot. */
+bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
+
+/** Refines every key-frame's root pose and the joint angles that move a posing feature (spine, neck, head,
+clavicles, shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the
+body dimensions, by one Levenberg–Marquardt over all key-frames (Schur complement on the body). Residuals: the
+reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound on its side of the
+point of its ray closest to the parent; a floor contact as the joint's height at most 5 cm above its contact
+height; the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is
+projected onto them at the end); a weak prior towards the start for each coordinate (the spine's split between
+its joints, and the twist of a straight limb, are not seen; exact marks keep an exact start); and the body priors
+of PlayerFitter. The wrists' and
+ankles' rotations move no feature and are kept; the feet are held above the floor as they will be levelled
+(levelFootRotation(), within the ankles' limits). Under a telephoto lens the rigid trunk alone gives its turn and
+depth badly: here every mark informs them, and the contacts pin the absolute depth.
+@return the summary; @p keyframes' poses and @p body are updated */
+WholeBodySummary refineWholeBody(std::vector<WholeBodyKeyframe>& keyframes, BodyDimensions& body,
+                                 const JointLimits& limits, const WholeBodyOptions& options);
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv
+
+#endif

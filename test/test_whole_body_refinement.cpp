@@ -1,0 +1,146 @@
+// This file is part of sportpose. Tests of PlayerFitter's whole-body refinement (Params::refine_whole_body) on
+// synthetic truth: what it keeps (exact fits, limits, floor) and what it is for (a trunk unlike the table's).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include <opencv2/sportpose/player_fitter.hpp>
+
+#include "synthetic_players.hpp"
+
+using namespace cv;
+using namespace cv::sportpose;
+using namespace sportpose_test;
+
+namespace {
+
+struct Synthetic
+{
+    BodyDimensions body;
+    std::vector<BodyPose> poses;
+    KeyframeCameras cameras;
+    ScenePlayer player;
+};
+
+// `n` key-frames of one player (stature unknown), its trunk segments scaled by `trunk_scale` against the table,
+// marked with `noise_px`, hints beyond `hint_m` and contacts within `contact_m` of the sole height.
+Synthetic makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_px, double contact_m,
+                    double hint_m = 0.03)
+{
+    Synthetic s;
+    s.body = BodyDimensions(uniform(rng, 1.6, 1.9));
+    for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar, &BodyDimensions::thoracic,
+                                      &BodyDimensions::sternum, &BodyDimensions::clavicle})
+        s.body.*m *= trunk_scale;
+    const JointLimits limits;
+    s.player.id = "p";
+    PinholeCamera camera;
+    for (int k = 0; k < n; ++k)
+    {
+        s.poses.push_back(rigidTrunkPose(s.body, limits, rng, 0.4, 8 * CV_PI / 180));
+        if (k == 0)
+            camera = cameraOnPlayer(s.poses[0].root_position, s.body.stature(), uniform(rng, 200, 300), rng);
+        s.player.keyframes.push_back(markPlayer(s.body, s.poses[k], camera, 10 * k, noise_px, hint_m, contact_m, rng));
+    }
+    KeyframeCamera kc;
+    kc.camera = camera;
+    s.cameras.cameras.push_back(kc);
+    return s;
+}
+
+double median(std::vector<double> v)
+{
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+// Root-relative joint errors (mm) of every key-frame of a fit.
+void rootRelativeErrors(const PlayerFit& fit, const Synthetic& s, std::vector<double>& mm)
+{
+    for (size_t k = 0; k < fit.keyframes.size(); ++k)
+    {
+        ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+        const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[k]);
+        const std::vector<Vec3d>& f = fit.keyframes[k].features;
+        for (int j = 0; j < FEATURE_COUNT; ++j)
+            mm.push_back(1000 * norm((f[j] - f[FEATURE_PELVIS]) - (truth[j] - truth[FEATURE_PELVIS])));
+    }
+}
+
+}  // namespace
+
+TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
+{
+    // The sequence is exact on noise-free marks of a table body (test_player_fitter.cpp); the refinement's prior
+    // pulls towards that start, so the pose stays there up to the LM's tolerance.
+    std::mt19937 rng(41);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    for (int trial = 0; trial < 3; ++trial)
+    {
+        Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
+        s.player.stature = s.body.stature();
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[k]);
+            // Root-relative: along the line of sight a telephoto view leaves the whole body a flat valley.
+            const std::vector<Vec3d>& f = fit.keyframes[k].features;
+            double worst = 0;
+            for (int j = 0; j < FEATURE_COUNT; ++j)
+                worst = std::max(worst, norm((f[j] - f[FEATURE_PELVIS]) - (truth[j] - truth[FEATURE_PELVIS])));
+            EXPECT_LT(worst, 0.005) << "trial " << trial << " key-frame " << k;
+            EXPECT_LT(norm(f[FEATURE_PELVIS] - truth[FEATURE_PELVIS]), 0.1) << "trial " << trial << " key-frame " << k;
+            EXPECT_LT(fit.keyframes[k].reprojection_px, 0.05) << "trial " << trial << " key-frame " << k;
+        }
+    }
+}
+
+TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsLimitsAndFloor)
+{
+    // Property: whatever the marks, the refined poses are feasible and nothing is below the floor.
+    std::mt19937 rng(42);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const JointLimits limits;
+    int checked = 0;
+    for (int trial = 0; trial < 3; ++trial)
+    {
+        const Synthetic s = makeScene(rng, 3, uniform(rng, 0.8, 1.1), 3.0, 0.05);
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (const PlayerKeyframeFit& f : fit.keyframes)
+        {
+            if (!f.ok)
+                continue;
+            EXPECT_TRUE(limits.isFeasible(f.pose, 1e-6)) << "trial " << trial << " frame " << f.frame;
+            for (const Vec3d& p : forwardKinematics(fit.body, f.pose).floor_points)
+                EXPECT_GE(p[2], -1e-9) << "trial " << trial << " frame " << f.frame;
+            for (double r : f.residuals_px)
+                EXPECT_FALSE(r > 50) << "trial " << trial << " frame " << f.frame;
+            ++checked;
+        }
+    }
+    EXPECT_GE(checked, 6);
+}
+
+TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
+{
+    // What the refinement is for: a trunk a fifth smaller than the table's (as the CMU and Bandai skeletons'
+    // are), under a telephoto lens, 1.5 px noise, hints and contacts. The sequence fits the trunk rigidly with the
+    // table's shape, which puts it off in turn and depth; the refinement lets every mark and the contacts decide.
+    std::mt19937 rng(43);
+    const Ptr<PlayerFitter> refined = PlayerFitter::create(), sequence = PlayerFitter::create([] {
+        PlayerFitter::Params p;
+        p.refine_whole_body = false;
+        return p;
+    }());
+    std::vector<double> refined_mm, sequence_mm;
+    for (int trial = 0; trial < 3; ++trial)
+    {
+        const Synthetic s = makeScene(rng, 4, 0.8, 1.5, 0.05);
+        rootRelativeErrors(refined->fit(s.player, s.cameras), s, refined_mm);
+        rootRelativeErrors(sequence->fit(s.player, s.cameras), s, sequence_mm);
+    }
+    std::printf("root-relative joint error, median: %.1f mm refined, %.1f mm sequence only\n", median(refined_mm),
+                median(sequence_mm));
+    EXPECT_LT(median(refined_mm), median(sequence_mm));
+}
