@@ -32,6 +32,19 @@ target_compile_definitions(sportpose_annotate_test PRIVATE
   SPORTPOSE_SAMPLE_IMAGE="${PROJECT_SOURCE_DIR}/samples/data/left12.jpg")
 add_dependencies(sportpose_annotate_test sportpose_annotate)
 
+# The demo scene is made with this tool: replaying samples/data/vtest/marks.events.json (the clicks and keys that
+# mark its floor and its two pedestrians) must give samples/data/vtest/scene.json. Not in the sanitizer build:
+# the replay solves the key-frame after every one of its 200-odd events and the whole scene on the save (about
+# 15 s in Release), and the handlers it drives are covered there by the unit tests above.
+if(NOT SPORTPOSE_SANITIZE)
+  add_test(NAME Sportpose_Annotate.vtest_marks_replay_reproduces_scene
+           COMMAND ${CMAKE_COMMAND} -DANNOTATE=$<TARGET_FILE:sportpose_annotate>
+                   -DVTEST_DIR=${PROJECT_SOURCE_DIR}/samples/data/vtest
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/vtest_marks_test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/vtest_marks_test.cmake)
+  set_tests_properties(Sportpose_Annotate.vtest_marks_replay_reproduces_scene PROPERTIES TIMEOUT 300)
+endif()
+
 find_program(XVFB_RUN xvfb-run)
 find_program(XDOTOOL xdotool)
 find_program(FFMPEG ffmpeg)
