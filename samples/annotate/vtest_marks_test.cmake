@@ -1,4 +1,4 @@
-# The demo scene samples/data/vtest/scene.json is what the annotator makes of the recorded clicks in
+# The demo scene samples/data/vtest/scene.json is what the annotator makes of the clicks and keys in
 # samples/data/vtest/marks.events.json: replay them through sportpose_annotate (no window) into WORK_DIR, and
 # check that the saved scene equals the shipped one as parsed JSON (member order and spacing do not matter; the
 # numbers must be written as the annotator writes them, 341.0 rather than 341), and that the reconstruction was
