@@ -35,7 +35,7 @@ void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
 
 /* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
 broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release, with the whole-body
-refinement): rr-MPJPE 147.5 mm, key-frames 122.1 mm, PA-MPJPE 100.6 mm, pelvis 165 mm, bones 5.8 %, focal 0.1 %
+refinement): rr-MPJPE 138.4 mm, key-frames 108.8 mm, PA-MPJPE 95.1 mm, pelvis 261 mm, bones 5.4 %, focal 0.1 %
 (the sequence alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %; with two key-frames the refinement trades the
 root-relative pose for depth and bones here, while on the 19 clips of doc/accuracy.md it lowers every figure).
 The thresholds leave room for noise in the solver's choices, not for a broken harness or solver. */

@@ -171,7 +171,9 @@ public:
             if (params_.refine_whole_body)
             {
                 BodyDimensions fixed_body = body;
-                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, body.stature(), 1.0, false);
+                // One key-frame with a known body is the interactive case (the annotator's live fit, under 100 ms
+                // for the whole round trip): a few LM iterations take most of the gain.
+                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, body.stature(), 1.0, false, 15);
             }
             return fits[0];
         }
@@ -207,7 +209,7 @@ public:
     // kept.
     void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, double stature_prior,
-                         double stature_sigma, bool fit_body) const;
+                         double stature_sigma, bool fit_body, int max_iterations = 200) const;
 
 private:
     // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
@@ -530,7 +532,7 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
                                        BodyDimensions& body, double stature_prior, double stature_sigma,
-                                       bool fit_body) const
+                                       bool fit_body, int max_iterations) const
 {
     std::vector<detail::WholeBodyKeyframe> refined;
     std::vector<size_t> index;
@@ -554,6 +556,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.stature = stature_prior;
     o.stature_sigma = stature_sigma;
     o.scale_body = stature_sigma > 0.05;  // an unknown stature: the contacts may rescale it
+    o.max_iterations = max_iterations;
     BodyDimensions new_body = body;
     try
     {

@@ -52,15 +52,16 @@ int hintParent(int feature)
 
 bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
 
-// Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual.
+// Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual. The band and
+// the priors were chosen on six clips of the motion-capture evaluation (doc/accuracy.md, "Whole-body refinement").
 const double kHintSlack = 0.02;        // m along the line of sight
-const double kContactBand = 0.05;      // m above the contact height
+const double kContactBand = 0.03;      // m above the contact height
 const double kContactSlack = 0.01;     // m
 const double kFloorSlack = 0.005;      // m
 const double kLimitSlack = 0.01;       // rad (twist, hinge), relative (swing cone)
-const double kSpinePriorSigma = 0.35;  // rad, lumbar, thoracic and clavicles, towards the start
-const double kNeckPriorSigma = 0.35;   // rad, neck and head
-const double kLimbPriorSigma = 1.5;    // rad, shoulders, elbows, hips and knees
+const double kSpinePriorSigma = 0.2;   // rad, lumbar, thoracic and clavicles, towards the start
+const double kNeckPriorSigma = 0.2;    // rad, neck and head
+const double kLimbPriorSigma = 0.8;    // rad, shoulders, elbows, hips and knees
 const double kBehindCamera = 1e3;      // the residual of a mark whose joint is behind the camera
 
 double hinge(double x) { return x > 0 ? x : 0.0; }

@@ -54,7 +54,7 @@ bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
 clavicles, shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the
 body dimensions, by one Levenberg–Marquardt over all key-frames (Schur complement on the body). Residuals: the
 reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound on its side of the
-point of its ray closest to the parent; a floor contact as the joint's height at most 5 cm above its contact
+point of its ray closest to the parent; a floor contact as the joint's height at most 3 cm above its contact
 height; the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is
 projected onto them at the end); a weak prior towards the start for each coordinate (the spine's split between
 its joints, and the twist of a straight limb, are not seen; exact marks keep an exact start); and the body priors
