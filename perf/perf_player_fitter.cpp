@@ -1,0 +1,88 @@
+// This file is part of sportpose. PlayerFitter on one synthetic player (6 key-frames, 1 px marks, hints and
+// contacts, stature unknown): the whole fit with the whole-body refinement beside the paper's sequence alone, and
+// the annotator's case, one key-frame re-solved from a warm start with the body known.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/sportpose/player_fitter.hpp>
+
+#include "../test/synthetic_players.hpp"
+
+using namespace cv;
+using namespace cv::sportpose;
+using namespace sportpose_test;
+
+namespace {
+
+struct Player
+{
+    BodyDimensions body;
+    ScenePlayer marks;
+    KeyframeCameras cameras;
+    std::vector<BodyPose> poses;
+};
+
+Player makePlayer(int keyframes)
+{
+    std::mt19937 rng(7);
+    Player p;
+    p.body = BodyDimensions(1.78);
+    p.marks.id = "p";
+    const JointLimits limits;
+    PinholeCamera camera;
+    for (int k = 0; k < keyframes; ++k)
+    {
+        p.poses.push_back(rigidTrunkPose(p.body, limits, rng, 0.4, 8 * CV_PI / 180));
+        if (k == 0)
+            camera = cameraOnPlayer(p.poses[0].root_position, p.body.stature(), 250, rng);
+        p.marks.keyframes.push_back(markPlayer(p.body, p.poses[k], camera, 5 * k, 1.0, 0.03, 0.05, rng));
+    }
+    KeyframeCamera kc;
+    kc.camera = camera;
+    p.cameras.cameras.push_back(kc);
+    return p;
+}
+
+PlayerFitter::Params params(bool refine)
+{
+    PlayerFitter::Params p;
+    p.refine_whole_body = refine;
+    return p;
+}
+
+void fitPlayer(benchmark::State& state, bool refine)
+{
+    const Player p = makePlayer(6);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params(refine));
+    for (auto _ : state)
+    {
+        const PlayerFit fit = fitter->fit(p.marks, p.cameras);
+        benchmark::DoNotOptimize(fit.keyframes.data());
+    }
+}
+
+void fitKeyframeWarm(benchmark::State& state, bool refine)
+{
+    const Player p = makePlayer(1);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params(refine));
+    const PinholeCamera camera = p.cameras.cameras[0].camera;
+    const PlayerKeyframeFit start = fitter->fitKeyframe(p.marks.keyframes[0], camera, p.body, BodyPose());
+    ScenePlayerKeyframe moved = p.marks.keyframes[0];
+    moved.keypoints[FEATURE_L_WRIST] += Point2d(1, 0);  // the user drags a point by a pixel
+    for (auto _ : state)
+    {
+        const PlayerKeyframeFit fit = fitter->fitKeyframe(moved, camera, p.body, start.pose);
+        benchmark::DoNotOptimize(fit.features.data());
+    }
+}
+
+void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, true); }
+void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, false); }
+void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
+void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
+
+}  // namespace
+
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);
