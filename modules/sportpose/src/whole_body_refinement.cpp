@@ -33,23 +33,6 @@ const int kPosedJoints[] = {JOINT_LUMBAR,     JOINT_THORACIC, JOINT_NECK,       
                             JOINT_L_SHOULDER, JOINT_L_ELBOW,  JOINT_R_CLAVICLE, JOINT_R_SHOULDER, JOINT_R_ELBOW,
                             JOINT_L_HIP,      JOINT_L_KNEE,   JOINT_R_HIP,      JOINT_R_KNEE};
 
-// The parent feature of a feature that may carry a depth hint, else -1.
-int hintParent(int feature)
-{
-    switch (feature)
-    {
-    case FEATURE_L_ELBOW: return FEATURE_L_SHOULDER;
-    case FEATURE_R_ELBOW: return FEATURE_R_SHOULDER;
-    case FEATURE_L_WRIST: return FEATURE_L_ELBOW;
-    case FEATURE_R_WRIST: return FEATURE_R_ELBOW;
-    case FEATURE_L_KNEE: return FEATURE_L_HIP;
-    case FEATURE_R_KNEE: return FEATURE_R_HIP;
-    case FEATURE_L_ANKLE: return FEATURE_L_KNEE;
-    case FEATURE_R_ANKLE: return FEATURE_R_KNEE;
-    default: return -1;
-    }
-}
-
 bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
 
 // Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual. The band and
@@ -95,7 +78,7 @@ public:
             if (!m.marked[f])
                 continue;
             n_residuals_ += 2;
-            if (m.depth_hints[f] != 0 && hintParent(f) >= 0)
+            if (m.depth_hints[f] != 0 && depthHintParent(f) >= 0)
                 ++n_residuals_;
             if (m.contacts[f])
                 ++n_residuals_;
@@ -175,7 +158,7 @@ public:
                 r[row++] = kBehindCamera;
                 r[row++] = kBehindCamera;
             }
-            const int parent = hintParent(f);
+            const int parent = depthHintParent(f);
             if (m.depth_hints[f] != 0 && parent >= 0)
             {
                 // +1: nearer than the point of the joint's line of sight closest to the parent (the solver's
