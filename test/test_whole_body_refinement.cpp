@@ -134,13 +134,14 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
         return p;
     }());
     std::vector<double> refined_mm, sequence_mm;
-    for (int trial = 0; trial < 3; ++trial)
+    for (int trial = 0; trial < 2; ++trial)
     {
-        const Synthetic s = makeScene(rng, 4, 0.8, 1.5, 0.05);
+        const Synthetic s = makeScene(rng, 3, 0.8, 1.5, 0.05);
         rootRelativeErrors(refined->fit(s.player, s.cameras), s, refined_mm);
         rootRelativeErrors(sequence->fit(s.player, s.cameras), s, sequence_mm);
     }
     std::printf("root-relative joint error, median: %.1f mm refined, %.1f mm sequence only\n", median(refined_mm),
                 median(sequence_mm));
-    EXPECT_LT(median(refined_mm), median(sequence_mm));
+    // Measured: 64.9 mm refined, 132.5 mm for the sequence alone.
+    EXPECT_LT(median(refined_mm), 0.75 * median(sequence_mm));
 }
