@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/sportpose/skeleton.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -564,6 +565,41 @@ TEST(Sportpose_ConstrainedIK, enforceConstraintsMovesOnlyTheLimbsThroughTheFloor
         for (int f : trunk)
             EXPECT_LT(norm(after[f] - before[f] - lift), 1e-9) << posingFeatureName(f);
     }
+}
+
+TEST(Sportpose_ConstrainedIK, solveLimbsKeepsTheTrunkAndReachesTheLimbs)
+{
+    // A random feasible pose whose limbs are replaced by another pose's: solveLimbs() on the first pose's features
+    // gives its limbs back exactly and leaves the trunk as it was given.
+    const BodyDimensions body(1.70);
+    const JointLimits limits;
+    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits);
+    const int trunk_joints[] = {JOINT_PELVIS, JOINT_LUMBAR, JOINT_THORACIC, JOINT_NECK, JOINT_HEAD,
+                                JOINT_L_CLAVICLE, JOINT_R_CLAVICLE};
+    std::mt19937 rng(7);
+    int failures = 0;
+    double worst = 0;
+    for (int i = 0; i < 200; ++i)
+    {
+        const BodyPose truth = randomFeasiblePose(body, limits, rng, 0.6);
+        const BodyPose other = randomFeasiblePose(body, limits, rng, 0.6);
+        BodyPose initial = truth;
+        for (int j = 0; j < JOINT_COUNT; ++j)
+            if (std::find(std::begin(trunk_joints), std::end(trunk_joints), j) == std::end(trunk_joints))
+                initial.setRotation(j, other.rotation(j));
+        const std::vector<Vec3d> features = posingFeatures(body, truth);
+        const BodyPose solved = ik->solveLimbs(features, noArray(), initial);
+        ASSERT_TRUE(allFinite(solved));
+        EXPECT_TRUE(limits.isFeasible(solved, 1e-9));
+        EXPECT_LT(norm(solved.root_position - initial.root_position), 1e-12);
+        for (int j : trunk_joints)
+            EXPECT_LT(rotationDistance(solved.rotation(j), initial.rotation(j)), 1e-12) << jointName(j);
+        const double e = maxFeatureError(posingFeatures(body, solved), features);
+        worst = std::max(worst, e);
+        failures += e > 1e-9 ? 1 : 0;
+    }
+    EXPECT_EQ(failures, 0) << "worst feature error " << worst << " m";
+    EXPECT_THROW(ik->solveLimbs(std::vector<Vec3d>(13), noArray(), BodyPose::rest(body)), cv::Exception);
 }
 
 TEST(Sportpose_ConstrainedIK, namedFeaturesAndBadInput)

@@ -295,6 +295,9 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             start.root_position = targets[FEATURE_PELVIS];
         }
 
+        // The root choices of a limb are compared on the trunk solved once (the limbs hang from it, chains 2-5).
+        BodyPose trunk_pose;
+        bool trunk_solved = false;
         for (const LimbSpec& limb : kLimbs)
         {
             const double upper = body.*limb.upper, lower = body.*limb.lower;
@@ -356,6 +359,14 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             int best_mid = mid_options[0], best_end = end_options[0];
             if (mid_options.size() * end_options.size() > 1)
             {
+                if (!trunk_solved)
+                {
+                    std::vector<uchar> trunk_only(FEATURE_COUNT, 0);
+                    for (int f : trunkFeatures())
+                        trunk_only[f] = 1;
+                    trunk_pose = ik->solve(targets, trunk_only, start);
+                    trunk_solved = true;
+                }
                 for (int m : mid_options)
                     for (int e : end_options)
                     {
@@ -363,13 +374,14 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                         bool has_mid, has_end;
                         place(m, e, mid, end, has_mid, has_end);
                         std::vector<Vec3d> t = targets;
-                        std::vector<uchar> p = present;
+                        std::vector<uchar> p(FEATURE_COUNT, 0);
                         if (has_mid)
                             t[limb.mid] = mid, p[limb.mid] = 1;
                         if (has_end)
                             t[limb.end] = end, p[limb.end] = 1;
                         // How far the feasible pose must stay from the targets: zero when the limits allow them.
-                        const std::vector<Vec3d> achieved = posingFeatures(body, ik->solve(t, p, start));
+                        const std::vector<Vec3d> achieved =
+                            posingFeatures(body, ik->solveLimbs(t, p, trunk_pose));
                         double cost = 0;
                         if (has_mid)
                             cost += norm(achieved[limb.mid] - mid);

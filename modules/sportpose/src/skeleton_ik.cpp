@@ -63,11 +63,29 @@ public:
 
     BodyPose solve(InputArray features, InputArray present, const BodyPose& initial) const CV_OVERRIDE
     {
+        return solveTargets(readTargets(features, present, "solve"), initial);
+    }
+
+    BodyPose solveLimbs(InputArray features, InputArray present, const BodyPose& initial) const CV_OVERRIDE
+    {
+        const Targets targets = readTargets(features, present, "solveLimbs");
+        PoseQ pose = toPoseQ(initial);
+        const IKModel model{table_, limits_.joints, params_};
+        Kin kin;
+        forward(table_, pose, kin);
+        for (const LimbChain& limb : kLimbs)
+            solveLimb(model, limb, targets, pose, kin);
+        return fromPoseQ(pose);
+    }
+
+    // The targets of solve() and solveLimbs() (@p caller names the method in errors).
+    static Targets readTargets(InputArray features, InputArray present, const char* caller)
+    {
         Mat pts = features.getMat();
         const int n = pts.checkVector(3);
         if (n != FEATURE_COUNT || (pts.depth() != CV_64F && pts.depth() != CV_32F))
-            CV_Error(Error::StsBadArg, "ConstrainedIKSkeleton::solve: 'features' must hold 14 3D points "
-                                       "(Vec3d/Vec3f or 14x3 float/double), in PosingFeature order");
+            CV_Error_(Error::StsBadArg, ("ConstrainedIKSkeleton::%s: 'features' must hold 14 3D points "
+                                         "(Vec3d/Vec3f or 14x3 float/double), in PosingFeature order", caller));
         Mat pts64;
         pts.convertTo(pts64, CV_64F);
         pts64 = pts64.reshape(1, FEATURE_COUNT);
@@ -77,7 +95,8 @@ public:
         {
             const Mat m = present.getMat();
             if (m.checkVector(1) != FEATURE_COUNT)
-                CV_Error(Error::StsBadArg, "ConstrainedIKSkeleton::solve: 'present' must hold 14 flags or be empty");
+                CV_Error_(Error::StsBadArg,
+                          ("ConstrainedIKSkeleton::%s: 'present' must hold 14 flags or be empty", caller));
             m.reshape(1, FEATURE_COUNT).convertTo(mask, CV_32S);
         }
         for (int f = 0; f < FEATURE_COUNT; ++f)
@@ -85,10 +104,10 @@ public:
             targets.has[f] = mask.empty() || mask.at<int>(f) != 0;
             targets.p[f] = Vec3(pts64.at<double>(f, 0), pts64.at<double>(f, 1), pts64.at<double>(f, 2));
             if (targets.has[f] && !targets.p[f].allFinite())
-                CV_Error_(Error::StsBadArg, ("ConstrainedIKSkeleton::solve: feature '%s' is not finite",
+                CV_Error_(Error::StsBadArg, ("ConstrainedIKSkeleton::%s: feature '%s' is not finite", caller,
                                              posingFeatureName(f).c_str()));
         }
-        return solveTargets(targets, initial);
+        return targets;
     }
 
     BodyPose solve(const std::map<String, Vec3d>& features, const BodyPose& initial) const CV_OVERRIDE

@@ -74,6 +74,16 @@ public:
     /** @brief Solves a pose from named features ("pelvis", "l_wrist", ...); absent names are missing features.
     An unknown name throws. */
     virtual BodyPose solve(const std::map<String, Vec3d>& features, const BodyPose& initial) const = 0;
+    /** @brief Solves the limbs alone (the paper's chains 2-5, rules 4-5) on the trunk of @p initial: root,
+    spine and clavicles are kept as given, and each limb is solved towards its features as solve() does once the
+    trunk is solved (a limb without marks keeps its shape, inside its limits). The floor is kept by the limbs only:
+    the body is not lifted. Much cheaper than solve(), whose trunk chain is an iterative fit: the way to compare
+    alternative targets for one limb on a trunk solved once.
+    @param features FEATURE_COUNT world points, as in solve(); the trunk's are not used
+    @param present FEATURE_COUNT flags, as in solve()
+    @param initial the pose whose trunk is kept, and the warm start of the limbs
+    @return the pose with its limbs solved, inside their joint limits */
+    CV_WRAP virtual BodyPose solveLimbs(InputArray features, InputArray present, const BodyPose& initial) const = 0;
     /** @brief The kinematic constraints applied to any pose (e.g. an interpolated one): joint limits projected,
     then the floor restored as in solve() with the pose's own features as targets. */
     CV_WRAP virtual BodyPose enforceConstraints(const BodyPose& pose) const = 0;
