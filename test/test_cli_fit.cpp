@@ -104,7 +104,7 @@ SyntheticScene makeScene(std::mt19937& rng, const std::vector<std::vector<int>>&
             pose.root_position[0] = places[p % 2][0] + uniform(rng, -0.5, 0.5);
             pose.root_position[1] = places[p % 2][1] + uniform(rng, -0.5, 0.5);
             s.poses[p].push_back(pose);
-            const ScenePlayerKeyframe k = markPlayer(s.bodies[p], pose, s.camera, frame, 0.0, 1e-6, 1e-6, rng);
+            const ScenePlayerKeyframe k = markPlayer(s.bodies[p], pose, s.camera, frame, 0.0, 0.02, 1e-6, rng);
             json kj = {{"frame", frame}, {"keypoints", json::object()}, {"depth_hints", json::object()},
                        {"contacts", json::array()}};
             for (int f = 0; f < FEATURE_COUNT; ++f)
@@ -250,7 +250,9 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     ASSERT_EQ(rec.players[0].frames.size(), 21u);  // frame 0, the only solved key-frame, held
     EXPECT_TRUE(rec.players[0].frames[0].keyframe);
     EXPECT_FALSE(rec.players[0].frames[12].keyframe);
-    EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 1e-3);
+    // Hints are marked where a user would see one (over 2 cm, the solver's reading of a hint): a joint nearer its
+    // parent's depth may take the other root, a few cm off.
+    EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 0.05);
     EXPECT_LT(maxError(rec.players[0].frames[12].joints, rec.players[0].frames[0].joints), 1e-12);
 
     const CliRun j = runCli({"fit", scene, "-o", recon, "--json"});

@@ -63,7 +63,7 @@ Scene makeScene(std::mt19937& rng, const std::vector<std::vector<int>>& player_f
             pose.root_position[0] = places[p % 3][0] + uniform(rng, -0.5, 0.5);
             pose.root_position[1] = places[p % 3][1] + uniform(rng, -0.5, 0.5);
             truth.poses[p].push_back(pose);
-            player.keyframes.push_back(markPlayer(truth.bodies[p], pose, camera, frame, 0.0, 1e-6, 1e-6, rng));
+            player.keyframes.push_back(markPlayer(truth.bodies[p], pose, camera, frame, 0.0, 0.02, 1e-6, rng));
         }
         scene.players.push_back(player);
     }
@@ -338,7 +338,9 @@ TEST(Sportpose_SceneSolver, keyframesOutsideTheFrameRangeAreUsedButNotListed)
     const ReconstructionPlayerFrame& key = r.players[0].frames[10 - 5];
     EXPECT_EQ(key.frame, 10);
     EXPECT_TRUE(key.keyframe);
-    EXPECT_LT(maxError(key.joints, posingFeatures(truth.bodies[0], truth.poses[0][1])), 1e-3);
+    // Hints are marked over 2 cm only (the solver's reading of a hint): a joint nearer its parent's depth may take
+    // the other root, a few cm off.
+    EXPECT_LT(maxError(key.joints, posingFeatures(truth.bodies[0], truth.poses[0][1])), 0.05);
     for (const ReconstructionPlayerFrame& f : r.players[0].frames)
         EXPECT_EQ(f.keyframe, f.frame == 10);
     EXPECT_TRUE(r.players[0].failed_keyframes.empty());

@@ -35,7 +35,19 @@ void addFailures(FitResult& r)
 }
 }  // namespace
 
-LiveFit::LiveFit(FullFit mode) : mode_(mode), fitter_(PlayerFitter::create())
+namespace {
+// The quick stage adds hints that only keep the roots of the last solve, also where a joint is level with its
+// parent: those must not push it off that depth (PlayerFitter::Params::hint_margin). The body is held in this
+// stage, and the margin matters for the body fit of the full stage.
+PlayerFitter::Params quickParams()
+{
+    PlayerFitter::Params p;
+    p.hint_margin = 0;
+    return p;
+}
+}  // namespace
+
+LiveFit::LiveFit(FullFit mode) : mode_(mode), fitter_(PlayerFitter::create(quickParams()))
 {
     if (mode_ == FULL_BACKGROUND)
         thread_ = std::thread([this] { worker(); });

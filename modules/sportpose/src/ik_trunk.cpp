@@ -235,15 +235,17 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
             const Eigen::Vector2d u = v == 0 ? Eigen::Vector2d::Zero() : limitUse(problem.model.limits[j], pose.q[j]);
             damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] * (1.0 + kAvoidance * std::pow(u.maxCoeff(), 8)));
         }
-        const Normal A = J.transpose() * J;
-        const Step g = J.transpose() * r;
+        // At most 35 x 21: a coefficient-wise product beats the blocked one for matrices this small.
+        const Normal A = J.transpose().lazyProduct(J);
+        const Step g = J.transpose().lazyProduct(r);
         bool accepted = false;
         for (int attempt = 0; !accepted && attempt < 6; ++attempt)
         {
             Normal Ad = A;
             Ad.diagonal() += mu * damping;
-            const Step delta = -Ad.ldlt().solve(g);
-            if (!delta.allFinite())
+            const Eigen::LLT<Normal> llt(Ad);  // damped, hence positive definite unless mu underflows
+            const Step delta = -llt.solve(g);
+            if (llt.info() != Eigen::Success || !delta.allFinite())
             {
                 mu *= 10;
                 continue;

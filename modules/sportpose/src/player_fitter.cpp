@@ -158,6 +158,7 @@ public:
         CV_CheckGT(p.given_stature_sigma, 0.0, "PlayerFitter: given_stature_sigma must be positive");
         CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
+        CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         params_ = p;
     }
 
@@ -567,6 +568,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.proportion_sigma = params_.proportion_sigma;
     o.stature = stature_prior;
     o.stature_sigma = stature_sigma;
+    o.hint_margin = params_.hint_margin;
     o.scale_body = stature_sigma > 0.05;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
     BodyDimensions new_body = body;

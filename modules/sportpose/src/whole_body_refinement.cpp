@@ -61,7 +61,8 @@ struct Block
 class KeyframeModel
 {
 public:
-    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits) : kf_(kf), limits_(limits)
+    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin)
+        : kf_(kf), limits_(limits), hint_margin_(hint_margin)
     {
         int offset = 6;
         for (int j : kPosedJoints)
@@ -87,6 +88,7 @@ public:
         for (const Block& b : blocks_)
             n_residuals_ += b.type == JointLimit::BALL ? 2 + 3 : 1 + 1;  // limits, then the priors
         eye_ = kf.camera.position();
+        camera_R_world_ = kf.camera.R();  // PinholeCamera::project() would rebuild it from rvec for every point
         // The prior pulls towards the start (the paper's sequential fit): where the marks do not tell, the pose
         // stays as that fit left it; exact marks keep an exact start.
         prior_centre_ = parametersOf(kf.pose);
@@ -147,11 +149,12 @@ public:
             if (!m.marked[f])
                 continue;
             const Vec3d& p = kin.features[f];
-            if (kf_.camera.toCamera(p)[2] > 1e-3)
+            const Vec3d in_camera = camera_R_world_ * p + kf_.camera.tvec;
+            if (in_camera[2] > 1e-3)
             {
-                const Point2d d = kf_.camera.project(p) - m.keypoints[f];
-                r[row++] = d.x / sigma_px;
-                r[row++] = d.y / sigma_px;
+                const PinholeCamera& c = kf_.camera;
+                r[row++] = (c.fx * in_camera[0] / in_camera[2] + c.cx - m.keypoints[f].x) / sigma_px;
+                r[row++] = (c.fy * in_camera[1] / in_camera[2] + c.cy - m.keypoints[f].y) / sigma_px;
             }
             else
             {
@@ -162,10 +165,13 @@ public:
             if (m.depth_hints[f] != 0 && parent >= 0)
             {
                 // +1: nearer than the point of the joint's line of sight closest to the parent (the solver's
-                // meaning of a hint, doc/multibody_fit.md).
+                // meaning of a hint, doc/multibody_fit.md), by the margin. Without one, a joint level with its
+                // parent (a bone too short to reach any depth: the ray misses its sphere) satisfies every hint,
+                // and the body fit keeps the bones short: on the 19 clips of doc/accuracy.md 14 % of the hinted
+                // depth signs came out wrong that way, 1.4 % with 2 cm.
                 const double depth = rays_[f].dot(p - eye_), parent_depth = rays_[f].dot(kin.features[parent] - eye_);
                 const double wrong_side = m.depth_hints[f] > 0 ? depth - parent_depth : parent_depth - depth;
-                r[row++] = hinge(wrong_side) / kHintSlack;
+                r[row++] = hinge(wrong_side + hint_margin_) / kHintSlack;
             }
             if (m.contacts[f])
             {
@@ -239,7 +245,9 @@ private:
     const JointLimits& limits_;
     std::vector<Block> blocks_;
     int n_params_ = 0, n_residuals_ = 0;
+    double hint_margin_;
     Vec3d eye_;
+    Matx33d camera_R_world_;
     Vec3d rays_[FEATURE_COUNT];
     Eigen::VectorXd prior_centre_;  // the coordinates the prior pulls towards
 };
@@ -279,7 +287,7 @@ public:
         : kfs_(kfs), options_(o), fixed_body_(body)
     {
         for (const WholeBodyKeyframe& kf : kfs)
-            models_.emplace_back(kf, limits);
+            models_.emplace_back(kf, limits, o.hint_margin);
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
         prior_.proportion_sigma = o.proportion_sigma;

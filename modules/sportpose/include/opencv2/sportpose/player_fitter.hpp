@@ -72,6 +72,12 @@ public:
         The paper's sequence fits the trunk rigidly first; on a trunk a few dozen pixels wide its turn and depth
         are badly conditioned, and the limbs' marks say much about them. */
         CV_PROP_RW bool refine_whole_body = true;
+        /** How far (metres, along the joint's line of sight) the whole-body refinement reads a depth hint to put
+        the joint on its side of its parent's depth, at least: a user marks a hint where the difference is seen.
+        Without a margin a joint level with its parent (a bone too short to reach any depth) satisfies every hint,
+        and the body fit keeps the bones short. 0 reads a hint as a side alone (for hints that only keep the roots
+        of an earlier solve, as the annotator's live fit adds). */
+        CV_PROP_RW double hint_margin = 0.02;
     };
 
     /** @brief Creates a fitter.
