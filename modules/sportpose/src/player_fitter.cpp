@@ -3,6 +3,7 @@
 // dimensions by LM over all key-frames.
 #include "precomp.hpp"
 #include "limb_rays.hpp"
+#include "limb_placement_path.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
 #include "whole_body_refinement.hpp"
@@ -95,6 +96,8 @@ struct KeyframeChoices
     TrunkFit trunk;                 // after the contacts' depth correction
     std::vector<Vec3d> targets;     // the IK targets: trunk features, limb joints on their rays
     std::vector<uchar> present;
+    // Per limb (kLimbs order), every placement of its joints that was considered, with its limit cost.
+    std::array<std::vector<detail::LimbPlacement>, 4> placements;
 };
 
 // The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
@@ -159,6 +162,7 @@ public:
         CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
+        CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
         params_ = p;
     }
 
@@ -211,6 +215,12 @@ public:
     void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, double stature_prior,
                          double stature_sigma, bool fit_body, int max_iterations = 200) const;
+
+    // The limb roots that no hint decides, chosen jointly over the solved key-frames in time order
+    // (smoothestLimbPlacements); the key-frames whose roots change are solved again with them.
+    void chooseRootsOverTime(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                             const BodyDimensions& body, std::vector<PlayerKeyframeFit>& fits,
+                             std::vector<KeyframeChoices>& choices) const;
 
 private:
     // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
@@ -299,8 +309,9 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
         // The root choices of a limb are compared on the trunk solved once (the limbs hang from it, chains 2-5).
         BodyPose trunk_pose;
         bool trunk_solved = false;
-        for (const LimbSpec& limb : kLimbs)
+        for (size_t limb_index = 0; limb_index < kLimbs.size(); ++limb_index)
         {
+            const LimbSpec& limb = kLimbs[limb_index];
             const double upper = body.*limb.upper, lower = body.*limb.lower;
             // The candidate positions of mid and end for a choice of roots.
             auto place = [&](int mid_root, int end_root, Vec3d& mid, Vec3d& end, bool& has_mid, bool& has_end) {
@@ -358,6 +369,18 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             }
             double best_cost = std::numeric_limits<double>::infinity();
             int best_mid = mid_options[0], best_end = end_options[0];
+            auto record = [&](int m, int e, const Vec3d& mid, const Vec3d& end, bool has_mid, bool has_end,
+                              double cost) {
+                if (!chosen)
+                    return;
+                detail::LimbPlacement placement;
+                placement.mid_root = m, placement.end_root = e, placement.limit_cost = cost;
+                placement.has_mid = has_mid, placement.has_end = has_end;
+                placement.mid = mid - targets[limb.root], placement.end = end - targets[limb.root];
+                chosen->placements[limb_index].push_back(placement);
+            };
+            if (chosen)
+                chosen->placements[limb_index].clear();
             if (mid_options.size() * end_options.size() > 1)
             {
                 if (!trunk_solved)
@@ -388,6 +411,7 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                             cost += norm(achieved[limb.mid] - mid);
                         if (has_end)
                             cost += norm(achieved[limb.end] - end);
+                        record(m, e, mid, end, has_mid, has_end, cost);
                         if (cost < best_cost - 1e-9)
                         {
                             best_cost = cost;
@@ -399,6 +423,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             Vec3d mid, end;
             bool has_mid, has_end;
             place(best_mid, best_end, mid, end, has_mid, has_end);
+            if (mid_options.size() * end_options.size() == 1)
+                record(best_mid, best_end, mid, end, has_mid, has_end, 0.0);
             if (has_mid)
                 targets[limb.mid] = mid, present[limb.mid] = 1;
             if (has_end)
@@ -760,6 +786,55 @@ private:
     int n_residuals_ = 0;
 };
 
+void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                           const BodyDimensions& body, std::vector<PlayerKeyframeFit>& fits,
+                                           std::vector<KeyframeChoices>& choices) const
+{
+    if (!(params_.root_smoothness > 0))
+        return;
+    std::vector<size_t> order;
+    for (size_t k = 0; k < fits.size(); ++k)
+        if (fits[k].ok)
+            order.push_back(k);
+    if (order.size() < 2)
+        return;
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return player.keyframes[a].frame < player.keyframes[b].frame; });
+    std::vector<bool> changed(fits.size(), false);
+    for (size_t l = 0; l < kLimbs.size(); ++l)
+    {
+        std::vector<std::vector<detail::LimbPlacement> > path;
+        for (size_t k : order)
+            path.push_back(choices[k].placements[l]);
+        const std::vector<int> picked = detail::smoothestLimbPlacements(path, params_.root_smoothness);
+        for (size_t i = 0; i < order.size(); ++i)
+        {
+            if (picked[i] < 0)
+                continue;
+            const detail::LimbPlacement& p = path[i][picked[i]];
+            KeyframeChoices& c = choices[order[i]];
+            if (c.root[kLimbs[l].mid] != p.mid_root || c.root[kLimbs[l].end] != p.end_root)
+            {
+                c.root[kLimbs[l].mid] = p.mid_root;
+                c.root[kLimbs[l].end] = p.end_root;
+                changed[order[i]] = true;
+            }
+        }
+    }
+    for (size_t k : order)
+    {
+        if (!changed[k])
+            continue;
+        const KeyframeChoices fixed = choices[k];
+        PlayerKeyframeFit f = solveKeyframe(player.keyframes[k], cameras[k], body, fits[k].pose, &fixed, &choices[k]);
+        choices[k].placements = fixed.placements;
+        if (f.ok)
+            fits[k] = f;
+        else
+            choices[k] = fixed;  // keep the key-frame's own choice
+    }
+}
+
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     CV_Assert(!cameras.cameras.empty());
@@ -798,6 +873,8 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("player \"%s\": no key-frame could be solved (key-frame %d: %s)",
                                              player.id.c_str(), fits.empty() ? -1 : fits[0].frame, why.c_str()));
     }
+
+    chooseRootsOverTime(player, kf_cameras, out.body, fits, choices);
 
     if (params_.fit_body && params_.max_body_iterations > 0)
     {

@@ -78,6 +78,11 @@ public:
         and the body fit keeps the bones short. 0 reads a hint as a side alone (for hints that only keep the roots
         of an earlier solve, as the annotator's live fit adds). */
         CV_PROP_RW double hint_margin = 0.02;
+        /** Where no depth hint decides between a limb joint's two ray-sphere roots, the roots are chosen jointly
+        over the key-frames (in time order): the least sum of each choice's joint-limit cost (metres the feasible
+        pose must stay from the targets) plus this weight times the distance the limb's joints travel, relative to
+        their root, between neighbouring key-frames. 0 chooses each key-frame alone, by its limits. */
+        CV_PROP_RW double root_smoothness = 1.0;
     };
 
     /** @brief Creates a fitter.
