@@ -1,6 +1,7 @@
 // This file is part of sportpose. PlayerFitter on one synthetic player (6 key-frames, 1 px marks, hints and
 // contacts, stature unknown): the whole fit with the whole-body refinement beside the paper's sequence alone, and
-// the annotator's case, one key-frame re-solved from a warm start with the body known.
+// the annotator's cases: one key-frame re-solved from a warm start with the body known, and one solved the first
+// time without hints.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/sportpose/player_fitter.hpp>
@@ -21,7 +22,7 @@ struct Player
     std::vector<BodyPose> poses;
 };
 
-Player makePlayer(int keyframes)
+Player makePlayer(int keyframes, double hint_m = 0.03)
 {
     std::mt19937 rng(7);
     Player p;
@@ -34,7 +35,7 @@ Player makePlayer(int keyframes)
         p.poses.push_back(rigidTrunkPose(p.body, limits, rng, 0.4, 8 * CV_PI / 180));
         if (k == 0)
             camera = cameraOnPlayer(p.poses[0].root_position, p.body.stature(), 250, rng);
-        p.marks.keyframes.push_back(markPlayer(p.body, p.poses[k], camera, 5 * k, 1.0, 0.03, 0.05, rng));
+        p.marks.keyframes.push_back(markPlayer(p.body, p.poses[k], camera, 5 * k, 1.0, hint_m, 0.05, rng));
     }
     KeyframeCamera kc;
     kc.camera = camera;
@@ -75,10 +76,26 @@ void fitKeyframeWarm(benchmark::State& state, bool refine)
     }
 }
 
+// A key-frame solved the first time, without a pose to start from or a single hint: every limb's four root
+// combinations are compared (the annotator's first solve of a new key-frame, at its worst).
+void fitKeyframeCold(benchmark::State& state, bool refine)
+{
+    const Player p = makePlayer(1, 1e9);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params(refine));
+    const PinholeCamera camera = p.cameras.cameras[0].camera;
+    for (auto _ : state)
+    {
+        const PlayerKeyframeFit fit = fitter->fitKeyframe(p.marks.keyframes[0], camera, p.body, BodyPose());
+        benchmark::DoNotOptimize(fit.features.data());
+    }
+}
+
 void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, true); }
 void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, false); }
 void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
 void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
+void BM_PlayerFitter_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitKeyframeCold(state, true); }
+void BM_PlayerFitter_FitKeyframe_Cold_NoHints_SequenceOnly(benchmark::State& state) { fitKeyframeCold(state, false); }
 
 }  // namespace
 
@@ -86,3 +103,5 @@ BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterat
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlayerFitter_FitKeyframe_Cold_NoHints)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PlayerFitter_FitKeyframe_Cold_NoHints_SequenceOnly)->Unit(benchmark::kMillisecond);

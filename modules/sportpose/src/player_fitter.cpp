@@ -607,6 +607,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
         return;  // keep the sequential fit
     }
     std::vector<PlayerKeyframeFit> new_fits = fits;
+    Ptr<ConstrainedIKSkeleton> floor_ik;  // made once, for the first key-frame that dips
     for (size_t i = 0; i < refined.size(); ++i)
     {
         PlayerKeyframeFit& f = new_fits[index[i]];
@@ -618,7 +619,11 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
         for (const Vec3d& p : forwardKinematics(new_body, f.pose).floor_points)
             lowest = std::min(lowest, p[2]);
         if (lowest < 0)
-            f.pose = ConstrainedIKSkeleton::create(new_body, limits_)->enforceConstraints(f.pose);
+        {
+            if (!floor_ik)
+                floor_ik = ConstrainedIKSkeleton::create(new_body, limits_);
+            f.pose = floor_ik->enforceConstraints(f.pose);
+        }
         f.features = posingFeatures(new_body, f.pose);
         try
         {
