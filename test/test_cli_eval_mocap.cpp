@@ -35,9 +35,10 @@ void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
 
 /* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
 broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release, with the whole-body
-refinement and its 2 cm hint margin): rr-MPJPE 127.8 mm, key-frames 89.6 mm, PA-MPJPE 90.7 mm, absolute 352 mm,
-pelvis 384 mm, bones 6.6 %, focal 0.1 % (without the margin: 138.4, 108.8, 95.1 mm, pelvis 261 mm, bones 5.4 %;
-the sequence alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %). Two key-frames pin the depth weakly: the pelvis moves
+refinement, its 2 cm hint margin and the roots chosen over time): rr-MPJPE 140.9 mm, key-frames 111.6 mm,
+PA-MPJPE 97.8 mm, absolute 231 mm, pelvis 247 mm, bones 4.9 %, focal 0.1 % (with the margin alone: 127.8, 89.6,
+90.7 mm, pelvis 384 mm, bones 6.6 %; without it: 138.4, 108.8, 95.1 mm, pelvis 261 mm, bones 5.4 %; the sequence
+alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %). Two key-frames pin the depth weakly: the pelvis moves
 by decimetres between variants that the 19 clips of doc/accuracy.md tell apart. The thresholds leave room for
 noise in the solver's choices, not for a broken harness or solver. */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_thresholds)
