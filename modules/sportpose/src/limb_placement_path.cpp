@@ -58,22 +58,15 @@ std::vector<int> smoothestLimbPlacements(const std::vector<std::vector<LimbPlace
             }
         }
     }
-    // Back along each chain from its last key-frame.
+    // Back along each chain: its last key-frame takes its cheapest end, every other the predecessor of the choice
+    // after it.
     for (size_t k = n; k-- > 0;)
     {
-        if (keyframes[k].empty() || chosen[k] >= 0)
+        if (keyframes[k].empty())
             continue;
         const bool chain_end = k + 1 == n || keyframes[k + 1].empty();
-        if (!chain_end)
-            continue;
-        int i = (int)(std::min_element(best[k].begin(), best[k].end()) - best[k].begin());
-        for (size_t m = k + 1; m-- > 0 && i >= 0;)
-        {
-            chosen[m] = i;
-            if (m == 0 || keyframes[m - 1].empty())
-                break;
-            i = from[m][i];
-        }
+        chosen[k] = chain_end ? (int)(std::min_element(best[k].begin(), best[k].end()) - best[k].begin())
+                              : from[k + 1][chosen[k + 1]];
     }
     return chosen;
 }
