@@ -5,6 +5,7 @@
 
 #ifdef SPORTPOSE_CLI
 
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -78,6 +79,30 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_TRUE(scene.camera_keyframes.empty());
     const json s = json::parse(readFile(scene_path));
     EXPECT_TRUE(s["players"][0]["keyframes"][0].contains("depth_hints"));
+}
+
+/* The same run with the capture's standing height given (--stature): a stature the user knows must not make the
+fit worse than an unknown one. Regression: the fit started from the table's proportions at the given stature,
+whose trunk is too long for the CMU capture, and the choices made there trapped it: rr-MPJPE 174.6 mm, key-frames
+171.2 mm (unknown: 140.9 / 111.6). Starting from the stature search about the given stature: 137.6 / 97.5 mm,
+pelvis 187 mm, bones 6.3 %, fitted stature 1.662 m against 1.656 m given. An accuracy comparison, so it runs in
+the Release suite only (scripts/test sets SPORTPOSE_LONG_TESTS there). */
+TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_with_the_stature_given)
+{
+    if (!std::getenv("SPORTPOSE_LONG_TESTS"))
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
+    const std::string dir = tempDir("eval_mocap_stature");
+    const std::string scene_path = dir + "/scene.json";
+    const CliRun r = runCli({"eval-mocap", kClip, "--frames", "0", "4", "--keyframe-step", "4", "--hints", "--noise",
+                             "1", "--seed", "1", "--stature", "--write-scene", scene_path, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 155.0);
+    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 125.0);
+    EXPECT_LT(j["root_error_mm"].get<double>(), 450.0);
+    const double given = j["standing_height_true_m"].get<double>();
+    EXPECT_NEAR(cv::sportpose::readScene(scene_path).players.at(0).stature, given, 1e-9);
+    EXPECT_NEAR(j["stature_m"].get<double>(), given, 0.03 * given);
 }
 
 TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)

@@ -42,7 +42,8 @@ struct MocapScene
     std::vector<int> keyframes;                  //!< player and floor key-frames (scene frame numbers)
     cv::sportpose::PinholeCamera camera;         //!< the true camera (static)
     cv::Size2d rectangle;                        //!< the floor rectangle |c1c2| x |c1c4|, metres
-    double stature = 0;                          //!< the capture's stature estimate, metres
+    double stature = 0;                          //!< the capture's stature estimate from its legs, metres
+    double standing_height = 0;                  //!< the capture's height standing upright (BodyDimensions::stature())
     double source_fps = 0;                       //!< the clip's own frame rate
     std::string skeleton;                        //!< recognised BVH skeleton
     nlohmann::json scene;                        //!< the scene file (CONTRACT 4)

@@ -31,6 +31,25 @@ double lerpAngleDeg(double a, double b, double s)
     return a + s * d;
 }
 
+/* The capture's height standing upright, in the sense of BodyDimensions::stature() (sole to the top of the head):
+the model's ankle height, the legs (@p leg, thigh + shank), the longest pelvis-to-head distance of the whole clip
+(the trunk at its most upright) and the model's top half of the head. This is what a user who knows the player's
+height gives; the legs' share of a stature (`leg_stature`, which sets the focal) is Winter's and can be 10 % off for
+a capture rig (CMU 13: legs 1.80 m by their share, standing 1.63 m). */
+double standingHeight(const BvhClip& clip, const BvhFeatureMap& map, double leg, double leg_stature)
+{
+    double trunk = 0;
+    for (int f = 0; f < clip.frameCount(); ++f)
+    {
+        const std::vector<Vec3d> p = bvhPosingFeatures(clip, f, map);
+        trunk = std::max(trunk, norm(p[FEATURE_HEAD] - p[FEATURE_PELVIS]));
+    }
+    const BodyDimensions b(leg_stature);
+    const double head_top =
+        b.stature() - (b.ankle_height + b.shank + b.thigh + b.sacrum + b.lumbar + b.thoracic + b.neck + b.head);
+    return b.ankle_height + leg + trunk + head_top;
+}
+
 /* The clip at `fps`: every channel interpolated between the two nearest source frames (rotations the short way),
 so that forward kinematics keeps every bone rigid (interpolating joint positions would shorten them). */
 BvhClip resample(const BvhClip& clip, double fps)
@@ -129,6 +148,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
     const BodyDimensions unit_body(1.0);
     ms.stature = leg / (unit_body.thigh + unit_body.shank);
     const double ankle_height = BodyDimensions(ms.stature).ankle_height;
+    ms.standing_height = standingHeight(clip, map, leg, ms.stature);
 
     // On the floor: the lowest ankle of the clip (2nd percentile, against a stray frame) at the model's ankle
     // height, since the capture's own floor height differs between studios.
@@ -265,7 +285,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
 
     json player = {{"id", "mocap"}, {"keyframes", player_kf}};
     if (o.give_stature)
-        player["stature"] = ms.stature;
+        player["stature"] = ms.standing_height;
     ms.scene = {{"format", "sportpose-scene"},
                 {"version", 1},
                 {"image_size", json::array({o.image_size.width, o.image_size.height})},

@@ -224,6 +224,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["focal_true_px"] = focal_true;
     j["stature_m"] = player.body.stature();
     j["stature_true_m"] = ms.stature;
+    j["standing_height_true_m"] = ms.standing_height;
     return j;
 }
 

@@ -223,12 +223,13 @@ public:
                              std::vector<KeyframeChoices>& choices) const;
 
 private:
-    // With the stature unknown, the body's scale and the trunk's depth trade off, and root choices made at a
-    // wrong scale can trap the LM: a golden-section search over the stature, every key-frame solved afresh at
-    // each, starts it near the right scale (the floor contacts are what make the scale observable).
-    double searchStature(const ScenePlayer& player, const KeyframeCameras& cameras) const
+    // The body's scale and the trunk's depth trade off, and root choices made at a wrong scale can trap the LM: a
+    // golden-section search over the stature of the table's proportions, every key-frame solved afresh at each,
+    // starts it near the scale the marks tell (the floor contacts are what make it observable). @p prior: the
+    // given stature or the typical one, with Params::stature_sigma (a start, not the body fit's prior).
+    double searchStature(const ScenePlayer& player, const KeyframeCameras& cameras, double prior) const
     {
-        const double log_prior = std::log(params_.stature_prior);
+        const double log_prior = std::log(prior);
         auto cost = [&](double log_stature) {
             const BodyDimensions body(std::exp(log_stature));
             double c = std::pow((log_stature - log_prior) / params_.stature_sigma, 2);
@@ -852,9 +853,14 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         return fitOnRays(player, cameras);
     PlayerFit out;
     out.id = player.id;
-    out.body = BodyDimensions(player.stature > 0 ? player.stature : params_.stature_prior);
-    if (!(player.stature > 0) && params_.fit_body)
-        out.body = BodyDimensions(searchStature(player, cameras));
+    const bool given = player.stature > 0;
+    out.body = BodyDimensions(given ? player.stature : params_.stature_prior);
+    // A given stature is held by the body fit, but is not where it starts: the table's proportions at that stature
+    // can misplace the trunk (eval-mocap, CMU 13: legs 10 % longer and trunk shorter than the table's), and the
+    // first pass's choices made with it trap the fit (goal setting with the stature given: rr-MPJPE 138 mm
+    // against 81 mm unknown, on six clips). The scale at which the table explains the marks is the start.
+    if (params_.fit_body)
+        out.body = BodyDimensions(searchStature(player, cameras, given ? player.stature : params_.stature_prior));
 
     // First pass with the prior body: chooses trunk branches and limb roots, and finds the failures.
     std::vector<PinholeCamera> kf_cameras;
@@ -938,7 +944,6 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         std::vector<const ScenePlayerKeyframe*> kfs;
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
-        const bool given = player.stature > 0;
         refineWholeBody(kfs, kf_cameras, out.keyframes, out.body,
                         given ? player.stature : params_.stature_prior,
                         given ? params_.given_stature_sigma : params_.stature_sigma, params_.fit_body);
