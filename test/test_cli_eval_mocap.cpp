@@ -84,8 +84,9 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
 /* The same run with the capture's standing height given (--stature): a stature the user knows must not make the
 fit worse than an unknown one. Regression: the fit started from the table's proportions at the given stature,
 whose trunk is too long for the CMU capture, and the choices made there trapped it: rr-MPJPE 174.6 mm, key-frames
-171.2 mm (unknown: 140.9 / 111.6). Starting from the stature search about the given stature: 137.6 / 97.5 mm,
-pelvis 187 mm, bones 6.3 %, fitted stature 1.662 m against 1.656 m given. An accuracy comparison, so it runs in
+171.2 mm (unknown: 140.9 / 111.6). Starting from the stature search about the given stature: 137.6 / 97.5 mm;
+with the trunk's proportions at 20 % as well (Params::given_stature_trunk_sigma): 128.9 / 91.2 mm, PA 96.6 mm,
+pelvis 156 mm, bones 6.2 %, fitted stature 1.659 m against 1.656 m given. An accuracy comparison, so it runs in
 the Release suite only (scripts/test sets SPORTPOSE_LONG_TESTS there). */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_with_the_stature_given)
 {
@@ -97,8 +98,8 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_with_the_stature_given)
                              "1", "--seed", "1", "--stature", "--write-scene", scene_path, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json j = json::parse(r.out);
-    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 155.0);
-    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 125.0);
+    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 150.0);
+    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 115.0);
     EXPECT_LT(j["root_error_mm"].get<double>(), 450.0);
     const double given = j["standing_height_true_m"].get<double>();
     EXPECT_NEAR(cv::sportpose::readScene(scene_path).players.at(0).stature, given, 1e-9);

@@ -269,3 +269,29 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
     // Measured: 0.79 % with the adjustment, 1.90 % without it.
     EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 1.2);
 }
+
+TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
+{
+    // Every spread divides a residual: zero or a negative value is bad input, named in the error.
+    for (double PlayerFitter::Params::*sigma :
+         {&PlayerFitter::Params::stature_sigma, &PlayerFitter::Params::given_stature_sigma,
+          &PlayerFitter::Params::proportion_sigma, &PlayerFitter::Params::given_stature_trunk_sigma,
+          &PlayerFitter::Params::point_sigma_px})
+        for (double value : {0.0, -0.1})
+        {
+            PlayerFitter::Params p;
+            p.*sigma = value;
+            EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+        }
+    PlayerFitter::Params p;
+    p.given_stature_trunk_sigma = 0.0;
+    try
+    {
+        PlayerFitter::create(p);
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const cv::Exception& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("given_stature_trunk_sigma"), std::string::npos) << e.what();
+    }
+}

@@ -20,6 +20,19 @@ BodyParameters::BodyParameters()
     }
 }
 
+std::vector<double> BodyParameters::proportionSigmas(double limb_sigma, double trunk_sigma) const
+{
+    const std::vector<String> names = BodyDimensions::segmentNames();
+    std::vector<double> sigmas;
+    for (int i : free)
+    {
+        const bool limb = names[i] == "upper_arm" || names[i] == "forearm" || names[i] == "thigh" ||
+                          names[i] == "shank" || names[i] == "ankle_height";
+        sigmas.push_back(limb ? limb_sigma : trunk_sigma);
+    }
+    return sigmas;
+}
+
 void BodyParameters::fromBody(const BodyDimensions& body, double* p) const
 {
     const std::vector<double> lengths = body.toVector();

@@ -26,6 +26,10 @@ struct BodyParameters
     void fromBody(const BodyDimensions& body, double* p) const;
     //! The body of the parameters @p p (count() values); throws for lengths that are not finite and > 0.
     BodyDimensions toBody(const double* p) const;
+    /** The spread of each free segment's proportion (parameter order): @p limb_sigma for the limbs' long bones
+    and the ankle height, @p trunk_sigma for the trunk's segments (pelvis width, spine, neck, head, sternum,
+    clavicles). */
+    std::vector<double> proportionSigmas(double limb_sigma, double trunk_sigma) const;
     //! The proportion residual of free segment @p i: its log-length against its share of the stature.
     double proportion(const double* p, int i) const { return p[i] - log_share[free[i]] - p[free.size()]; }
 };

@@ -144,6 +144,15 @@ void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, c
     trunk.world_t_pelvis = eye + best * away;
 }
 
+// The stature a body fit holds, how firmly (relative), and the spread of the trunk's proportions. With the stature
+// known, the trunk's size is seen at the depth that the contacts and the stature pin, and a real trunk can be
+// 20 % off the table (doc/multibody_fit.md: CMU 13's shoulders); with it unknown, the trunk's size is what sets
+// the scale, and its proportions are held as firmly as the limbs'.
+struct StaturePrior
+{
+    double stature, sigma, trunk_sigma;
+};
+
 class PlayerFitterImpl CV_FINAL : public PlayerFitter
 {
 public:
@@ -160,6 +169,7 @@ public:
         CV_CheckGT(p.stature_sigma, 0.0, "PlayerFitter: stature_sigma must be positive");
         CV_CheckGT(p.given_stature_sigma, 0.0, "PlayerFitter: given_stature_sigma must be positive");
         CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
+        CV_CheckGT(p.given_stature_trunk_sigma, 0.0, "PlayerFitter: given_stature_trunk_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
@@ -178,7 +188,8 @@ public:
                 BodyDimensions fixed_body = body;
                 // One key-frame with a known body is the interactive case (the annotator's live fit, under 100 ms
                 // for the whole round trip): a few LM iterations take most of the gain.
-                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, body.stature(), 1.0, false, 15);
+                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, {body.stature(), 1.0, params_.proportion_sigma},
+                                false, 15);
             }
             return fits[0];
         }
@@ -213,8 +224,16 @@ public:
     // when `fit_body`. Where it fails (a joint behind the camera, a foot through the floor), the sequential fit is
     // kept.
     void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
-                         std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, double stature_prior,
-                         double stature_sigma, bool fit_body, int max_iterations = 200) const;
+                         std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
+                         bool fit_body, int max_iterations = 200) const;
+
+    // The priors of a player's body fits: its given stature, or the typical one.
+    StaturePrior staturePrior(const ScenePlayer& player) const
+    {
+        if (player.stature > 0)
+            return {player.stature, params_.given_stature_sigma, params_.given_stature_trunk_sigma};
+        return {params_.stature_prior, params_.stature_sigma, params_.proportion_sigma};
+    }
 
     // The limb roots that no hint decides, chosen jointly over the solved key-frames in time order
     // (smoothestLimbPlacements); the key-frames whose roots change are solved again with them.
@@ -571,8 +590,8 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
 
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
-                                       BodyDimensions& body, double stature_prior, double stature_sigma,
-                                       bool fit_body, int max_iterations) const
+                                       BodyDimensions& body, const StaturePrior& prior, bool fit_body,
+                                       int max_iterations) const
 {
     std::vector<detail::WholeBodyKeyframe> refined;
     std::vector<size_t> index;
@@ -593,10 +612,11 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.fit_body = fit_body;
     o.point_sigma_px = params_.point_sigma_px;
     o.proportion_sigma = params_.proportion_sigma;
-    o.stature = stature_prior;
-    o.stature_sigma = stature_sigma;
+    o.trunk_proportion_sigma = prior.trunk_sigma;
+    o.stature = prior.stature;
+    o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
-    o.scale_body = stature_sigma > 0.05;  // an unknown stature: the contacts may rescale it
+    o.scale_body = prior.sigma > 0.05;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
     BodyDimensions new_body = body;
     try
@@ -645,9 +665,8 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
 {
     PlayerFit out;
     out.id = player.id;
-    const bool given = player.stature > 0;
-    const double stature = given ? player.stature : params_.stature_prior;
-    out.body = BodyDimensions(stature);
+    const StaturePrior prior = staturePrior(player);
+    out.body = BodyDimensions(prior.stature);
     std::vector<const ScenePlayerKeyframe*> kfs;
     std::vector<PinholeCamera> kf_cameras;
     for (const ScenePlayerKeyframe& kf : player.keyframes)
@@ -656,11 +675,10 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
         kf_cameras.push_back(cameras.nearest(kf.frame));
     }
     std::vector<PlayerKeyframeFit> fits =
-        fitTogether(kfs, kf_cameras, out.body, stature, given ? params_.given_stature_sigma : params_.stature_sigma,
+        fitTogether(kfs, kf_cameras, out.body, prior.stature, prior.sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
     if (params_.refine_whole_body)
-        refineWholeBody(kfs, kf_cameras, fits, out.body, stature,
-                        given ? params_.given_stature_sigma : params_.stature_sigma, params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, fits, out.body, staturePrior(player), params_.fit_body);
     bool any = false;
     for (const PlayerKeyframeFit& f : fits)
         any = any || f.ok;
@@ -692,9 +710,10 @@ public:
         : fitter_(fitter), params_(params), player_(player), keyframes_(keyframes), cameras_(cameras),
           choices_(choices), poses_(poses)
     {
-        const bool given = player.stature > 0;
-        log_stature_prior_ = std::log(given ? player.stature : params.stature_prior);
-        stature_sigma_ = given ? params.given_stature_sigma : params.stature_sigma;
+        const StaturePrior prior = fitter.staturePrior(player);
+        log_stature_prior_ = std::log(prior.stature);
+        stature_sigma_ = prior.sigma;
+        proportion_sigmas_ = shape_.proportionSigmas(params.proportion_sigma, prior.trunk_sigma);
         n_residuals_ = (int)shape_.free.size() + 2;
         for (int k : keyframes_)
             n_residuals_ += 2 * player_.keyframes[k].markedCount();
@@ -745,7 +764,7 @@ public:
         }
         const double log_stature = param.at<double>(shape_.count() - 1);
         for (size_t i = 0; i < shape_.free.size(); ++i)
-            r[row++] = shape_.proportion(param.ptr<double>(), (int)i) / params_.proportion_sigma;
+            r[row++] = shape_.proportion(param.ptr<double>(), (int)i) / proportion_sigmas_[i];
         // The stature parameter is the body's own stature, and near the given (or typical) one.
         r[row++] = (std::log(body.stature()) - log_stature) / 0.005;
         r[row++] = (log_stature - log_stature_prior_) / stature_sigma_;
@@ -789,6 +808,7 @@ private:
     const std::vector<BodyPose>& poses_;
     detail::BodyParameters shape_;
     double log_stature_prior_ = 0, stature_sigma_ = 1;
+    std::vector<double> proportion_sigmas_;  // of each free segment
     int n_residuals_ = 0;
 };
 
@@ -853,14 +873,15 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         return fitOnRays(player, cameras);
     PlayerFit out;
     out.id = player.id;
-    const bool given = player.stature > 0;
-    out.body = BodyDimensions(given ? player.stature : params_.stature_prior);
+    const StaturePrior prior = staturePrior(player);
+    out.body = BodyDimensions(prior.stature);
     // A given stature is held by the body fit, but is not where it starts: the table's proportions at that stature
     // can misplace the trunk (eval-mocap, CMU 13: legs 10 % longer and trunk shorter than the table's), and the
-    // first pass's choices made with it trap the fit (goal setting with the stature given: rr-MPJPE 138 mm
-    // against 81 mm unknown, on six clips). The scale at which the table explains the marks is the start.
+    // first pass's choices made with it trap the fit (goal setting with the stature given, 19 clips: rr-MPJPE
+    // 119.6 mm against 82.3 mm unknown; 89.7 mm from here). The scale at which the table explains the marks is the
+    // start.
     if (params_.fit_body)
-        out.body = BodyDimensions(searchStature(player, cameras, given ? player.stature : params_.stature_prior));
+        out.body = BodyDimensions(searchStature(player, cameras, prior.stature));
 
     // First pass with the prior body: chooses trunk branches and limb roots, and finds the failures.
     std::vector<PinholeCamera> kf_cameras;
@@ -944,9 +965,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         std::vector<const ScenePlayerKeyframe*> kfs;
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
-        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body,
-                        given ? player.stature : params_.stature_prior,
-                        given ? params_.given_stature_sigma : params_.stature_sigma, params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, staturePrior(player), params_.fit_body);
     }
     return out;
 }

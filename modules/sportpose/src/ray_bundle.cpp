@@ -50,13 +50,7 @@ public:
                       const RayBundleOptions& o)
         : kfs_(keyframes), fixed_body_(body), o_(o)
     {
-        const std::vector<String> names = BodyDimensions::segmentNames();
-        for (int i : shape_.free)
-        {
-            const bool limb = names[i] == "upper_arm" || names[i] == "forearm" || names[i] == "thigh" ||
-                              names[i] == "shank" || names[i] == "ankle_height";
-            sigma_.push_back(limb ? o.proportion_sigma : o.trunk_proportion_sigma);
-        }
+        sigma_ = shape_.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma);
         n_body_ = o.fit_body ? shape_.count() : 0;
         int col = n_body_, row = o.fit_body ? shape_.count() + 1 : 0;
         for (const RayBundleKeyframe& k : kfs_)

@@ -257,14 +257,15 @@ private:
 struct BodyPrior
 {
     BodyParameters shape;
-    double log_stature_prior = 0, stature_sigma = 0.1, proportion_sigma = 0.08;
+    double log_stature_prior = 0, stature_sigma = 0.1;
+    std::vector<double> proportion_sigmas;  // of each free segment
 
     int residualCount() const { return (int)shape.free.size() + 2; }
     void residuals(const Eigen::VectorXd& p, const BodyDimensions& body, double* r) const
     {
         int row = 0;
         for (size_t i = 0; i < shape.free.size(); ++i)
-            r[row++] = shape.proportion(p.data(), (int)i) / proportion_sigma;
+            r[row++] = shape.proportion(p.data(), (int)i) / proportion_sigmas[i];
         const double log_stature = p[shape.count() - 1];
         r[row++] = (std::log(body.stature()) - log_stature) / 0.005;
         r[row++] = (log_stature - log_stature_prior) / stature_sigma;
@@ -290,7 +291,7 @@ public:
             models_.emplace_back(kf, limits, o.hint_margin);
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
-        prior_.proportion_sigma = o.proportion_sigma;
+        prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma);
     }
 
     State start() const

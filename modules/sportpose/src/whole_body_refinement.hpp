@@ -28,7 +28,8 @@ struct WholeBodyOptions
 {
     bool fit_body = true;            //!< refine the body dimensions too (else they stay as given)
     double point_sigma_px = 2.0;     //!< key-point noise
-    double proportion_sigma = 0.08;  //!< relative spread of a segment around its share of the stature
+    double proportion_sigma = 0.08;  //!< relative spread of a limb segment around its share of the stature
+    double trunk_proportion_sigma = 0.08;  //!< the same for the trunk's segments (BodyParameters::proportionSigmas)
     double stature = 1.75;           //!< the stature prior (given or typical), metres
     double stature_sigma = 0.10;     //!< its relative spread
     int max_iterations = 200;        //!< LM iterations at most
