@@ -35,7 +35,7 @@ double lerpAngleDeg(double a, double b, double s)
 the model's ankle height, the legs (@p leg, thigh + shank), the longest pelvis-to-head distance of the whole clip
 (the trunk at its most upright) and the model's top half of the head. This is what a user who knows the player's
 height gives; the legs' share of a stature (`leg_stature`, which sets the focal) is Winter's and can be 10 % off for
-a capture rig (CMU 13: legs 1.80 m by their share, standing 1.63 m). */
+a capture rig (CMU 13: legs 1.80 m by their share, standing 1.66 m). */
 double standingHeight(const BvhClip& clip, const BvhFeatureMap& map, double leg, double leg_stature)
 {
     double trunk = 0;
