@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <random>
+
+#include "test_budget.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;
+using sportpose_test::longTests;
 
 namespace {
 
@@ -120,6 +122,13 @@ TEST(Sportpose_BodyDimensions, staturePropotionsAndVector)
 {
     const BodyDimensions body(1.80);
     EXPECT_NEAR(body.stature(), 1.80, 1e-12);
+    // The head's top, which no feature sees, is what the stature adds to the sole-to-head-centre chain.
+    EXPECT_NEAR(body.stature() - body.headTop(),
+                body.ankle_height + body.shank + body.thigh + body.sacrum + body.lumbar + body.thoracic + body.neck +
+                    body.head,
+                1e-12);
+    EXPECT_GT(body.headTop(), 0.0);
+    EXPECT_LT(body.headTop(), body.head * 1.2);
     EXPECT_NEAR(body.thigh, 0.245 * 1.80, 1e-12);
     EXPECT_NEAR(body.upper_arm, 0.186 * 1.80, 1e-12);
     EXPECT_NEAR(body.sc_width + 2 * body.clavicle, 0.259 * 1.80, 1e-12);
@@ -489,7 +498,7 @@ TEST(Sportpose_ConstrainedIK, randomTargetsGiveFiniteFeasiblePosesAboveTheFloor)
     // Finiteness, feasibility and the floor hold by construction (projections and lifts after every step), not
     // by convergence: most of the cases run with a few iterations only, to keep the suite fast. The full 10^5
     // cases run with SPORTPOSE_LONG_TESTS=1 in the environment.
-    const bool long_run = std::getenv("SPORTPOSE_LONG_TESTS") != nullptr;
+    const bool long_run = longTests();
     const BodyDimensions body;
     EXPECT_EQ(countBadSolutions(ConstrainedIKSkeleton::create(body), long_run ? 20000 : 300, 123), 0);
     ConstrainedIKSkeleton::Params quick;

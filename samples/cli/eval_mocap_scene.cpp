@@ -45,9 +45,7 @@ double standingHeight(const BvhClip& clip, const BvhFeatureMap& map, double leg,
         trunk = std::max(trunk, norm(p[FEATURE_HEAD] - p[FEATURE_PELVIS]));
     }
     const BodyDimensions b(leg_stature);
-    const double head_top =
-        b.stature() - (b.ankle_height + b.shank + b.thigh + b.sacrum + b.lumbar + b.thoracic + b.neck + b.head);
-    return b.ankle_height + leg + trunk + head_top;
+    return b.ankle_height + leg + trunk + b.headTop();
 }
 
 /* The clip at `fps`: every channel interpolated between the two nearest source frames (rotations the short way),

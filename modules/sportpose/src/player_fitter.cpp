@@ -151,6 +151,7 @@ void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, c
 struct StaturePrior
 {
     double stature, sigma, trunk_sigma;
+    bool given;  //!< the player's own stature (or a known body), not the typical one
 };
 
 class PlayerFitterImpl CV_FINAL : public PlayerFitter
@@ -188,7 +189,7 @@ public:
                 BodyDimensions fixed_body = body;
                 // One key-frame with a known body is the interactive case (the annotator's live fit, under 100 ms
                 // for the whole round trip): a few LM iterations take most of the gain.
-                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, {body.stature(), 1.0, params_.proportion_sigma},
+                refineWholeBody({&keyframe}, {camera}, fits, fixed_body, {body.stature(), 1.0, params_.proportion_sigma, true},
                                 false, 15);
             }
             return fits[0];
@@ -231,8 +232,8 @@ public:
     StaturePrior staturePrior(const ScenePlayer& player) const
     {
         if (player.stature > 0)
-            return {player.stature, params_.given_stature_sigma, params_.given_stature_trunk_sigma};
-        return {params_.stature_prior, params_.stature_sigma, params_.proportion_sigma};
+            return {player.stature, params_.given_stature_sigma, params_.given_stature_trunk_sigma, true};
+        return {params_.stature_prior, params_.stature_sigma, params_.proportion_sigma, false};
     }
 
     // The limb roots that no hint decides, chosen jointly over the solved key-frames in time order
@@ -254,9 +255,8 @@ private:
             double c = std::pow((log_stature - log_prior) / params_.stature_sigma, 2);
             for (const ScenePlayerKeyframe& kf : player.keyframes)
             {
-                KeyframeChoices unused;
                 const PlayerKeyframeFit f =
-                    solveKeyframe(kf, cameras.nearest(kf.frame), body, BodyPose(), nullptr, &unused);
+                    solveKeyframe(kf, cameras.nearest(kf.frame), body, BodyPose(), nullptr, nullptr);
                 if (!f.ok)
                     continue;
                 for (int i = 0; i < FEATURE_COUNT; ++i)
@@ -616,7 +616,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.stature = prior.stature;
     o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
-    o.scale_body = prior.sigma > 0.05;  // an unknown stature: the contacts may rescale it
+    o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
     BodyDimensions new_body = body;
     try
@@ -678,7 +678,7 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
         fitTogether(kfs, kf_cameras, out.body, prior.stature, prior.sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
     if (params_.refine_whole_body)
-        refineWholeBody(kfs, kf_cameras, fits, out.body, staturePrior(player), params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, fits, out.body, prior, params_.fit_body);
     bool any = false;
     for (const PlayerKeyframeFit& f : fits)
         any = any || f.ok;
@@ -946,11 +946,10 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     previous = BodyPose();
     for (size_t k = 0; k < player.keyframes.size(); ++k)
     {
-        KeyframeChoices unused;
         const bool was_solved = fits[k].ok;
         PlayerKeyframeFit f = solveKeyframe(player.keyframes[k], kf_cameras[k], out.body,
                                             was_solved ? fits[k].pose : previous, was_solved ? &choices[k] : nullptr,
-                                            &unused);
+                                            nullptr);
         if (f.ok)
             previous = f.pose;
         else
@@ -965,7 +964,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         std::vector<const ScenePlayerKeyframe*> kfs;
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
-        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, staturePrior(player), params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body);
     }
     return out;
 }

@@ -125,7 +125,12 @@ BodyDimensions::BodyDimensions(double stature)
 
 double BodyDimensions::stature() const
 {
-    return ankle_height + shank + thigh + sacrum + lumbar + thoracic + neck + head * (1.0 + kHeadTopRatio);
+    return ankle_height + shank + thigh + sacrum + lumbar + thoracic + neck + head + headTop();
+}
+
+double BodyDimensions::headTop() const
+{
+    return head * kHeadTopRatio;
 }
 
 std::vector<String> BodyDimensions::segmentNames()

@@ -109,6 +109,8 @@ struct CV_EXPORTS_W_SIMPLE BodyDimensions
 
     //! The stature these dimensions give in the rest pose (sole to head centre plus the head's upper half).
     CV_WRAP double stature() const;
+    //! The head's upper half: head centre to the top of the skull, which no feature sees (a fixed share of `head`).
+    CV_WRAP double headTop() const;
     //! The names of the segments, the order of toVector().
     static std::vector<String> segmentNames();
     //! The segment lengths in the order of segmentNames().
