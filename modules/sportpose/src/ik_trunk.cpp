@@ -235,8 +235,12 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
             const Eigen::Vector2d u = v == 0 ? Eigen::Vector2d::Zero() : limitUse(problem.model.limits[j], pose.q[j]);
             damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] * (1.0 + kAvoidance * std::pow(u.maxCoeff(), 8)));
         }
-        // At most 35 x 21: a coefficient-wise product beats the blocked one for matrices this small.
-        const Normal A = J.transpose().lazyProduct(J);
+        // At most 35 x 21: a coefficient-wise product beats the blocked one for matrices this small. Only the
+        // lower triangle is computed (the fit's most expensive line): the mirror gives the same numbers, since each
+        // coefficient is the same dot product.
+        Normal A;
+        A.triangularView<Eigen::Lower>() = J.transpose().lazyProduct(J);
+        A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
         const Step g = J.transpose().lazyProduct(r);
         bool accepted = false;
         for (int attempt = 0; !accepted && attempt < 6; ++attempt)
