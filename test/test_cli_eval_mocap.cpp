@@ -5,7 +5,6 @@
 
 #ifdef SPORTPOSE_CLI
 
-#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -14,6 +13,7 @@
 #include <opencv2/sportpose/scene.hpp>
 
 #include "cli_runner.hpp"
+#include "test_budget.hpp"
 
 using namespace sportpose_test;
 using nlohmann::json;
@@ -90,7 +90,7 @@ pelvis 156 mm, bones 6.2 %, fitted stature 1.659 m against 1.656 m given. An acc
 the Release suite only (scripts/test sets SPORTPOSE_LONG_TESTS there). */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_with_the_stature_given)
 {
-    if (!std::getenv("SPORTPOSE_LONG_TESTS"))
+    if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     const std::string dir = tempDir("eval_mocap_stature");
     const std::string scene_path = dir + "/scene.json";

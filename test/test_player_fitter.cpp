@@ -6,6 +6,7 @@
 #include <opencv2/sportpose/player_fitter.hpp>
 
 #include "synthetic_players.hpp"
+#include "test_budget.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;
@@ -67,7 +68,8 @@ TEST(Sportpose_PlayerFitter, noiseFreeWithHintsRecoversEveryJoint)
     std::mt19937 rng(21);
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(sequenceOnly());
     int checked = 0;
-    for (int trial = 0; trial < 8; ++trial)
+    const int n_trials = trials(8, 2);
+    for (int trial = 0; trial < n_trials; ++trial)
     {
         const SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.6, true);
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
@@ -83,7 +85,7 @@ TEST(Sportpose_PlayerFitter, noiseFreeWithHintsRecoversEveryJoint)
         }
         EXPECT_NEAR(fit.body.thigh, s.body.thigh, 1e-4);
     }
-    EXPECT_EQ(checked, 24);
+    EXPECT_EQ(checked, 3 * n_trials);
 }
 
 
@@ -94,7 +96,7 @@ TEST(Sportpose_PlayerFitter, noiseKeepsStatisticsBounded)
     std::mt19937 rng(22);
     const Ptr<PlayerFitter> fitter = PlayerFitter::create();
     std::vector<double> joint_mm, reprojection, bone_pct;
-    for (int trial = 0; trial < 3; ++trial)
+    for (int trial = 0; trial < trials(3); ++trial)
     {
         SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.5, false);
         for (size_t k = 0; k < s.poses.size(); ++k)
@@ -129,7 +131,7 @@ TEST(Sportpose_PlayerFitter, onePhotoWithoutStature)
 {
     std::mt19937 rng(23);
     const Ptr<PlayerFitter> fitter = PlayerFitter::create();
-    for (int trial = 0; trial < 4; ++trial)
+    for (int trial = 0; trial < trials(4, 2); ++trial)
     {
         const SyntheticPlayer s = makePlayer(rng, 1, 0.5, 0.5, false);
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
@@ -189,7 +191,10 @@ TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
     // A body whose limbs are 5-6 % off the anthropometric table, seen noise-free in four key-frames. Monocular
     // marks leave bone lengths only partly observable (through rays that a short bone cannot reach, the floor and
     // the joint limits), so the test is what the fit is for: the fitted body must explain the marks that the
-    // table body of the same stature cannot, and keep the given stature.
+    // table body of the same stature cannot, and keep the given stature. An accuracy comparison of two fits, minutes
+    // under the sanitizers, whose code noiseFreeWithHintsRecoversEveryJoint runs there (a given stature).
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(25);
     SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.6, true);
     s.body.thigh *= 1.06;

@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdlib>
 
 #include <opencv2/sportpose/player_fitter.hpp>
 
 #include "synthetic_players.hpp"
+#include "test_budget.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;
@@ -104,7 +104,8 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsLimitsAndFloor)
     const Ptr<PlayerFitter> fitter = PlayerFitter::create();
     const JointLimits limits;
     int checked = 0;
-    for (int trial = 0; trial < 2; ++trial)
+    const int n_trials = trials(2);
+    for (int trial = 0; trial < n_trials; ++trial)
     {
         const Synthetic s = makeScene(rng, 3, uniform(rng, 0.8, 1.1), 3.0, 0.05);
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
@@ -120,7 +121,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsLimitsAndFloor)
             ++checked;
         }
     }
-    EXPECT_GE(checked, 4);
+    EXPECT_GE(checked, 2 * n_trials);
 }
 
 TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
@@ -130,7 +131,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
     // table's shape, which puts it off in turn and depth; the refinement lets every mark and the contacts decide.
     // Two fits of each player: minutes under the sanitizers, which KeepsLimitsAndFloor's run of the same code
     // covers; the comparison runs in the Release suite (scripts/test sets SPORTPOSE_LONG_TESTS there).
-    if (!std::getenv("SPORTPOSE_LONG_TESTS"))
+    if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(43);
     const Ptr<PlayerFitter> refined = PlayerFitter::create(), sequence = PlayerFitter::create([] {
