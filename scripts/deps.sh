@@ -10,6 +10,7 @@ sportpose_packages=(
   libgtest-dev libbenchmark-dev         # tests and benchmarks
   doxygen texlive-binaries texlive-base # API docs (bibtex and its texmf for @cite)
   xvfb xauth xdotool                    # the annotator's window test (xvfb-run, clicks by xdotool)
+  ccache                                # compiler cache: a second build of the same sources (a clean clone) is quick
 )
 
 sportpose_install_deps() {
@@ -28,11 +29,18 @@ sportpose_install_deps() {
 }
 
 # Configure (Release unless told otherwise) and build into the folder $1; extra CMake arguments follow.
+# Through ccache when it is there: with paths taken relative to the source folder (and the build folder not
+# hashed into debug information), a clean clone anywhere reuses the objects of an earlier build of the same code.
 sportpose_build() {
   local dir=$1
   shift
   mkdir -p "$dir"
-  cmake -S "$SPORTPOSE_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >"$dir/configure.log" 2>&1 ||
+  local launcher=()
+  if command -v ccache >/dev/null; then
+    export CCACHE_BASEDIR=$SPORTPOSE_ROOT CCACHE_NOHASHDIR=1
+    launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  fi
+  cmake -S "$SPORTPOSE_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" "$@" >"$dir/configure.log" 2>&1 ||
     { cat "$dir/configure.log"; return 1; }
   cmake --build "$dir" -j "$(nproc)"
 }
