@@ -299,4 +299,14 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     {
         EXPECT_NE(std::string(e.what()).find("given_stature_trunk_sigma"), std::string::npos) << e.what();
     }
+    // The upright prior's scale: 0 turns it off; a right angle or more, or a negative one, is no spread of a tilt.
+    for (double deg : {-1.0, 90.0, 120.0})
+    {
+        p = PlayerFitter::Params();
+        p.upright_sigma_deg = deg;
+        EXPECT_THROW(PlayerFitter::create(p), cv::Exception) << deg;
+    }
+    p = PlayerFitter::Params();
+    p.upright_sigma_deg = 0;
+    EXPECT_NO_THROW(PlayerFitter::create(p));
 }

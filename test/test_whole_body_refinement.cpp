@@ -73,9 +73,12 @@ void rootRelativeErrors(const PlayerFit& fit, const Synthetic& s, std::vector<do
 TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
 {
     // The sequence is exact on noise-free marks of a table body (test_player_fitter.cpp); the refinement's prior
-    // pulls towards that start, so the pose stays there up to the LM's tolerance.
+    // pulls towards that start, so the pose stays there up to the LM's tolerance. Without the upright prior, which
+    // pulls the lean that a near-upright trunk's marks hardly show (the worst joint 5.5 mm with it).
     std::mt19937 rng(41);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    PlayerFitter::Params no_upright_prior;
+    no_upright_prior.upright_sigma_deg = 0;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(no_upright_prior);
     for (int trial = 0; trial < 3; ++trial)
     {
         Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);

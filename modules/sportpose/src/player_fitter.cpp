@@ -174,6 +174,8 @@ public:
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
+        CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
+        CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         params_ = p;
     }
 
@@ -616,6 +618,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.stature = prior.stature;
     o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
+    o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
     o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
     BodyDimensions new_body = body;

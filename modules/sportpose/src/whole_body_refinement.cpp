@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "whole_body_refinement.hpp"
 #include "body_parameters.hpp"
+#include "upright_prior.hpp"
 
 #include <Eigen/Dense>
 
@@ -61,8 +62,9 @@ struct Block
 class KeyframeModel
 {
 public:
-    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin)
-        : kf_(kf), limits_(limits), hint_margin_(hint_margin)
+    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin, double upright_sigma)
+        : kf_(kf), limits_(limits), hint_margin_(hint_margin),
+          sin_upright_sigma_(upright_sigma > 0 ? std::sin(upright_sigma) : 0.0)
     {
         int offset = 6;
         for (int j : kPosedJoints)
@@ -85,6 +87,8 @@ public:
                 ++n_residuals_;
         }
         n_residuals_ += JOINT_COUNT + 3 + 4;  // the floor: every joint, the head centre, hand tips, toes and heels
+        if (sin_upright_sigma_ > 0)
+            n_residuals_ += 2;
         for (const Block& b : blocks_)
             n_residuals_ += b.type == JointLimit::BALL ? 2 + 3 : 1 + 1;  // limits, then the priors
         eye_ = kf.camera.position();
@@ -186,6 +190,11 @@ public:
             r[row++] = hinge(lowest - kin.positions[j][2]) / kFloorSlack;
         }
         r[row++] = hinge(-kin.features[FEATURE_HEAD][2]) / kFloorSlack;
+        if (sin_upright_sigma_ > 0)
+        {
+            uprightResiduals(kin.positions[JOINT_PELVIS], kin.positions[JOINT_NECK], sin_upright_sigma_, r + row);
+            row += 2;
+        }
         for (int wrist : {JOINT_L_WRIST, JOINT_R_WRIST})
         {
             Matx33d world_R_hand;
@@ -246,6 +255,7 @@ private:
     std::vector<Block> blocks_;
     int n_params_ = 0, n_residuals_ = 0;
     double hint_margin_;
+    double sin_upright_sigma_;  // 0: no upright prior
     Vec3d eye_;
     Matx33d camera_R_world_;
     Vec3d rays_[FEATURE_COUNT];
@@ -288,7 +298,7 @@ public:
         : kfs_(kfs), options_(o), fixed_body_(body)
     {
         for (const WholeBodyKeyframe& kf : kfs)
-            models_.emplace_back(kf, limits, o.hint_margin);
+            models_.emplace_back(kf, limits, o.hint_margin, o.upright_sigma);
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
         prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma);

@@ -34,6 +34,7 @@ struct WholeBodyOptions
     double stature_sigma = 0.10;     //!< its relative spread
     int max_iterations = 200;        //!< LM iterations at most
     double hint_margin = 0.02;       //!< metres a hinted joint lies on its side of its parent's depth, at least
+    double upright_sigma = 0;        //!< radians, the scale of the trunk's Cauchy prior about upright (0: none)
     /** Before the LM, put the marked floor contacts on the floor: each key-frame moved along the lines of sight
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
     bool start_on_contacts = true;
@@ -56,7 +57,8 @@ bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
 clavicles, shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the
 body dimensions, by one Levenberg–Marquardt over all key-frames (Schur complement on the body). Residuals: the
 reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its side of the
-point of its ray closest to the parent; a floor contact as the joint's height at most 3 cm above its contact
+point of its ray closest to the parent; the trunk's tilt from the vertical (pelvis to neck) under a Cauchy prior of scale
+`upright_sigma`; a floor contact as the joint's height at most 3 cm above its contact
 height; the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is
 projected onto them at the end); a weak prior towards the start for each coordinate (the spine's split between
 its joints, and the twist of a straight limb, are not seen; exact marks keep an exact start); and the body priors

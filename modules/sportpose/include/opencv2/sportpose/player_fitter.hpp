@@ -88,6 +88,12 @@ public:
         pose must stay from the targets) plus this weight times the distance the limb's joints travel, relative to
         their root, between neighbouring key-frames. 0 chooses each key-frame alone, by its limits. */
         CV_PROP_RW double root_smoothness = 1.0;
+        /** The whole-body refinement's prior on the trunk's tilt from the vertical (pelvis to neck), in degrees:
+        the scale of a Cauchy density, which acts like a Gaussian of this spread near upright and gives way to a
+        lean the marks show; 0 turns it off. Under a telephoto lens a near-upright trunk's lean towards or away
+        from the camera is hardly seen (its image shortens by the cosine of the lean), and players' trunks are
+        mostly near upright (doc/accuracy.md, session 6: the head's error falls on 16 of 19 clips). */
+        CV_PROP_RW double upright_sigma_deg = 25.0;
     };
 
     /** @brief Creates a fitter.
