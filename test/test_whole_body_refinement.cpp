@@ -73,12 +73,9 @@ void rootRelativeErrors(const PlayerFit& fit, const Synthetic& s, std::vector<do
 TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
 {
     // The sequence is exact on noise-free marks of a table body (test_player_fitter.cpp); the refinement's prior
-    // pulls towards that start, so the pose stays there up to the LM's tolerance. Without the upright prior, which
-    // pulls the lean that a near-upright trunk's marks hardly show (the worst joint 5.5 mm with it).
+    // pulls towards that start, so the pose stays there up to the LM's tolerance.
     std::mt19937 rng(41);
-    PlayerFitter::Params no_upright_prior;
-    no_upright_prior.upright_sigma_deg = 0;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(no_upright_prior);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
     for (int trial = 0; trial < 3; ++trial)
     {
         Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
@@ -96,6 +93,35 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
             EXPECT_LT(worst, 0.005) << "trial " << trial << " key-frame " << k;
             EXPECT_LT(norm(f[FEATURE_PELVIS] - truth[FEATURE_PELVIS]), 0.1) << "trial " << trial << " key-frame " << k;
             EXPECT_LT(fit.keyframes[k].reprojection_px, 0.05) << "trial " << trial << " key-frame " << k;
+        }
+    }
+}
+
+TEST(Sportpose_PlayerFitter, uprightPriorOnlyStraightensWhatTheMarksHardlySee)
+{
+    // With Params::upright_sigma_deg, noise-free marks: the trunk may come out nearer upright than the truth (the
+    // prior's bias, where the marks hardly see the lean), not further from it (within half a degree: the whole
+    // body moves with the trunk), and the marks stay explained.
+    std::mt19937 rng(46);
+    PlayerFitter::Params p;
+    p.upright_sigma_deg = 25;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(p);
+    auto tilt = [](const BodyDimensions& body, const BodyPose& pose) {
+        const BodyKinematics kin = forwardKinematics(body, pose);
+        const Vec3d up = normalize(kin.positions[JOINT_NECK] - kin.positions[JOINT_PELVIS]);
+        return std::acos(std::min(1.0, up[2]));
+    };
+    for (int trial = 0; trial < trials(2); ++trial)
+    {
+        Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
+        s.player.stature = s.body.stature();
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            EXPECT_LT(tilt(fit.body, fit.keyframes[k].pose), tilt(s.body, s.poses[k]) + 0.01)
+                << "trial " << trial << " key-frame " << k;
+            EXPECT_LT(fit.keyframes[k].reprojection_px, 0.1) << "trial " << trial << " key-frame " << k;
         }
     }
 }
