@@ -12,10 +12,10 @@ target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
 get_filename_component(sportpose_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
-target_compile_definitions(sportpose_test PRIVATE
-  SPORTPOSE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  SPORTPOSE_SHARED_DATA_DIR="${sportpose_shared_data}"
-  $<$<TARGET_EXISTS:sportpose>:SPORTPOSE_CLI="$<TARGET_FILE:sportpose>">)
+# The clone's paths go to test_paths.cpp alone, so that the other test files hit the compiler cache in a new clone.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/test_paths.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SPORTPOSE_TEST_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\";SPORTPOSE_SHARED_DATA_DIR=\"${sportpose_shared_data}\";$<$<TARGET_EXISTS:sportpose>:SPORTPOSE_CLI=\"$<TARGET_FILE:sportpose>\">")
+target_compile_definitions(sportpose_test PRIVATE $<$<TARGET_EXISTS:sportpose>:SPORTPOSE_HAVE_CLI>)
 if(TARGET sportpose)
   add_dependencies(sportpose_test sportpose)
 endif()

@@ -1,6 +1,5 @@
 // This file is part of sportpose. Test helper: runs the `sportpose` tool (or any command) as a user would, with no
-// standard input, and captures its exit code, stdout and stderr. The tool's path is the compile definition
-// SPORTPOSE_CLI.
+// standard input, and captures its exit code, stdout and stderr. The tool's path is cliPath() (test_paths.hpp).
 #ifndef SPORTPOSE_TEST_CLI_RUNNER_HPP
 #define SPORTPOSE_TEST_CLI_RUNNER_HPP
 
@@ -11,6 +10,7 @@
 #include <vector>
 
 #include "test_files.hpp"
+#include "test_paths.hpp"
 
 namespace sportpose_test {
 
@@ -46,11 +46,11 @@ inline CliRun runCommand(const std::string& command)
     return r;
 }
 
-#ifdef SPORTPOSE_CLI
+#ifdef SPORTPOSE_HAVE_CLI
 //! Runs `sportpose <args>`.
 inline CliRun runCli(const std::vector<std::string>& args)
 {
-    std::string command = shellQuote(SPORTPOSE_CLI);
+    std::string command = shellQuote(cliPath());
     for (const std::string& a : args)
         command += " " + shellQuote(a);
     return runCommand(command);

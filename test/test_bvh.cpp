@@ -12,13 +12,15 @@
 #include <sstream>
 #include <sys/stat.h>
 
+#include "test_paths.hpp"
+
 namespace {
 
 using namespace cv;
 using namespace cv::sportpose;
 
-std::string testData(const std::string& name) { return std::string(SPORTPOSE_TEST_DATA_DIR) + "/bvh/" + name; }
-std::string sharedData(const std::string& name) { return std::string(SPORTPOSE_SHARED_DATA_DIR) + "/" + name; }
+std::string testData(const std::string& name) { return sportpose_test::testDataDir() + "/bvh/" + name; }
+std::string sharedData(const std::string& name) { return sportpose_test::sharedDataDir() + "/" + name; }
 bool exists(const std::string& path)
 {
     struct stat st;

@@ -13,6 +13,7 @@
 
 #include "cli_runner.hpp"
 #include "test_files.hpp"
+#include "test_paths.hpp"
 
 namespace {
 
@@ -134,7 +135,7 @@ TEST(Sportpose_BvhExport, aClipTheReaderReturnsWritesBackToItself)
 {
     for (const char* name : {"13_32_first100.bvh", "cmuGolf_first40.bvh"})
     {
-        const BvhClip a = readBvh(std::string(SPORTPOSE_TEST_DATA_DIR) + "/bvh/" + name);
+        const BvhClip a = readBvh(testDataDir() + "/bvh/" + name);
         const BvhClip b = parseBvh(formatBvh(a), name);
         ASSERT_EQ(a.joints.size(), b.joints.size()) << name;
         for (size_t j = 0; j < a.joints.size(); ++j)
@@ -217,7 +218,7 @@ TEST(Sportpose_BvhExport, blenderImportsTheSameMotion)
     const std::vector<BodyPose> poses = randomPoses(rng, 40);
     const std::string dir = tempDir("bvh_blender"), path = dir + "/p1.bvh";
     writeBvh(path, bvhFromPoses(body, poses, 1.0 / 30, "p1"));
-    const std::string script = std::string(SPORTPOSE_TEST_DATA_DIR) + "/../../doc/blender/import_bvh.py";
+    const std::string script = testDataDir() + "/../../doc/blender/import_bvh.py";
     const std::vector<int> frames = {1, 17, 40};  // Blender's frames: BVH frame 0 is Blender's 1
     const auto python = [](const std::string& text) {  // a Python string literal
         std::string q = "'";

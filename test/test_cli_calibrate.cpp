@@ -2,7 +2,7 @@
 // as a user runs it, its stdout, stderr and exit code captured.
 #include <gtest/gtest.h>
 
-#ifdef SPORTPOSE_CLI
+#ifdef SPORTPOSE_HAVE_CLI
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -334,4 +334,4 @@ TEST(Sportpose_CliCalibrate, unsolvableGeometryExits3)
     }
 }
 
-#endif  // SPORTPOSE_CLI
+#endif  // SPORTPOSE_HAVE_CLI

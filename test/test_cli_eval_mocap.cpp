@@ -3,7 +3,7 @@
 // bad input.
 #include <gtest/gtest.h>
 
-#ifdef SPORTPOSE_CLI
+#ifdef SPORTPOSE_HAVE_CLI
 
 #include <sstream>
 #include <string>
@@ -20,7 +20,7 @@ using nlohmann::json;
 
 namespace {
 
-const std::string kClip = std::string(SPORTPOSE_TEST_DATA_DIR) + "/bvh/13_32_first100.bvh";
+const std::string kClip = sportpose_test::testDataDir() + "/bvh/13_32_first100.bvh";
 
 void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
 {

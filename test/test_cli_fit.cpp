@@ -2,7 +2,7 @@
 // written as a user's scene file, the tool run as a user runs it, its outputs, stderr and exit code checked.
 #include <gtest/gtest.h>
 
-#ifdef SPORTPOSE_CLI
+#ifdef SPORTPOSE_HAVE_CLI
 
 #include <dirent.h>
 #include <sys/stat.h>
