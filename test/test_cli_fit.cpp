@@ -152,7 +152,8 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
     const SyntheticScene s = makeScene(rng, {{0}, {5}});
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump(2));
-    const CliRun r = runCli({"fit", scene, "-o", recon, "--json"});
+    // Exact marks: the upright prior, which biases them, off (uprightPriorReachesTheSolver below).
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--json", "--upright-prior", "0"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     // One JSON object and nothing else: the whole of stdout parses as one value.
@@ -299,6 +300,9 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"string for a number", bad_size.dump(), {"SCENE", "-o", recon}, "image_size"},
         {"bad depth hint", bad_hint.dump(), {"SCENE", "-o", recon}, "l_elbow"},
         {"output folder missing", s.file.dump(), {"SCENE", "-o", dir + "/missing/recon.json"}, "missing"},
+        {"upright prior of 90 degrees", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "90"}, "[0, 90)"},
+        {"negative upright prior", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "-1"}, "--upright-prior"},
+        {"upright prior not a number", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "x"}, "upright"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -376,17 +380,49 @@ TEST(Sportpose_CliFit, nothingSolvableExitsThreeAndLeavesTheOutputAlone)
     }
 }
 
+TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
+{
+    // The default prior (25 degrees) on exact marks of tilted trunks: the marks are still explained, the trunks
+    // are pulled a little towards upright; with --upright-prior 0 the fit is exact. So the option reaches the
+    // solver, and the default is the prior.
+    std::mt19937 rng(61);
+    const SyntheticScene s = makeScene(rng, {{0}, {5}});
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
+    writeFile(scene, s.file.dump(2));
+    auto worstJoint = [&](const std::vector<std::string>& extra) {
+        std::vector<std::string> args = {"fit", scene, "-o", dir + "/recon.json", "--json"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const CliRun r = runCli(args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        const json summary = json::parse(r.out);
+        double worst = 0;
+        const Reconstruction rec = readReconstruction(dir + "/recon.json");
+        for (int p = 0; p < 2; ++p)
+        {
+            EXPECT_LT(summary["players"][p]["reprojection_px_max"].get<double>(), 0.05);
+            const std::vector<Vec3d> truth = posingFeatures(s.bodies[p], s.poses[p][0]);
+            worst = std::max(worst, maxError(rec.players[p].frames[0].joints, truth));
+        }
+        return worst;
+    };
+    EXPECT_LT(worstJoint({"--upright-prior", "0"}), 1e-3);
+    const double with_default = worstJoint({}), with_25 = worstJoint({"--upright-prior", "25"});
+    EXPECT_GT(with_default, 2e-3);
+    EXPECT_LT(with_default, 0.1);
+    EXPECT_EQ(with_default, with_25);
+}
+
 TEST(Sportpose_CliFit, helpDescribesTheCommand)
 {
     const CliRun r = runCli({"fit", "--help"});
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
-                             "reprojection_px_mean", "failed_keyframes", "seconds", "exit codes"})
+                             "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);
     EXPECT_NE(top.out.find("  fit "), std::string::npos) << top.out;
 }
 
-#endif  // SPORTPOSE_CLI
+#endif  // SPORTPOSE_HAVE_CLI

@@ -73,9 +73,12 @@ void rootRelativeErrors(const PlayerFit& fit, const Synthetic& s, std::vector<do
 TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
 {
     // The sequence is exact on noise-free marks of a table body (test_player_fitter.cpp); the refinement's prior
-    // pulls towards that start, so the pose stays there up to the LM's tolerance.
+    // pulls towards that start, so the pose stays there up to the LM's tolerance. The upright prior, which biases
+    // exact marks of a tilted trunk, is off (its own test below).
     std::mt19937 rng(41);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    PlayerFitter::Params exact;
+    exact.upright_sigma_deg = 0;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(exact);
     for (int trial = 0; trial < 3; ++trial)
     {
         Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);

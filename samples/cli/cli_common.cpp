@@ -43,6 +43,14 @@ std::string Args::value(const std::string& option)
     return next();
 }
 
+double uprightPriorDeg(Args& args, const std::string& option)
+{
+    const double deg = args.numbers(option, 1)[0];
+    if (!(deg >= 0 && deg < 90))
+        throw CliError(option + ": the upright prior's scale must be in [0, 90) degrees (0 turns it off)");
+    return deg;
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text)
 {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());

@@ -46,6 +46,9 @@ private:
 //! Parses a finite number or throws CliError naming `what`.
 double parseNumber(const std::string& text, const std::string& what);
 
+//! The value of `--upright-prior DEG` (PlayerFitter::Params::upright_sigma_deg), checked to lie in [0, 90).
+double uprightPriorDeg(Args& args, const std::string& option);
+
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
 void writeFileAtomically(const std::string& path, const std::string& text);
 

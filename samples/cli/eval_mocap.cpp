@@ -23,7 +23,7 @@ const char* kUsage =
     "usage: sportpose eval-mocap CLIP.bvh [--camera-height H] [--camera-distance D] [--player-height-px P]\n"
     "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
-    "                            [--unit M] [--corner-noise PX] [--stature]\n\n"
+    "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -54,6 +54,8 @@ const char* kUsage =
     "  --unit M              metres per BVH unit (default: detected from the skeleton)\n"
     "  --seed S              seed of the noise (default 1)\n"
     "  --write-scene FILE    also write the scene (JSON, CONTRACT 4), e.g. for `sportpose fit`\n"
+    "  --upright-prior DEG   the solver's prior that a trunk is near upright, degrees (default 25; 0: off;\n"
+    "                        as `sportpose fit --upright-prior`)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -72,6 +74,7 @@ struct Options
     EvalMocapSetup setup;
     std::string write_scene;
     bool json = false;
+    cv::sportpose::PlayerFitter::Params params;  // the solver's, as `sportpose fit` sets them
 };
 
 double positive(Args& args, const std::string& option)
@@ -145,6 +148,8 @@ Options parse(Args& args)
             o.write_scene = args.value(a);
         else if (a == "--json")
             o.json = true;
+        else if (a == "--upright-prior")
+            o.params.upright_sigma_deg = uprightPriorDeg(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -221,7 +226,7 @@ int runEvalMocap(Args& args)
     // Only the scene text reaches the solver, through the same two calls as `sportpose fit`.
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = parseScene(text, false, o.write_scene.empty() ? std::string("eval-mocap scene") : o.write_scene);
-    const Reconstruction recon = reconstructScene(scene);
+    const Reconstruction recon = reconstructScene(scene, o.params);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const ReconstructionPlayer& p : recon.players)
         for (size_t i = 0; i < p.failed_keyframes.size(); ++i)
@@ -246,6 +251,7 @@ int runEvalMocap(Args& args)
                   {"hints", s.hints},
                   {"stature_given", s.give_stature},
                   {"seed", s.seed},
+                  {"upright_prior_deg", o.params.upright_sigma_deg},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

@@ -21,7 +21,7 @@ namespace sportpose_cli {
 namespace {
 
 const char* kUsage =
-    "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json]\n\n"
+    "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json] [--upright-prior DEG]\n\n"
     "Reads a scene (what a user marked: floor rectangles or cameras, player key-points, balls; JSON, or YAML\n"
     "when the name ends in .yml/.yaml), solves the camera of every camera key-frame, fits every player and\n"
     "places every ball, and writes the reconstruction RECON (JSON): one entry per frame of the frame range for\n"
@@ -33,6 +33,9 @@ const char* kUsage =
     "  --bvh DIR           also write DIR/<player id>.bvh for every player with a solved key-frame: the\n"
     "                      kinematic model's hierarchy, Y up, centimetres (BVH = 100 * world (x, z, -y)),\n"
     "                      one motion line per frame of the range, Frame Time 1/fps (Blender imports it)\n"
+    "  --upright-prior DEG the scale of the prior that a trunk is near upright, degrees (default 25; 0 turns\n"
+    "                      it off, for marks known to be exact, which a prior biases; PlayerFitter::Params::\n"
+    "                      upright_sigma_deg)\n"
     "  --json              print one JSON object on stdout:\n"
     "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"
     "                       \"keyframes\": distinct frame numbers that are a key-frame of any track (floor,\n"
@@ -46,6 +49,7 @@ struct FitOptions
 {
     std::string scene, output, bvh_dir;
     bool json = false;
+    cv::sportpose::PlayerFitter::Params params;
 };
 
 FitOptions parse(Args& args)
@@ -65,6 +69,8 @@ FitOptions parse(Args& args)
             o.bvh_dir = args.value(a);
         else if (a == "--json")
             o.json = true;
+        else if (a == "--upright-prior")
+            o.params.upright_sigma_deg = uprightPriorDeg(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
         else if (o.scene.empty())
@@ -144,7 +150,7 @@ int runFit(Args& args)
     using namespace cv::sportpose;
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = readScene(o.scene);
-    const Reconstruction recon = reconstructScene(scene);
+    const Reconstruction recon = reconstructScene(scene, o.params);
     writeReconstruction(o.output, recon);
     const std::vector<std::string> bvh_files = o.bvh_dir.empty() ? std::vector<std::string>()
                                                                  : writeBvhFiles(recon, o.bvh_dir);

@@ -90,12 +90,13 @@ public:
         CV_PROP_RW double root_smoothness = 1.0;
         /** The whole-body refinement's prior on the trunk's tilt from the vertical (pelvis to neck), in degrees:
         the scale of a Cauchy density, which acts like a Gaussian of this spread near upright and gives way to a
-        lean the marks show; 0 (the default) turns it off. Under a telephoto lens a near-upright trunk's lean
+        lean the marks show. Under a telephoto lens a near-upright trunk's lean
         towards or away from the camera is hardly seen (its image shortens by the cosine of the lean), and players'
         trunks are mostly near upright: 25 took 2.5 mm off the motion-capture evaluation's rr-MPJPE (mean of three
-        seeds; doc/accuracy.md, session 6). It is off by default because, as any prior, it biases marks that
-        are exact: noise-free synthetic scenes come out up to 35 mm off instead of exact. */
-        CV_PROP_RW double upright_sigma_deg = 0.0;
+        seeds; doc/accuracy.md, session 6). 0 turns it off: as any prior it biases marks that are exact
+        (noise-free synthetic scenes of tilted trunks come out up to 35 mm off instead of exact), and a player
+        who leans all along (a golfer's address) is pulled a little towards upright. */
+        CV_PROP_RW double upright_sigma_deg = 25.0;
     };
 
     /** @brief Creates a fitter.
