@@ -65,6 +65,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     // Scores are consistent with one another: PA aligns more freely than the root alone, absolute not at all.
     EXPECT_LE(j["pa_mpjpe_mm"].get<double>(), j["rr_mpjpe_mm"].get<double>() + 1e-9);
     EXPECT_GE(j["mpjpe_mm"].get<double>(), 0.5 * j["root_error_mm"].get<double>());
+    EXPECT_EQ(j["setup"]["upright_prior_deg"].get<double>(), 25.0);  // the solver's default, as `sportpose fit`
 
     // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.
     const cv::sportpose::Scene scene = cv::sportpose::readScene(scene_path);
@@ -127,6 +128,7 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--frames", "500", "600"}, "frames outside the clip"},
         {{"eval-mocap", kClip, "--player-height-px", "3000"}, "player too large for the picture"},
         {{"eval-mocap", kClip, kClip}, "two clips"},
+        {{"eval-mocap", kClip, "--upright-prior", "90"}, "upright prior of 90 degrees"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);
@@ -141,6 +143,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     const CliRun help = runCli({"eval-mocap", "--help"});
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--keyframe-step"), std::string::npos);
+    EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
     const CliRun top = runCli({"--help"});
     EXPECT_NE(top.out.find("eval-mocap"), std::string::npos);
 }
