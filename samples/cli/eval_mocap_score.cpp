@@ -22,6 +22,7 @@ struct Sums
 {
     int n = 0;
     double rr = 0, pa = 0, abs = 0, root = 0, root_depth = 0, root_lateral = 0, rr_depth = 0, rr_lateral = 0;
+    double root_farther = 0;  // signed root_depth: > 0 when the fit is farther from the camera than the truth
     std::vector<double> joint = std::vector<double>(FEATURE_COUNT, 0.0);
 
     double mean(double s) const { return n ? 1000 * s / n : std::numeric_limits<double>::quiet_NaN(); }
@@ -139,6 +140,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
             s->abs += abs;
             s->root += norm(root_err);
             s->root_depth += root_depth;
+            s->root_farther += root_err.dot(sight);
             s->root_lateral += root_lateral;
             s->rr_depth += rr_depth;
             s->rr_lateral += rr_lateral;
@@ -209,6 +211,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["rr_lateral_mm"] = nullable(all.mean(all.rr_lateral));
     j["root_depth_error_mm"] = nullable(all.mean(all.root_depth));
     j["root_lateral_error_mm"] = nullable(all.mean(all.root_lateral));
+    j["root_farther_mm"] = nullable(all.mean(all.root_farther));
     j["per_joint_rr_mm"] = perJoint(all);
     j["keyframe_per_joint_rr_mm"] = perJoint(key);
     j["bone_error_pct"] = bones;
