@@ -23,16 +23,20 @@ struct Synthetic
     ScenePlayer player;
 };
 
-// `n` key-frames of one player (stature unknown), its trunk segments scaled by `trunk_scale` against the table,
-// marked with `noise_px`, hints beyond `hint_m` and contacts within `contact_m` of the sole height.
+// `n` key-frames of one player (stature unknown), its trunk segments scaled by `trunk_scale` against the table
+// and then its widths (pelvis, shoulders) by `width_scale`, marked with `noise_px`, hints beyond `hint_m` and
+// contacts within `contact_m` of the sole height.
 Synthetic makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_px, double contact_m,
-                    double hint_m = 0.03)
+                    double hint_m = 0.03, double width_scale = 1.0)
 {
     Synthetic s;
     s.body = BodyDimensions(uniform(rng, 1.6, 1.9));
     for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar, &BodyDimensions::thoracic,
                                       &BodyDimensions::sternum, &BodyDimensions::clavicle})
         s.body.*m *= trunk_scale;
+    for (double BodyDimensions::*m :
+         {&BodyDimensions::pelvis_width, &BodyDimensions::sc_width, &BodyDimensions::clavicle})
+        s.body.*m *= width_scale;
     const JointLimits limits;
     s.player.id = "p";
     PinholeCamera camera;
@@ -182,4 +186,45 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
                 median(sequence_mm));
     // Measured: 64.9 mm refined, 132.5 mm for the sequence alone.
     EXPECT_LT(median(refined_mm), 0.75 * median(sequence_mm));
+}
+
+// The angle (degrees) between the fitted and the true line from the right to the left shoulder, every key-frame.
+void shoulderLineErrors(const PlayerFit& fit, const Synthetic& s, std::vector<double>& deg)
+{
+    for (size_t k = 0; k < fit.keyframes.size(); ++k)
+    {
+        ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+        const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[k]);
+        const std::vector<Vec3d>& f = fit.keyframes[k].features;
+        const Vec3d a = normalize(f[FEATURE_L_SHOULDER] - f[FEATURE_R_SHOULDER]);
+        const Vec3d b = normalize(truth[FEATURE_L_SHOULDER] - truth[FEATURE_R_SHOULDER]);
+        deg.push_back(std::acos(std::max(-1.0, std::min(1.0, a.dot(b)))) * 180 / CV_PI);
+    }
+}
+
+TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
+{
+    // A body whose hips and shoulders are 30 % narrower than the table's (as the motion-capture rigs' are,
+    // doc/accuracy.md): with the widths held as firmly as the limbs, the fit turns the trunk to make the table's
+    // widths look as narrow as the marks; Params::width_sigma (0.20) lets the widths follow the marks instead.
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
+    std::mt19937 rng(47);
+    PlayerFitter::Params tight;
+    tight.width_sigma = tight.proportion_sigma;
+    const Ptr<PlayerFitter> loose = PlayerFitter::create(), held = PlayerFitter::create(tight);
+    std::vector<double> loose_mm, held_mm, loose_deg, held_deg;
+    for (int trial = 0; trial < 2; ++trial)
+    {
+        const Synthetic s = makeScene(rng, 3, 1.0, 1.5, 0.05, 0.03, 0.7);
+        const PlayerFit a = loose->fit(s.player, s.cameras), b = held->fit(s.player, s.cameras);
+        rootRelativeErrors(a, s, loose_mm);
+        rootRelativeErrors(b, s, held_mm);
+        shoulderLineErrors(a, s, loose_deg);
+        shoulderLineErrors(b, s, held_deg);
+    }
+    std::printf("median root-relative joint error %.1f / %.1f mm, shoulder line %.1f / %.1f deg (width_sigma 0.20 / "
+                "0.08)\n", median(loose_mm), median(held_mm), median(loose_deg), median(held_deg));
+    EXPECT_LT(median(loose_deg), median(held_deg));
+    EXPECT_LT(median(loose_mm), median(held_mm));
 }

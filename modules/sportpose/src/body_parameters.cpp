@@ -20,7 +20,7 @@ BodyParameters::BodyParameters()
     }
 }
 
-std::vector<double> BodyParameters::proportionSigmas(double limb_sigma, double trunk_sigma) const
+std::vector<double> BodyParameters::proportionSigmas(double limb_sigma, double trunk_sigma, double width_sigma) const
 {
     const std::vector<String> names = BodyDimensions::segmentNames();
     std::vector<double> sigmas;
@@ -28,7 +28,8 @@ std::vector<double> BodyParameters::proportionSigmas(double limb_sigma, double t
     {
         const bool limb = names[i] == "upper_arm" || names[i] == "forearm" || names[i] == "thigh" ||
                           names[i] == "shank" || names[i] == "ankle_height";
-        sigmas.push_back(limb ? limb_sigma : trunk_sigma);
+        const bool width = names[i] == "pelvis_width" || names[i] == "sc_width" || names[i] == "clavicle";
+        sigmas.push_back(limb ? limb_sigma : width ? width_sigma : trunk_sigma);
     }
     return sigmas;
 }

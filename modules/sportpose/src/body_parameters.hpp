@@ -27,9 +27,9 @@ struct BodyParameters
     //! The body of the parameters @p p (count() values); throws for lengths that are not finite and > 0.
     BodyDimensions toBody(const double* p) const;
     /** The spread of each free segment's proportion (parameter order): @p limb_sigma for the limbs' long bones
-    and the ankle height, @p trunk_sigma for the trunk's segments (pelvis width, spine, neck, head, sternum,
-    clavicles). */
-    std::vector<double> proportionSigmas(double limb_sigma, double trunk_sigma) const;
+    and the ankle height, @p width_sigma for the widths (pelvis width, sternoclavicular width, clavicles),
+    @p trunk_sigma for the trunk's other segments (spine, neck, head, sternum). */
+    std::vector<double> proportionSigmas(double limb_sigma, double trunk_sigma, double width_sigma) const;
     //! The proportion residual of free segment @p i: its log-length against its share of the stature.
     double proportion(const double* p, int i) const { return p[i] - log_share[free[i]] - p[free.size()]; }
 };

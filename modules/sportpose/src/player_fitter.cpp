@@ -171,6 +171,7 @@ public:
         CV_CheckGT(p.given_stature_sigma, 0.0, "PlayerFitter: given_stature_sigma must be positive");
         CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
         CV_CheckGT(p.given_stature_trunk_sigma, 0.0, "PlayerFitter: given_stature_trunk_sigma must be positive");
+        CV_CheckGT(p.width_sigma, 0.0, "PlayerFitter: width_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
@@ -539,6 +540,7 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
     o.fit_body = fit_body;
     o.point_sigma_px = params_.point_sigma_px;
     o.proportion_sigma = params_.proportion_sigma;
+    o.width_proportion_sigma = params_.width_sigma;
     o.stature = stature_prior;
     o.stature_sigma = stature_sigma;
     body = detail::adjustRayBundle(bundle, body, o);
@@ -615,6 +617,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.point_sigma_px = params_.point_sigma_px;
     o.proportion_sigma = params_.proportion_sigma;
     o.trunk_proportion_sigma = prior.trunk_sigma;
+    o.width_proportion_sigma = params_.width_sigma;
     o.stature = prior.stature;
     o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
@@ -716,7 +719,7 @@ public:
         const StaturePrior prior = fitter.staturePrior(player);
         log_stature_prior_ = std::log(prior.stature);
         stature_sigma_ = prior.sigma;
-        proportion_sigmas_ = shape_.proportionSigmas(params.proportion_sigma, prior.trunk_sigma);
+        proportion_sigmas_ = shape_.proportionSigmas(params.proportion_sigma, prior.trunk_sigma, params.width_sigma);
         n_residuals_ = (int)shape_.free.size() + 2;
         for (int k : keyframes_)
             n_residuals_ += 2 * player_.keyframes[k].markedCount();

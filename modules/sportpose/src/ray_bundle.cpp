@@ -50,7 +50,7 @@ public:
                       const RayBundleOptions& o)
         : kfs_(keyframes), fixed_body_(body), o_(o)
     {
-        sigma_ = shape_.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma);
+        sigma_ = shape_.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma, o.width_proportion_sigma);
         n_body_ = o.fit_body ? shape_.count() : 0;
         int col = n_body_, row = o.fit_body ? shape_.count() + 1 : 0;
         for (const RayBundleKeyframe& k : kfs_)

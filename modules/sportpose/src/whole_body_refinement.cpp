@@ -301,7 +301,8 @@ public:
             models_.emplace_back(kf, limits, o.hint_margin, o.upright_sigma);
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
-        prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma);
+        prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma,
+                                                                  o.width_proportion_sigma);
     }
 
     State start() const

@@ -30,6 +30,7 @@ struct WholeBodyOptions
     double point_sigma_px = 2.0;     //!< key-point noise
     double proportion_sigma = 0.08;  //!< relative spread of a limb segment around its share of the stature
     double trunk_proportion_sigma = 0.08;  //!< the same for the trunk's segments (BodyParameters::proportionSigmas)
+    double width_proportion_sigma = 0.20;  //!< the same for the pelvis's and the shoulders' widths
     double stature = 1.75;           //!< the stature prior (given or typical), metres
     double stature_sigma = 0.10;     //!< its relative spread
     int max_iterations = 200;        //!< LM iterations at most

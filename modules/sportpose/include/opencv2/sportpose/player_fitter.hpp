@@ -61,11 +61,18 @@ public:
         CV_PROP_RW double stature_sigma = 0.10;      //!< relative spread of an unknown stature
         CV_PROP_RW double given_stature_sigma = 0.01;  //!< relative spread of a given stature
         CV_PROP_RW double proportion_sigma = 0.08;   //!< relative spread of a segment around its share of the stature
-        /** Relative spread of the trunk's segments (pelvis width, spine, neck, head, sternum, clavicles) around their
-        share of a given stature. With the stature known, the trunk's size is seen at the depth the contacts and the
-        stature pin, and a real trunk can be 20 % off the table (CMU 13's shoulders are 22 % narrower); with it
-        unknown, the trunk's size is what sets the scale, and `proportion_sigma` holds it (doc/accuracy.md). */
+        /** Relative spread of the trunk's lengths (spine, neck, head, sternum) around their share of a given
+        stature (its widths: `width_sigma`). With the stature known, the trunk's size is seen at the depth the
+        contacts and the stature pin, and a real trunk can be 20 % off the table; with it unknown, the trunk's
+        size is what sets the scale, and `proportion_sigma` holds it (doc/accuracy.md). */
         CV_PROP_RW double given_stature_trunk_sigma = 0.20;
+        /** Relative spread of the body's widths (pelvis width, the shoulders' sternoclavicular width and
+        clavicles) around their share of the stature, whether the stature is given or not. In the image a width
+        and a turn of the trunk trade off unless the player faces the camera, and real bodies are often narrower
+        than the table (the motion-capture rigs' hips and shoulders by 10-40 %): held at `proportion_sigma`, the
+        trunk turned to make the table's widths look as narrow as the marks (median trunk error of the Bandai run
+        51 degrees). 0.20 took 3 mm off the evaluation's rr-MPJPE (doc/accuracy.md, session 7). */
+        CV_PROP_RW double width_sigma = 0.20;
         CV_PROP_RW double point_sigma_px = 2.0;      //!< assumed key-point noise, weighs marks against the priors
         /** Experimental (doc/multibody_fit.md, "Adjustment on the rays"): instead of the stature search and the
         body LM around per-key-frame IK, adjust every key-frame's trunk pose and limb depths along the rays of the
