@@ -71,7 +71,8 @@ public:
         and a turn of the trunk trade off unless the player faces the camera, and real bodies are often narrower
         than the table (the motion-capture rigs' hips and shoulders by 10-40 %): held at `proportion_sigma`, the
         trunk turned to make the table's widths look as narrow as the marks (median trunk error of the Bandai run
-        51 degrees). 0.20 took 3 mm off the evaluation's rr-MPJPE (doc/accuracy.md, session 7). */
+        51 degrees). 0.20 took 3.7 mm off the evaluation's rr-MPJPE, 3.9 mm off its PA-MPJPE (means of three
+        seeds; doc/accuracy.md, session 7). */
         CV_PROP_RW double width_sigma = 0.20;
         CV_PROP_RW double point_sigma_px = 2.0;      //!< assumed key-point noise, weighs marks against the priors
         /** Experimental (doc/multibody_fit.md, "Adjustment on the rays"): instead of the stature search and the
