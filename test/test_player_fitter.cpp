@@ -281,7 +281,7 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::stature_sigma, &PlayerFitter::Params::given_stature_sigma,
           &PlayerFitter::Params::proportion_sigma, &PlayerFitter::Params::given_stature_trunk_sigma,
-          &PlayerFitter::Params::point_sigma_px})
+          &PlayerFitter::Params::width_sigma, &PlayerFitter::Params::point_sigma_px})
         for (double value : {0.0, -0.1})
         {
             PlayerFitter::Params p;
