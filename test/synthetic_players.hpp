@@ -113,6 +113,14 @@ inline cv::sportpose::ScenePlayerKeyframe markPlayer(const cv::sportpose::BodyDi
     return k;
 }
 
+//! The fitter's options for marks that are exact: the upright prior, which biases them, off.
+inline cv::sportpose::PlayerFitter::Params exactMarksParams()
+{
+    cv::sportpose::PlayerFitter::Params p;
+    p.upright_sigma_deg = 0;
+    return p;
+}
+
 }  // namespace sportpose_test
 
 #endif

@@ -124,14 +124,6 @@ double maxError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
     return e;
 }
 
-// The solver's options for marks that are exact: the upright prior, which biases them, off.
-PlayerFitter::Params exactMarks()
-{
-    PlayerFitter::Params p;
-    p.upright_sigma_deg = 0;
-    return p;
-}
-
 }  // namespace
 
 TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
@@ -139,7 +131,7 @@ TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
     std::mt19937 rng(41);
     Truth truth;
     const Scene scene = makeScene(rng, {{0, 10}, {5}}, truth);
-    const Reconstruction r = reconstructScene(scene, exactMarks());
+    const Reconstruction r = reconstructScene(scene, exactMarksParams());
 
     EXPECT_EQ(r.image_size, scene.image_size);
     EXPECT_EQ(r.fps, scene.fps);
@@ -244,7 +236,7 @@ TEST(Sportpose_SceneSolver, unsolvableKeyframeIsListedAndTheRestSolved)
     Scene scene = makeScene(rng, {{0, 12}}, truth, {0});
     useGivenCamera(scene, truth);
     removeTrunk(scene.players[0].keyframes[1]);
-    const Reconstruction r = reconstructScene(scene, exactMarks());
+    const Reconstruction r = reconstructScene(scene, exactMarksParams());
     EXPECT_TRUE(r.world_corners.empty());  // no floor rectangle in this scene
     ASSERT_EQ(r.players.size(), 1u);
     const ReconstructionPlayer& p = r.players[0];

@@ -80,9 +80,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
     // pulls towards that start, so the pose stays there up to the LM's tolerance. The upright prior, which biases
     // exact marks of a tilted trunk, is off (its own test below).
     std::mt19937 rng(41);
-    PlayerFitter::Params exact;
-    exact.upright_sigma_deg = 0;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(exact);
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(exactMarksParams());
     for (int trial = 0; trial < 3; ++trial)
     {
         Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
