@@ -25,7 +25,8 @@ struct Synthetic
 
 // `n` key-frames of one player (stature unknown), its trunk segments scaled by `trunk_scale` against the table
 // and then its widths (pelvis, shoulders) by `width_scale`, marked with `noise_px`, hints beyond `hint_m` and
-// contacts within `contact_m` of the sole height.
+// contacts within `contact_m` of the sole height. The key-frames are 10 s apart: the poses are placed anywhere on a
+// 20 m square, and the root motion prior (Params::root_acceleration_sigma) must not read that as a teleport.
 Synthetic makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_px, double contact_m,
                     double hint_m = 0.03, double width_scale = 1.0)
 {
@@ -45,7 +46,7 @@ Synthetic makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_p
         s.poses.push_back(rigidTrunkPose(s.body, limits, rng, 0.4, 8 * CV_PI / 180));
         if (k == 0)
             camera = cameraOnPlayer(s.poses[0].root_position, s.body.stature(), uniform(rng, 200, 300), rng);
-        s.player.keyframes.push_back(markPlayer(s.body, s.poses[k], camera, 10 * k, noise_px, hint_m, contact_m, rng));
+        s.player.keyframes.push_back(markPlayer(s.body, s.poses[k], camera, 250 * k, noise_px, hint_m, contact_m, rng));
     }
     KeyframeCamera kc;
     kc.camera = camera;

@@ -32,6 +32,7 @@ std::vector<Vec3d> KeyframeCameras::worldCorners(const Size2d& rectangle) const
 KeyframeCameras solveKeyframeCameras(const Scene& scene)
 {
     KeyframeCameras out;
+    out.fps = scene.fps;
     std::map<int, KeyframeCamera> by_frame;
     if (!scene.floor_keyframes.empty())
     {

@@ -177,6 +177,7 @@ public:
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
+        CV_CheckGE(p.root_acceleration_sigma, 0.0, "PlayerFitter: root_acceleration_sigma must be non-negative");
         params_ = p;
     }
 
@@ -193,7 +194,7 @@ public:
                 // One key-frame with a known body is the interactive case (the annotator's live fit, under 100 ms
                 // for the whole round trip): a few LM iterations take most of the gain.
                 refineWholeBody({&keyframe}, {camera}, fits, fixed_body, {body.stature(), 1.0, params_.proportion_sigma, true},
-                                false, 15);
+                                false, 0, 15);
             }
             return fits[0];
         }
@@ -229,7 +230,7 @@ public:
     // kept.
     void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
-                         bool fit_body, int max_iterations = 200) const;
+                         bool fit_body, double fps, int max_iterations = 200) const;
 
     // The priors of a player's body fits: its given stature, or the typical one.
     StaturePrior staturePrior(const ScenePlayer& player) const
@@ -595,7 +596,7 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
                                        BodyDimensions& body, const StaturePrior& prior, bool fit_body,
-                                       int max_iterations) const
+                                       double fps, int max_iterations) const
 {
     std::vector<detail::WholeBodyKeyframe> refined;
     std::vector<size_t> index;
@@ -622,6 +623,8 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
     o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
+    o.root_acceleration_sigma = params_.root_acceleration_sigma;
+    o.fps = fps;
     o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
     BodyDimensions new_body = body;
@@ -684,7 +687,7 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
         fitTogether(kfs, kf_cameras, out.body, prior.stature, prior.sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
     if (params_.refine_whole_body)
-        refineWholeBody(kfs, kf_cameras, fits, out.body, prior, params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, fits, out.body, prior, params_.fit_body, cameras.fps);
     bool any = false;
     for (const PlayerKeyframeFit& f : fits)
         any = any || f.ok;
@@ -970,7 +973,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         std::vector<const ScenePlayerKeyframe*> kfs;
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
-        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body);
+        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body, cameras.fps);
     }
     return out;
 }

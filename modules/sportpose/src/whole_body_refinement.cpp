@@ -290,12 +290,82 @@ struct State
     Eigen::VectorXd body;
 };
 
+// WholeBodyOptions::root_acceleration_sigma: the root's acceleration at each key-frame between two others (the
+// second divided difference of the root positions over the key-frames' times) under a Gaussian. A linear residual:
+// its Gauss-Newton terms are exact.
+class RootMotionPrior
+{
+public:
+    RootMotionPrior(const std::vector<WholeBodyKeyframe>& kfs, double fps, double sigma)
+    {
+        if (!(sigma > 0) || !(fps > 0) || kfs.size() < 3)
+            return;
+        std::vector<int> order(kfs.size());
+        for (size_t k = 0; k < kfs.size(); ++k)
+            order[k] = (int)k;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](int a, int b) { return kfs[a].marks->frame < kfs[b].marks->frame; });
+        for (size_t i = 1; i + 1 < order.size(); ++i)
+        {
+            const int k0 = order[i - 1], k1 = order[i], k2 = order[i + 1];
+            const double d1 = (kfs[k1].marks->frame - kfs[k0].marks->frame) / fps;
+            const double d2 = (kfs[k2].marks->frame - kfs[k1].marks->frame) / fps;
+            if (!(d1 > 0) || !(d2 > 0))
+                continue;  // two key-frames of one frame: no time between them
+            terms_.push_back({{k0, k1, k2},
+                              {2 / (d1 * (d1 + d2) * sigma), -2 / (d1 * d2 * sigma), 2 / (d2 * (d1 + d2) * sigma)}});
+        }
+    }
+
+    double squaredNorm(const State& s) const
+    {
+        double c = 0;
+        for (const Term& t : terms_)
+            c += residual(s, t).squaredNorm();
+        return c;
+    }
+
+    // Adds J^T J and J^T r to the normal equations of the shared unknowns (the body's @p nb first, then each
+    // key-frame's root position).
+    void addNormalEquations(const State& s, int nb, Eigen::MatrixXd& S, Eigen::VectorXd& g) const
+    {
+        for (const Term& t : terms_)
+        {
+            const Eigen::Vector3d r = residual(s, t);
+            for (int a = 0; a < 3; ++a)
+            {
+                const int row = nb + 3 * t.k[a];
+                g.segment(row, 3) += t.c[a] * r;
+                for (int b = 0; b < 3; ++b)
+                    S.block(row, nb + 3 * t.k[b], 3, 3).diagonal().array() += t.c[a] * t.c[b];
+            }
+        }
+    }
+
+private:
+    struct Term
+    {
+        int k[3];     // key-frames, in time
+        double c[3];  // their roots' weights in the acceleration, over sigma
+    };
+
+    static Eigen::Vector3d residual(const State& s, const Term& t)
+    {
+        Eigen::Vector3d r = Eigen::Vector3d::Zero();
+        for (int a = 0; a < 3; ++a)
+            r += t.c[a] * s.x[t.k[a]].head<3>();
+        return r;
+    }
+
+    std::vector<Term> terms_;
+};
+
 class Problem
 {
 public:
     Problem(std::vector<WholeBodyKeyframe>& kfs, const BodyDimensions& body, const JointLimits& limits,
             const WholeBodyOptions& o)
-        : kfs_(kfs), options_(o), fixed_body_(body)
+        : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma)
     {
         for (const WholeBodyKeyframe& kf : kfs)
             models_.emplace_back(kf, limits, o.hint_margin, o.upright_sigma);
@@ -349,6 +419,7 @@ public:
             keyframeResiduals(s, k, s.x[k], body, r);
             c += r.squaredNorm();
         }
+        c += motion_.squaredNorm(s);
         if (options_.fit_body)
         {
             r.resize(prior_.residualCount());
@@ -425,58 +496,84 @@ public:
         return L;
     }
 
-    // The state after the damped step; false when a damped system cannot be solved.
+    // The state after the damped step; false when a damped system cannot be solved. The shared unknowns are the
+    // body and every key-frame's root position (the motion prior couples those of neighbouring key-frames); each
+    // key-frame's orientation and joint coordinates are eliminated first (Schur complement), so the system solved
+    // is as small as the body plus three per key-frame.
     bool step(const State& s, const Linearisation& L, double lambda, State& next) const
     {
-        auto damped = [lambda](const Eigen::MatrixXd& A) {
-            Eigen::MatrixXd D = A;
+        auto damp = [lambda](Eigen::MatrixXd& A) {
             for (int i = 0; i < A.rows(); ++i)
-                D(i, i) += lambda * std::max(A(i, i), 1e-6);
-            return D;
+                A(i, i) += lambda * std::max(A(i, i), 1e-6);
         };
-        const int nb = (int)L.C.rows();
-        std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv;
-        Eigen::MatrixXd S = damped(L.C);
-        Eigen::VectorXd rhs = -L.g_body;
-        for (size_t k = 0; k < kfs_.size(); ++k)
+        const int nb = (int)L.C.rows(), K = (int)kfs_.size(), ns = nb + 3 * K;
+        Eigen::MatrixXd S = Eigen::MatrixXd::Zero(ns, ns);
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(ns);
+        S.topLeftCorner(nb, nb) = L.C;
+        g.head(nb) = L.g_body;
+        for (int k = 0; k < K; ++k)
         {
-            B_inv.emplace_back(damped(L.B[k]));
-            if (B_inv.back().info() != Eigen::Success)
-                return false;
+            const int at = nb + 3 * k;
+            S.block(at, at, 3, 3) = L.B[k].topLeftCorner(3, 3);
             if (nb > 0)
             {
-                const Eigen::MatrixXd BiE = B_inv.back().solve(L.E[k]);
-                S -= L.E[k].transpose() * BiE;
-                rhs += L.E[k].transpose() * B_inv.back().solve(L.g[k]);
+                S.block(at, 0, 3, nb) = L.E[k].topRows(3);
+                S.block(0, at, nb, 3) = L.E[k].topRows(3).transpose();
             }
+            g.segment(at, 3) = L.g[k].head(3);
         }
-        Eigen::VectorXd delta_body = Eigen::VectorXd::Zero(nb);
-        if (nb > 0)
+        motion_.addNormalEquations(s, nb, S, g);
+        damp(S);
+        // Eliminate each key-frame's own unknowns: their coupling to the shared ones is [E_k (body), B_k (root)].
+        std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv(K);
+        std::vector<Eigen::MatrixXd> coupling(K);
+        for (int k = 0; k < K; ++k)
         {
-            Eigen::LLT<Eigen::MatrixXd> S_inv(S);
-            if (S_inv.info() != Eigen::Success)
+            const int n = (int)L.B[k].rows() - 3;
+            Eigen::MatrixXd B = L.B[k].bottomRightCorner(n, n);
+            damp(B);
+            B_inv[k].compute(B);
+            if (B_inv[k].info() != Eigen::Success)
                 return false;
-            delta_body = S_inv.solve(rhs);
+            coupling[k].resize(n, nb + 3);
+            coupling[k] << L.E[k].bottomRows(n), L.B[k].bottomLeftCorner(n, 3);
+            const Eigen::MatrixXd BiW = B_inv[k].solve(coupling[k]);
+            const Eigen::VectorXd Big = B_inv[k].solve(L.g[k].tail(n));
+            const int at = nb + 3 * k;
+            const Eigen::MatrixXd WtBiW = coupling[k].transpose() * BiW;
+            const Eigen::VectorXd WtBig = coupling[k].transpose() * Big;
+            S.topLeftCorner(nb, nb) -= WtBiW.topLeftCorner(nb, nb);
+            S.block(0, at, nb, 3) -= WtBiW.topRightCorner(nb, 3);
+            S.block(at, 0, 3, nb) -= WtBiW.bottomLeftCorner(3, nb);
+            S.block(at, at, 3, 3) -= WtBiW.bottomRightCorner(3, 3);
+            g.head(nb) -= WtBig.head(nb);
+            g.segment(at, 3) -= WtBig.tail(3);
         }
+        Eigen::LLT<Eigen::MatrixXd> S_inv(S);
+        if (S_inv.info() != Eigen::Success)
+            return false;
+        const Eigen::VectorXd delta_shared = S_inv.solve(-g);
+        if (!delta_shared.allFinite())
+            return false;
+        const Eigen::VectorXd delta_body = delta_shared.head(nb);
         next = s;
         if (nb > 0)
             next.body += delta_body;
-        for (size_t k = 0; k < kfs_.size(); ++k)
+        for (int k = 0; k < K; ++k)
         {
-            Eigen::VectorXd rhs_k = -L.g[k];
-            if (nb > 0)
-                rhs_k -= L.E[k] * delta_body;
-            const Eigen::VectorXd delta = B_inv[k].solve(rhs_k);
-            if (!delta.allFinite())
+            const int n = (int)L.B[k].rows() - 3, at = nb + 3 * k;
+            Eigen::VectorXd shared_k(nb + 3);
+            shared_k << delta_body, delta_shared.segment(at, 3);
+            const Eigen::VectorXd delta_own = B_inv[k].solve(-L.g[k].tail(n) - coupling[k] * shared_k);
+            if (!delta_own.allFinite())
                 return false;
-            next.x[k] += delta;
+            next.x[k].head(3) += delta_shared.segment(at, 3);
+            next.x[k].tail(n) += delta_own;
             Matx33d increment;
             Rodrigues(Vec3d(next.x[k][3], next.x[k][4], next.x[k][5]), increment);
             next.world_R_pelvis[k] = increment * s.world_R_pelvis[k];
             next.x[k][3] = next.x[k][4] = next.x[k][5] = 0;
         }
-        if (!delta_body.allFinite())
-            return false;
         if (options_.fit_body)
         {
             try
@@ -497,6 +594,7 @@ private:
     BodyDimensions fixed_body_;
     std::vector<KeyframeModel> models_;
     BodyPrior prior_;
+    RootMotionPrior motion_;
 };
 
 // The factor by which key-frame @p kf's distance from the camera must be scaled to put its marked contacts at

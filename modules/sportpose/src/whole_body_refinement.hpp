@@ -36,6 +36,8 @@ struct WholeBodyOptions
     int max_iterations = 200;        //!< LM iterations at most
     double hint_margin = 0.02;       //!< metres a hinted joint lies on its side of its parent's depth, at least
     double upright_sigma = 0;        //!< radians, the scale of the trunk's Cauchy prior about upright (0: none)
+    double root_acceleration_sigma = 0;  //!< m/s^2, the root's acceleration between key-frames (0: no prior)
+    double fps = 25;                 //!< frames per second of the key-frames' frame numbers
     /** Before the LM, put the marked floor contacts on the floor: each key-frame moved along the lines of sight
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
     bool start_on_contacts = true;

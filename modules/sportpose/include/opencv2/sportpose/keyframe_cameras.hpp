@@ -31,6 +31,7 @@ struct CV_EXPORTS_W_SIMPLE KeyframeCameras
     CV_PROP_RW int floor_y_sign = 1;                 //!< FloorCalibration::floor_y_sign of the floor key-frames
     CV_PROP_RW std::vector<int> failed_frames;       //!< floor key-frames that could not be calibrated
     CV_PROP_RW std::vector<String> failures;         //!< why, one line per failed frame
+    CV_PROP_RW double fps = 25.0;                    //!< the scene's frame rate: the frames' times are frame / fps
 
     /** @brief The camera of @p frame: the key-frame camera nearest in time (the earlier one on a tie).
     @param frame a frame number */

@@ -105,6 +105,13 @@ public:
         (noise-free synthetic scenes of tilted trunks come out up to 35 mm off instead of exact), and a player
         who leans all along (a golfer's address) is pulled a little towards upright. */
         CV_PROP_RW double upright_sigma_deg = 25.0;
+        /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames,
+        in m/s^2: the spread of its acceleration at each key-frame between two others (the second divided
+        difference of the root positions over the key-frames' times, KeyframeCameras::fps). Under a telephoto lens
+        a key-frame without a floor contact (a jump, a stride) is placed along the line of sight by the apparent
+        size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to its neighbours. 0 turns
+        it off. */
+        CV_PROP_RW double root_acceleration_sigma = 5.0;
     };
 
     /** @brief Creates a fitter.
