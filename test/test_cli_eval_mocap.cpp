@@ -66,6 +66,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_LE(j["pa_mpjpe_mm"].get<double>(), j["rr_mpjpe_mm"].get<double>() + 1e-9);
     EXPECT_GE(j["mpjpe_mm"].get<double>(), 0.5 * j["root_error_mm"].get<double>());
     EXPECT_EQ(j["setup"]["upright_prior_deg"].get<double>(), 25.0);  // the solver's default, as `sportpose fit`
+    EXPECT_EQ(j["setup"]["motion_prior_ms2"].get<double>(), 5.0);
 
     // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.
     const cv::sportpose::Scene scene = cv::sportpose::readScene(scene_path);
@@ -129,6 +130,7 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--player-height-px", "3000"}, "player too large for the picture"},
         {{"eval-mocap", kClip, kClip}, "two clips"},
         {{"eval-mocap", kClip, "--upright-prior", "90"}, "upright prior of 90 degrees"},
+        {{"eval-mocap", kClip, "--motion-prior", "-5"}, "negative motion prior"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);
@@ -144,6 +146,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--keyframe-step"), std::string::npos);
     EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
+    EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
     const CliRun top = runCli({"--help"});
     EXPECT_NE(top.out.find("eval-mocap"), std::string::npos);
 }

@@ -303,6 +303,8 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"upright prior of 90 degrees", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "90"}, "[0, 90)"},
         {"negative upright prior", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "-1"}, "--upright-prior"},
         {"upright prior not a number", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "x"}, "upright"},
+        {"negative motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "-1"}, "--motion-prior"},
+        {"infinite motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "inf"}, "--motion-prior"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -412,13 +414,40 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
     EXPECT_EQ(with_default, with_25);
 }
 
+TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
+{
+    // Three exact key-frames of one player 1/25 s apart whose root jumps about by decimetres (accelerations of
+    // hundreds of m/s^2): with --motion-prior 0 the fit is as exact as three key-frames make it; the default prior
+    // (5 m/s^2) pulls the roots towards a steadier motion and moves the joints off by metres. So the option reaches the solver, and the default is the
+    // prior. The upright prior, which biases exact marks too, is off throughout.
+    std::mt19937 rng(62);
+    const SyntheticScene s = makeScene(rng, {{0, 1, 2}});
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
+    writeFile(scene, s.file.dump(2));
+    auto worstJoint = [&](const std::vector<std::string>& extra) {
+        std::vector<std::string> args = {"fit", scene, "-o", dir + "/recon.json", "--upright-prior", "0"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const CliRun r = runCli(args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        double worst = 0;
+        const Reconstruction rec = readReconstruction(dir + "/recon.json");
+        for (int k = 0; k < 3; ++k)
+            worst = std::max(worst, maxError(rec.players[0].frames[k].joints, posingFeatures(s.bodies[0], s.poses[0][k])));
+        return worst;
+    };
+    const double with_default = worstJoint({}), with_5 = worstJoint({"--motion-prior", "5"});
+    EXPECT_LT(worstJoint({"--motion-prior", "0"}), 0.05);  // 12 mm: three key-frames leave a shallow valley in depth
+    EXPECT_GT(with_default, 0.3);  // 3.2 m when measured
+    EXPECT_EQ(with_default, with_5);
+}
+
 TEST(Sportpose_CliFit, helpDescribesTheCommand)
 {
     const CliRun r = runCli({"fit", "--help"});
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
-                             "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "exit codes"})
+                             "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);

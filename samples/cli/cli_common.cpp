@@ -51,6 +51,14 @@ double uprightPriorDeg(Args& args, const std::string& option)
     return deg;
 }
 
+double motionPriorSigma(Args& args, const std::string& option)
+{
+    const double sigma = args.numbers(option, 1)[0];
+    if (!(sigma >= 0))  // numbers() has refused what is not finite
+        throw CliError(option + ": the motion prior's spread must be >= 0 m/s^2 (0 turns it off)");
+    return sigma;
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text)
 {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());

@@ -49,6 +49,9 @@ double parseNumber(const std::string& text, const std::string& what);
 //! The value of `--upright-prior DEG` (PlayerFitter::Params::upright_sigma_deg), checked to lie in [0, 90).
 double uprightPriorDeg(Args& args, const std::string& option);
 
+//! The value of `--motion-prior M/S2` (PlayerFitter::Params::root_acceleration_sigma), checked to be >= 0.
+double motionPriorSigma(Args& args, const std::string& option);
+
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
 void writeFileAtomically(const std::string& path, const std::string& text);
 

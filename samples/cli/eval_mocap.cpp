@@ -23,7 +23,8 @@ const char* kUsage =
     "usage: sportpose eval-mocap CLIP.bvh [--camera-height H] [--camera-distance D] [--player-height-px P]\n"
     "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
-    "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n\n"
+    "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
+    "                            [--motion-prior M/S2]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -56,6 +57,8 @@ const char* kUsage =
     "  --write-scene FILE    also write the scene (JSON, CONTRACT 4), e.g. for `sportpose fit`\n"
     "  --upright-prior DEG   the solver's prior that a trunk is near upright, degrees (default 25; 0: off;\n"
     "                        as `sportpose fit --upright-prior`)\n"
+    "  --motion-prior M/S2   the solver's prior on the root's acceleration between key-frames, m/s^2 (default\n"
+    "                        5; 0: off; as `sportpose fit --motion-prior`)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -150,6 +153,8 @@ Options parse(Args& args)
             o.json = true;
         else if (a == "--upright-prior")
             o.params.upright_sigma_deg = uprightPriorDeg(args, a);
+        else if (a == "--motion-prior")
+            o.params.root_acceleration_sigma = motionPriorSigma(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -252,6 +257,7 @@ int runEvalMocap(Args& args)
                   {"stature_given", s.give_stature},
                   {"seed", s.seed},
                   {"upright_prior_deg", o.params.upright_sigma_deg},
+                  {"motion_prior_ms2", o.params.root_acceleration_sigma},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);
