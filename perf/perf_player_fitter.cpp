@@ -33,6 +33,11 @@ Player makePlayer(int keyframes, double hint_m = 0.03)
     for (int k = 0; k < keyframes; ++k)
     {
         p.poses.push_back(rigidTrunkPose(p.body, limits, rng, 0.4, 8 * CV_PI / 180));
+        // A player crossing the floor at 2.2 m/s, not one that jumps about it (the root motion prior would fight
+        // the marks, which no real clip makes it do).
+        if (k > 0)
+            for (int i = 0; i < 2; ++i)
+                p.poses[k].root_position[i] = p.poses[0].root_position[i] + Vec2d(2, 1)[i] * (5 * k / 25.0);
         if (k == 0)
             camera = cameraOnPlayer(p.poses[0].root_position, p.body.stature(), 250, rng);
         p.marks.keyframes.push_back(markPlayer(p.body, p.poses[k], camera, 5 * k, 1.0, hint_m, 0.05, rng));
@@ -43,17 +48,18 @@ Player makePlayer(int keyframes, double hint_m = 0.03)
     return p;
 }
 
-PlayerFitter::Params params(bool refine)
+PlayerFitter::Params params(bool refine, double root_acceleration_sigma = PlayerFitter::Params().root_acceleration_sigma)
 {
     PlayerFitter::Params p;
     p.refine_whole_body = refine;
+    p.root_acceleration_sigma = root_acceleration_sigma;
     return p;
 }
 
-void fitPlayer(benchmark::State& state, bool refine)
+void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params)
 {
     const Player p = makePlayer(6);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params(refine));
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
     for (auto _ : state)
     {
         const PlayerFit fit = fitter->fit(p.marks, p.cameras);
@@ -90,8 +96,9 @@ void fitKeyframeCold(benchmark::State& state, bool refine)
     }
 }
 
-void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, true); }
-void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, false); }
+void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, params(true)); }
+void BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior(benchmark::State& state) { fitPlayer(state, params(true, 0)); }
+void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, params(false)); }
 void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
 void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
 void BM_PlayerFitter_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitKeyframeCold(state, true); }
@@ -100,6 +107,7 @@ void BM_PlayerFitter_FitKeyframe_Cold_NoHints_SequenceOnly(benchmark::State& sta
 }  // namespace
 
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);

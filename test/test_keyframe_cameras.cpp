@@ -127,6 +127,16 @@ TEST(Sportpose_KeyframeCameras, givenCamerasAndNearest)
     EXPECT_EQ(kc.nearest(1000).fx, 1234);
 }
 
+TEST(Sportpose_KeyframeCameras, carryTheScenesFrameRate)
+{
+    // The key-frames' times (frame / fps) are what the root motion prior of PlayerFitter weighs.
+    Scene s = sceneOf(panningViews(2, false), {0, 20});
+    s.fps = 50;
+    EXPECT_EQ(solveKeyframeCameras(s).fps, 50.0);
+    s.fps = 29.97;
+    EXPECT_EQ(solveKeyframeCameras(s).fps, 29.97);
+}
+
 TEST(Sportpose_KeyframeCameras, noCameraAtAllIsUnsolvable)
 {
     Scene s = sceneOf(panningViews(1, false), {0});
