@@ -429,8 +429,8 @@ public:
         return 0.5 * c;
     }
 
-    // One damped Gauss-Newton step (Marquardt scaling) for every key-frame and the body, with the key-frame blocks
-    // eliminated (Schur complement): the normal equations are block-arrow shaped.
+    // The Gauss-Newton terms of every key-frame's own residuals and of the body's priors (the motion prior, linear,
+    // is added in step()); the normal equations are block-arrow shaped but for the roots, which step() shares.
     struct Linearisation
     {
         std::vector<Eigen::MatrixXd> B, E;  // per key-frame: J_k^T J_k, J_k^T J_kb

@@ -56,19 +56,19 @@ struct WholeBodySummary
 false when the shank is vertical along its forward axis (no heading). No feature sees a foot. */
 bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
 
-/** Refines every key-frame's root pose and the joint angles that move a posing feature (spine, neck, head,
-clavicles, shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the
-body dimensions, by one Levenberg–Marquardt over all key-frames (Schur complement on the body). Residuals: the
-reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its side of the
-point of its ray closest to the parent; the trunk's tilt from the vertical (pelvis to neck) under a Cauchy prior of scale
-`upright_sigma`; a floor contact as the joint's height at most 3 cm above its contact
-height; the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is
-projected onto them at the end); a weak prior towards the start for each coordinate (the spine's split between
-its joints, and the twist of a straight limb, are not seen; exact marks keep an exact start); and the body priors
-of PlayerFitter. The wrists' and
-ankles' rotations move no feature and are kept; the feet are held above the floor as they will be levelled
-(levelFootRotation(), within the ankles' limits). Under a telephoto lens the rigid trunk alone gives its turn and
-depth badly: here every mark informs them, and the contacts pin the absolute depth.
+/** Refines every key-frame's root pose and the joint angles that move a posing feature (spine, neck, head, clavicles,
+shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the body dimensions,
+by one Levenberg–Marquardt over all key-frames (Schur complement on the body and the root positions). Residuals: the
+reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its
+side of the point of its ray closest to the parent; the trunk's tilt from the vertical (pelvis to neck) under a
+Cauchy prior of scale `upright_sigma`; a floor contact as the joint's height at most 3 cm above its contact height;
+the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is projected
+onto them at the end); a weak prior towards the start for each coordinate (the spine's split between its joints, and
+the twist of a straight limb, are not seen; exact marks keep an exact start); the root's acceleration at every
+key-frame between two others (`root_acceleration_sigma`; times from the marks' frames and `fps`); and the body
+priors of PlayerFitter. The wrists' and ankles' rotations move no feature and are kept; the feet are held above the
+floor as they will be levelled (levelFootRotation(), within the ankles' limits). Under a telephoto lens the rigid
+trunk alone gives its turn and depth badly: here every mark informs them, and the contacts pin the absolute depth.
 @return the summary; @p keyframes' poses and @p body are updated */
 WholeBodySummary refineWholeBody(std::vector<WholeBodyKeyframe>& keyframes, BodyDimensions& body,
                                  const JointLimits& limits, const WholeBodyOptions& options);
