@@ -109,8 +109,10 @@ public:
         in m/s^2: the spread of its acceleration at each key-frame between two others (the second divided
         difference of the root positions over the key-frames' times, KeyframeCameras::fps). Under a telephoto lens
         a key-frame without a floor contact (a jump, a stride) is placed along the line of sight by the apparent
-        size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to its neighbours. 0 turns
-        it off. */
+        size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to its neighbours: on the
+        motion-capture evaluation the absolute pelvis error went from 289 to 98 mm and the rr-MPJPE from 77.2 to
+        76.0 mm (means of three seeds; doc/accuracy.md, session 8). A steady motion costs nothing, however unevenly
+        the key-frames are spaced; a jump's 9.8 m/s^2 costs two sigmas. 0 turns it off. */
         CV_PROP_RW double root_acceleration_sigma = 5.0;
     };
 
