@@ -1,7 +1,10 @@
 // This file is part of sportpose. Tests of the whole-body refinement's prior on the root's motion between
-// key-frames (PlayerFitter::Params::root_acceleration_sigma) on synthetic truth: it leaves a steady motion exact,
-// however unevenly the key-frames are spaced, and it holds a key-frame without floor contacts (a jump) in line.
+// key-frames (PlayerFitter::Params::root_acceleration_sigma) on synthetic truth: it leaves a steady motion alone,
+// however unevenly the key-frames are spaced, and it holds key-frames without floor contacts (a jump) in line.
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 
 #include <opencv2/sportpose/player_fitter.hpp>
 
