@@ -291,8 +291,11 @@ struct State
 };
 
 // WholeBodyOptions::root_acceleration_sigma: the root's acceleration at each key-frame between two others (the
-// second divided difference of the root positions over the key-frames' times) under a Gaussian. A linear residual:
-// its Gauss-Newton terms are exact.
+// second divided difference of the root positions over the key-frames' times) under a Gaussian. Its spread is the
+// option's at key-frames 0.2 s apart and grows as 1 / sqrt(time) for closer ones, as the mean of a white-noise
+// acceleration over that time does: a footstrike's 15 m/s^2 is real over 0.04 s and averages out over 0.2 s. (One
+// spread for every spacing cost 14 mm rr-MPJPE with a key-frame on every frame; doc/accuracy.md, session 8.)
+// A linear residual: its Gauss-Newton terms are exact.
 class RootMotionPrior
 {
 public:
@@ -312,8 +315,9 @@ public:
             const double d2 = (kfs[k2].marks->frame - kfs[k1].marks->frame) / fps;
             if (!(d1 > 0) || !(d2 > 0))
                 continue;  // two key-frames of one frame: no time between them
+            const double spread = sigma * std::sqrt(kReferenceSpacing / (0.5 * (d1 + d2)));
             terms_.push_back({{k0, k1, k2},
-                              {2 / (d1 * (d1 + d2) * sigma), -2 / (d1 * d2 * sigma), 2 / (d2 * (d1 + d2) * sigma)}});
+                              {2 / (d1 * (d1 + d2) * spread), -2 / (d1 * d2 * spread), 2 / (d2 * (d1 + d2) * spread)}});
         }
     }
 
@@ -343,6 +347,8 @@ public:
     }
 
 private:
+    static constexpr double kReferenceSpacing = 0.2;  // s, between key-frames, where the spread is the option's
+
     struct Term
     {
         int k[3];     // key-frames, in time

@@ -105,14 +105,16 @@ public:
         (noise-free synthetic scenes of tilted trunks come out up to 35 mm off instead of exact), and a player
         who leans all along (a golfer's address) is pulled a little towards upright. */
         CV_PROP_RW double upright_sigma_deg = 25.0;
-        /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames,
-        in m/s^2: the spread of its acceleration at each key-frame between two others (the second divided
-        difference of the root positions over the key-frames' times, KeyframeCameras::fps). Under a telephoto lens
-        a key-frame without a floor contact (a jump, a stride) is placed along the line of sight by the apparent
-        size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to its neighbours: on the
-        motion-capture evaluation the absolute pelvis error went from 289 to 98 mm and the rr-MPJPE from 77.2 to
-        76.0 mm (means of three seeds; doc/accuracy.md, session 8). A steady motion costs nothing, however unevenly
-        the key-frames are spaced; a jump's 9.8 m/s^2 costs two sigmas. 0 turns it off. */
+        /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
+        m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
+        the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
+        1 / sqrt(spacing), larger for closer key-frames and smaller for farther ones, as the mean of a white-noise
+        acceleration over that time does (a footstrike's acceleration is real over 0.04 s, gone over 0.2 s).
+        Under a telephoto lens a key-frame without a floor contact (a jump, a stride) is placed along the line
+        of sight by the apparent size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to
+        its neighbours: on the motion-capture evaluation the absolute pelvis error went from 289 to 98 mm and the
+        rr-MPJPE from 77.2 to 76.0 mm (means of three seeds; doc/accuracy.md, session 8). A steady motion costs
+        nothing, however unevenly the key-frames are spaced; a jump's 9.8 m/s^2 costs two sigmas. 0 turns it off. */
         CV_PROP_RW double root_acceleration_sigma = 5.0;
     };
 
