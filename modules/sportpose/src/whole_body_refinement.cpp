@@ -440,6 +440,7 @@ public:
     struct Linearisation
     {
         std::vector<Eigen::MatrixXd> B, E;  // per key-frame: J_k^T J_k, J_k^T J_kb
+        std::vector<Eigen::MatrixXd> W;     // per key-frame: its own unknowns' coupling to the shared ones
         std::vector<Eigen::VectorXd> g;     // per key-frame: J_k^T r_k
         Eigen::MatrixXd C;                  // body: sum J_kb^T J_kb + J_b^T J_b
         Eigen::VectorXd g_body;
@@ -480,6 +481,10 @@ public:
             }
             L.B.push_back(J.transpose() * J);
             L.E.push_back(J.transpose() * Jb);
+            // The shared unknowns are the body and the root position (the first 3 of the key-frame's own).
+            const int own = n - 3;
+            L.W.emplace_back(own, nb + 3);
+            L.W.back() << L.E.back().bottomRows(own), L.B.back().bottomLeftCorner(own, 3);
             L.g.push_back(J.transpose() * r0);
             L.C += Jb.transpose() * Jb;
             L.g_body += Jb.transpose() * r0;
@@ -530,9 +535,8 @@ public:
         }
         motion_.addNormalEquations(s, nb, S, g);
         damp(S);
-        // Eliminate each key-frame's own unknowns: their coupling to the shared ones is [E_k (body), B_k (root)].
+        // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W).
         std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv(K);
-        std::vector<Eigen::MatrixXd> coupling(K);
         for (int k = 0; k < K; ++k)
         {
             const int n = (int)L.B[k].rows() - 3;
@@ -541,13 +545,11 @@ public:
             B_inv[k].compute(B);
             if (B_inv[k].info() != Eigen::Success)
                 return false;
-            coupling[k].resize(n, nb + 3);
-            coupling[k] << L.E[k].bottomRows(n), L.B[k].bottomLeftCorner(n, 3);
-            const Eigen::MatrixXd BiW = B_inv[k].solve(coupling[k]);
+            const Eigen::MatrixXd BiW = B_inv[k].solve(L.W[k]);
             const Eigen::VectorXd Big = B_inv[k].solve(L.g[k].tail(n));
             const int at = nb + 3 * k;
-            const Eigen::MatrixXd WtBiW = coupling[k].transpose() * BiW;
-            const Eigen::VectorXd WtBig = coupling[k].transpose() * Big;
+            const Eigen::MatrixXd WtBiW = L.W[k].transpose() * BiW;
+            const Eigen::VectorXd WtBig = L.W[k].transpose() * Big;
             S.topLeftCorner(nb, nb) -= WtBiW.topLeftCorner(nb, nb);
             S.block(0, at, nb, 3) -= WtBiW.topRightCorner(nb, 3);
             S.block(at, 0, 3, nb) -= WtBiW.bottomLeftCorner(3, nb);
@@ -570,7 +572,7 @@ public:
             const int n = (int)L.B[k].rows() - 3, at = nb + 3 * k;
             Eigen::VectorXd shared_k(nb + 3);
             shared_k << delta_body, delta_shared.segment(at, 3);
-            const Eigen::VectorXd delta_own = B_inv[k].solve(-L.g[k].tail(n) - coupling[k] * shared_k);
+            const Eigen::VectorXd delta_own = B_inv[k].solve(-L.g[k].tail(n) - L.W[k] * shared_k);
             if (!delta_own.allFinite())
                 return false;
             next.x[k].head(3) += delta_shared.segment(at, 3);
