@@ -275,6 +275,69 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
     EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 1.2);
 }
 
+TEST(Sportpose_PlayerFitter, sequenceStandsTheTrunkOverItsContacts)
+{
+    // The trunk a fifth smaller than the table says, under a telephoto lens: its size alone puts it metres off in
+    // depth, and legs hung from it there cannot reach the ankles on the floor without swinging along the line of
+    // sight, their knees on the wrong side of their hints. The sequence stands the trunk over its contacts first.
+    std::mt19937 rng(27);
+    PlayerFitter::Params params = sequenceOnly();
+    params.fit_body = false;  // the table's body: its trunk too big for the marks, as a capture's is
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    std::vector<double> depth_error_pct;
+    int knee_hints = 0, knee_hints_kept = 0;
+    const int n_trials = trials(3);
+    for (int trial = 0, drawn = 0; trial < n_trials && drawn < 20; ++drawn)
+    {
+        SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.25, false);
+        for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar,
+                                          &BodyDimensions::thoracic, &BodyDimensions::sternum,
+                                          &BodyDimensions::clavicle})
+            s.body.*m *= 0.8;
+        const JointLimits limits;
+        const PinholeCamera camera = s.cameras.cameras[0].camera;
+        std::vector<bool> stands;
+        for (size_t k = 0; k < s.poses.size(); ++k)
+        {
+            s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.25, 8 * CV_PI / 180);
+            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.05, rng);
+            const std::vector<uchar>& c = s.player.keyframes[k].contacts;
+            stands.push_back(std::count(c.begin(), c.end(), 1) > 0);
+        }
+        if (std::count(stands.begin(), stands.end(), true) == 0)
+            continue;
+        ++trial;
+        const PlayerFit fit = fitter->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            if (!stands[k])
+                continue;  // nothing pins its depth but the neighbours' body
+            const std::vector<Vec3d>& p = fit.keyframes[k].features;
+            const Vec3d truth = posingFeatures(s.body, s.poses[k])[FEATURE_PELVIS], eye = camera.position();
+            depth_error_pct.push_back(100 * norm(p[FEATURE_PELVIS] - truth) / norm(truth - eye));
+            const ScenePlayerKeyframe& marks = s.player.keyframes[k];
+            for (int knee : {FEATURE_L_KNEE, FEATURE_R_KNEE})
+            {
+                if (marks.depth_hints[knee] == 0)
+                    continue;
+                const int hip = depthHintParent(knee);
+                const Vec3d d = normalize(p[knee] - eye);
+                const double ahead = d.dot(p[hip] - eye) - d.dot(p[knee] - eye);
+                ++knee_hints;
+                knee_hints_kept += (ahead > 0) == (marks.depth_hints[knee] > 0);
+            }
+        }
+    }
+    ASSERT_GE(depth_error_pct.size(), (size_t)n_trials);
+    std::sort(depth_error_pct.begin(), depth_error_pct.end());
+    std::printf("sequence over its contacts: median pelvis error %.2f %% of the distance, knee hints kept %d of %d\n",
+                depth_error_pct[depth_error_pct.size() / 2], knee_hints_kept, knee_hints);
+    // Measured (3 trials): 0.46 %, 10 of 10 knee hints kept; with the trunk where its size says, 11.7 %, 2 of 10.
+    EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 1.0);
+    EXPECT_GE(knee_hints_kept, knee_hints - 1);
+}
+
 TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
 {
     // Every spread divides a residual: zero or a negative value is bad input, named in the error.

@@ -100,6 +100,35 @@ struct KeyframeChoices
     std::array<std::vector<detail::LimbPlacement>, 4> placements;
 };
 
+/* Moves the trunk along its line of sight (scales its position about the camera centre) until its hips stand, on
+average, at the horizontal distance from the camera of the ankles marked on the floor, where their rays meet the sole
+height: a leg on the floor is near vertical. Under a telephoto lens the trunk's size tells its depth only to a few
+metres (CMU 13_39: 3 m short of its feet), and the limbs placed from a trunk that far off miss their hints (the knees
+taken 0.3-0.4 m to the wrong side), which the whole-body refinement then had to undo against its prior towards that
+start. The contacts are absolute. A key-frame without contacts is left as it is. */
+void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                       TrunkFit& trunk)
+{
+    const Vec3d eye = camera.position();
+    const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
+    double hips = 0, ankles = 0;
+    for (int side = 0; side < 2; ++side)
+    {
+        const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
+        Vec3d on_floor;
+        if (!kf.marked[ankle] || !kf.contacts[ankle] ||
+            !detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+            continue;
+        const Vec3d h = trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis - eye, a = on_floor - eye;
+        hips += std::hypot(h[0], h[1]);
+        ankles += std::hypot(a[0], a[1]);
+    }
+    if (!(hips > 0) || !(ankles > 0))
+        return;  // no contact, or a camera right above the hips
+    const double scale = std::min(std::max(ankles / hips, 0.5), 2.0);
+    trunk.world_t_pelvis = eye + scale * (trunk.world_t_pelvis - eye);
+}
+
 // The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
 // that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
 // only to a few metres; the contacts are absolute.
@@ -307,6 +336,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
     {
         TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
                                : trunk_->fit(camera, kf.keypoints, kf.marked, body);
+        // Again after the refinement of a fixed branch: it puts the trunk back where its size alone says.
+        standOverContacts(kf, camera, body, trunk);
         if (!fixed && params_.adjust_on_rays)
             reachContacts(kf, camera, body, trunk);
         if (chosen)
