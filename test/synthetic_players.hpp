@@ -4,13 +4,25 @@
 #define SPORTPOSE_TEST_SYNTHETIC_PLAYERS_HPP
 
 #include <random>
+#include <vector>
 
+#include <opencv2/sportpose/keyframe_cameras.hpp>
 #include <opencv2/sportpose/player_fitter.hpp>
+#include <opencv2/sportpose/scene.hpp>
 #include <opencv2/sportpose/skeleton.hpp>
 
 #include "synthetic_views.hpp"
 
 namespace sportpose_test {
+
+//! One synthetic player: its body, its true pose at every key-frame, the camera that films it, and what a user marked.
+struct SyntheticPlayer
+{
+    cv::sportpose::BodyDimensions body;
+    std::vector<cv::sportpose::BodyPose> poses;
+    cv::sportpose::KeyframeCameras cameras;
+    cv::sportpose::ScenePlayer player;
+};
 
 inline cv::Vec4d axisAngleQuaternion(const cv::Vec3d& axis, double angle)
 {

@@ -14,14 +14,6 @@ using namespace sportpose_test;
 
 namespace {
 
-struct SyntheticPlayer
-{
-    BodyDimensions body;
-    std::vector<BodyPose> poses;
-    KeyframeCameras cameras;
-    ScenePlayer player;
-};
-
 // `n` key-frames of one player seen by one broadcast camera (given, not calibrated here).
 SyntheticPlayer makePlayer(std::mt19937& rng, int n, double noise_px, double fraction, bool stature_given)
 {

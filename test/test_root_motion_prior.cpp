@@ -17,22 +17,14 @@ using namespace sportpose_test;
 
 namespace {
 
-struct Clip
-{
-    BodyDimensions body;
-    std::vector<BodyPose> poses;
-    KeyframeCameras cameras;
-    ScenePlayer player;
-};
-
 // Key-frames at `frames` (25 fps) of `body` in `poses`, whose roots are moved on by `velocity` (m/s) from where
 // they are and raised by `lifts` (m); a camera 250 px on the player at the first; the marks with `noise_px`,
 // hints beyond `hint_m` and the ankles within `contact_m` of their sole height as contacts.
-Clip makeClip(std::mt19937& rng, const BodyDimensions& body, const std::vector<int>& frames,
-              const std::vector<BodyPose>& poses, const std::vector<double>& lifts, const Vec3d& velocity,
-              double noise_px, double hint_m, double contact_m)
+SyntheticPlayer makeClip(std::mt19937& rng, const BodyDimensions& body, const std::vector<int>& frames,
+                         const std::vector<BodyPose>& poses, const std::vector<double>& lifts,
+                         const Vec3d& velocity, double noise_px, double hint_m, double contact_m)
 {
-    Clip c;
+    SyntheticPlayer c;
     c.body = body;
     c.player.id = "p";
     for (size_t k = 0; k < frames.size(); ++k)
@@ -69,7 +61,7 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorLeavesASteadyMotionAlone)
     {
         const BodyDimensions body(uniform(rng, 1.65, 1.9));
         const BodyPose start = rigidTrunkPose(body, limits, rng, 0.4, 8 * CV_PI / 180);
-        Clip c = makeClip(rng, body, frames, std::vector<BodyPose>(4, start), std::vector<double>(4, 0.0),
+        SyntheticPlayer c = makeClip(rng, body, frames, std::vector<BodyPose>(4, start), std::vector<double>(4, 0.0),
                           Vec3d(2.5, -1.5, 0), 0.0, 1e-6, 0.03);
         c.player.stature = body.stature();
         const PlayerFit with = fit_strict->fit(c.player, c.cameras), without = fit_none->fit(c.player, c.cameras);
@@ -121,7 +113,7 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorHoldsAJumpInLine)
             poses.push_back(pose);
         }
         const double heading = uniform(rng, -CV_PI, CV_PI);
-        const Clip c = makeClip(rng, body, {0, 5, 10, 15, 20}, poses, lifts,
+        const SyntheticPlayer c = makeClip(rng, body, {0, 5, 10, 15, 20}, poses, lifts,
                                 3.0 * Vec3d(std::cos(heading), std::sin(heading), 0), 2.0, 0.03, 0.03);
         for (const Ptr<PlayerFitter>& fitter : {fit_with, fit_without})
         {

@@ -15,22 +15,14 @@ using namespace sportpose_test;
 
 namespace {
 
-struct Synthetic
-{
-    BodyDimensions body;
-    std::vector<BodyPose> poses;
-    KeyframeCameras cameras;
-    ScenePlayer player;
-};
-
 // `n` key-frames of one player (stature unknown), its trunk segments scaled by `trunk_scale` against the table
 // and then its widths (pelvis, shoulders) by `width_scale`, marked with `noise_px`, hints beyond `hint_m` and
 // contacts within `contact_m` of the sole height. The key-frames are 10 s apart: the poses are placed anywhere on a
 // 20 m square, and the root motion prior (Params::root_acceleration_sigma) must not read that as a teleport.
-Synthetic makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_px, double contact_m,
-                    double hint_m = 0.03, double width_scale = 1.0)
+SyntheticPlayer makeScene(std::mt19937& rng, int n, double trunk_scale, double noise_px, double contact_m,
+                          double hint_m = 0.03, double width_scale = 1.0)
 {
-    Synthetic s;
+    SyntheticPlayer s;
     s.body = BodyDimensions(uniform(rng, 1.6, 1.9));
     for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar, &BodyDimensions::thoracic,
                                       &BodyDimensions::sternum, &BodyDimensions::clavicle})
@@ -61,7 +53,7 @@ double median(std::vector<double> v)
 }
 
 // Root-relative joint errors (mm) of every key-frame of a fit.
-void rootRelativeErrors(const PlayerFit& fit, const Synthetic& s, std::vector<double>& mm)
+void rootRelativeErrors(const PlayerFit& fit, const SyntheticPlayer& s, std::vector<double>& mm)
 {
     for (size_t k = 0; k < fit.keyframes.size(); ++k)
     {
@@ -84,7 +76,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(exactMarksParams());
     for (int trial = 0; trial < 3; ++trial)
     {
-        Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
+        SyntheticPlayer s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
         s.player.stature = s.body.stature();
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
         for (size_t k = 0; k < fit.keyframes.size(); ++k)
@@ -119,7 +111,7 @@ TEST(Sportpose_PlayerFitter, uprightPriorOnlyStraightensWhatTheMarksHardlySee)
     };
     for (int trial = 0; trial < trials(2); ++trial)
     {
-        Synthetic s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
+        SyntheticPlayer s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
         s.player.stature = s.body.stature();
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
         for (size_t k = 0; k < fit.keyframes.size(); ++k)
@@ -142,7 +134,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsLimitsAndFloor)
     const int n_trials = trials(2);
     for (int trial = 0; trial < n_trials; ++trial)
     {
-        const Synthetic s = makeScene(rng, 3, uniform(rng, 0.8, 1.1), 3.0, 0.05);
+        const SyntheticPlayer s = makeScene(rng, 3, uniform(rng, 0.8, 1.1), 3.0, 0.05);
         const PlayerFit fit = fitter->fit(s.player, s.cameras);
         for (const PlayerKeyframeFit& f : fit.keyframes)
         {
@@ -177,7 +169,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
     std::vector<double> refined_mm, sequence_mm;
     for (int trial = 0; trial < 2; ++trial)
     {
-        const Synthetic s = makeScene(rng, 3, 0.8, 1.5, 0.05);
+        const SyntheticPlayer s = makeScene(rng, 3, 0.8, 1.5, 0.05);
         rootRelativeErrors(refined->fit(s.player, s.cameras), s, refined_mm);
         rootRelativeErrors(sequence->fit(s.player, s.cameras), s, sequence_mm);
     }
@@ -188,7 +180,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
 }
 
 // The angle (degrees) between the fitted and the true line from the right to the left shoulder, every key-frame.
-void shoulderLineErrors(const PlayerFit& fit, const Synthetic& s, std::vector<double>& deg)
+void shoulderLineErrors(const PlayerFit& fit, const SyntheticPlayer& s, std::vector<double>& deg)
 {
     for (size_t k = 0; k < fit.keyframes.size(); ++k)
     {
@@ -215,7 +207,7 @@ TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
     std::vector<double> loose_mm, held_mm, loose_deg, held_deg;
     for (int trial = 0; trial < 2; ++trial)
     {
-        const Synthetic s = makeScene(rng, 3, 1.0, 1.5, 0.05, 0.03, 0.7);
+        const SyntheticPlayer s = makeScene(rng, 3, 1.0, 1.5, 0.05, 0.03, 0.7);
         const PlayerFit a = loose->fit(s.player, s.cameras), b = held->fit(s.player, s.cameras);
         rootRelativeErrors(a, s, loose_mm);
         rootRelativeErrors(b, s, held_mm);
