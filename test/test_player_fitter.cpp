@@ -37,6 +37,15 @@ SyntheticPlayer makePlayer(std::mt19937& rng, int n, double noise_px, double fra
     return s;
 }
 
+// Scales the trunk's segments (pelvis width, spine, sternum, clavicles), as the capture rigs' trunks are smaller
+// than the table's for their legs.
+void shrinkTrunk(BodyDimensions& body, double factor)
+{
+    for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar, &BodyDimensions::thoracic,
+                                      &BodyDimensions::sternum, &BodyDimensions::clavicle})
+        body.*m *= factor;
+}
+
 double maxJointError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
 {
     double e = 0;
@@ -233,10 +242,7 @@ TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
     for (int trial = 0, drawn = 0; trial < 2 && drawn < 10; ++drawn)
     {
         SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.4, false);
-        for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar,
-                                          &BodyDimensions::thoracic, &BodyDimensions::sternum,
-                                          &BodyDimensions::clavicle})
-            s.body.*m *= 0.8;
+        shrinkTrunk(s.body, 0.8);
         const JointLimits limits;
         const PinholeCamera camera = s.cameras.cameras[0].camera;
         for (size_t k = 0; k < s.poses.size(); ++k)
@@ -282,10 +288,7 @@ TEST(Sportpose_PlayerFitter, sequenceStandsTheTrunkOverItsContacts)
     for (int trial = 0, drawn = 0; trial < n_trials && drawn < 20; ++drawn)
     {
         SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.25, false);
-        for (double BodyDimensions::*m : {&BodyDimensions::pelvis_width, &BodyDimensions::lumbar,
-                                          &BodyDimensions::thoracic, &BodyDimensions::sternum,
-                                          &BodyDimensions::clavicle})
-            s.body.*m *= 0.8;
+        shrinkTrunk(s.body, 0.8);
         const JointLimits limits;
         const PinholeCamera camera = s.cameras.cameras[0].camera;
         std::vector<bool> stands;
