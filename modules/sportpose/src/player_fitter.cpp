@@ -100,26 +100,43 @@ struct KeyframeChoices
     std::array<std::vector<detail::LimbPlacement>, 4> placements;
 };
 
-/* Moves the trunk along its line of sight (scales its position about the camera centre) until its hips stand, on
-average, at the horizontal distance from the camera of the ankles marked on the floor, where their rays meet the sole
-height: a leg on the floor is near vertical. Under a telephoto lens the trunk's size tells its depth only to a few
-metres (CMU 13_39: 3 m short of its feet), and the limbs placed from a trunk that far off miss their hints (the knees
-taken 0.3-0.4 m to the wrong side), which the whole-body refinement then had to undo against its prior towards that
-start. The contacts are absolute. A key-frame without contacts is left as it is. */
-void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
-                       TrunkFit& trunk)
+// A leg whose ankle is marked on the floor: its hip where the trunk puts it, its ankle where the ankle's ray meets
+// the sole height.
+struct ContactLeg
+{
+    Vec3d hip, ankle;
+};
+
+std::vector<ContactLeg> contactLegs(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                    const BodyDimensions& body, const std::vector<Vec3d>& rest, const TrunkFit& trunk)
 {
     const Vec3d eye = camera.position();
-    const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
-    double hips = 0, ankles = 0;
+    std::vector<ContactLeg> legs;
     for (int side = 0; side < 2; ++side)
     {
         const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
         Vec3d on_floor;
-        if (!kf.marked[ankle] || !kf.contacts[ankle] ||
-            !detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
-            continue;
-        const Vec3d h = trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis - eye, a = on_floor - eye;
+        if (kf.marked[ankle] && kf.contacts[ankle] &&
+            detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+            legs.push_back({trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis, on_floor});
+    }
+    return legs;
+}
+
+/* Moves the trunk along its line of sight (scales its position about the camera centre) until its hips stand, on
+average, at the horizontal distance from the camera of the ankles marked on the floor (contactLegs()): a leg on the
+floor is near vertical. Under a telephoto lens the trunk's size tells its depth only to a few metres (CMU 13_39: 3 m
+short of its feet), and the limbs placed from a trunk that far off miss their hints (the knees taken 0.3-0.4 m to the
+wrong side), which the whole-body refinement then had to undo against its prior towards that start. The contacts
+are absolute. A key-frame without contacts is left as it is. @p rest: restPelvisFrameFeatures(body). */
+void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                       const std::vector<Vec3d>& rest, TrunkFit& trunk)
+{
+    const Vec3d eye = camera.position();
+    double hips = 0, ankles = 0;
+    for (const ContactLeg& l : contactLegs(kf, camera, body, rest, trunk))
+    {
+        const Vec3d h = l.hip - eye, a = l.ankle - eye;
         hips += std::hypot(h[0], h[1]);
         ankles += std::hypot(a[0], a[1]);
     }
@@ -131,29 +148,20 @@ void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camer
 
 // The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
 // that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
-// only to a few metres; the contacts are absolute.
+// only to a few metres; the contacts are absolute. @p rest: restPelvisFrameFeatures(body).
 void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
-                   TrunkFit& trunk)
+                   const std::vector<Vec3d>& rest, TrunkFit& trunk)
 {
-    const Vec3d eye = camera.position();
-    const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
-    std::vector<std::pair<Vec3d, Vec3d> > legs;  // (hip at the fitted depth, ankle on the floor)
-    for (int side = 0; side < 2; ++side)
-    {
-        const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
-        Vec3d on_floor;
-        if (kf.marked[ankle] && kf.contacts[ankle] &&
-            detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
-            legs.emplace_back(trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis, on_floor);
-    }
+    const std::vector<ContactLeg> legs = contactLegs(kf, camera, body, rest, trunk);
     if (legs.empty())
         return;
+    const Vec3d eye = camera.position();
     const double reach = body.thigh + body.shank;
     const Vec3d away = trunk.world_t_pelvis - eye;
     auto excess = [&](double scale) {
         double e = -std::numeric_limits<double>::infinity();
-        for (const auto& l : legs)
-            e = std::max(e, norm(l.first + (scale - 1) * away - l.second) - reach);
+        for (const ContactLeg& l : legs)
+            e = std::max(e, norm(l.hip + (scale - 1) * away - l.ankle) - reach);
         return e;
     };
     if (excess(1.0) <= 0)
@@ -334,19 +342,19 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
     out.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
     try
     {
+        const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
         TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
                                : trunk_->fit(camera, kf.keypoints, kf.marked, body);
-        // Again after the refinement of a fixed branch: it puts the trunk back where its size alone says.
-        standOverContacts(kf, camera, body, trunk);
+        // On a fixed branch too: its refinement puts the trunk back where its size alone says.
+        standOverContacts(kf, camera, body, rest, trunk);
         if (!fixed && params_.adjust_on_rays)
-            reachContacts(kf, camera, body, trunk);
+            reachContacts(kf, camera, body, rest, trunk);
         if (chosen)
             chosen->trunk = trunk;
 
         // The rigid trunk fixes pelvis, hips, shoulders and head, marked or not.
         std::vector<Vec3d> targets(FEATURE_COUNT);
         std::vector<uchar> present(FEATURE_COUNT, 0);
-        const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
         for (int f : trunkFeatures())
         {
             targets[f] = trunk.world_R_pelvis * rest[f] + trunk.world_t_pelvis;
