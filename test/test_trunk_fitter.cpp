@@ -210,3 +210,48 @@ TEST(Sportpose_TrunkEPnPFitter, refineKeepsTheBranchAndFollowsTheBody)
             << "a bigger trunk is seen farther away";
     }
 }
+
+TEST(Sportpose_TrunkEPnPFitter, candidatesHoldTheTruthAndStartWithTheFit)
+{
+    // Leaning trunks at 1 px noise: the candidates are the poses the marks cannot tell apart, the first is fit()'s,
+    // every one explains the marks within the tolerance, and the true pose is among them even where the most
+    // upright (the first) is its mirror image.
+    std::mt19937 rng(14);
+    std::normal_distribution<double> noise(0, 1.0);
+    const Ptr<TrunkEPnPFitter> fitter = TrunkEPnPFitter::create();
+    const std::vector<uchar> all = trunkMask({FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_HIP, FEATURE_R_HIP,
+                                              FEATURE_L_SHOULDER, FEATURE_R_SHOULDER});
+    int truth_first = 0, truth_later = 0, several = 0;
+    const int n_trials = 200;
+    for (int trial = 0; trial < n_trials; ++trial)
+    {
+        TrunkTruth t = randomTrunk(rng, 40 * CV_PI / 180);
+        for (Point2d& p : t.keypoints)
+            p += Point2d(noise(rng), noise(rng));
+        const std::vector<TrunkFit> candidates = fitter->fitCandidates(t.camera, t.keypoints, all, t.body);
+        ASSERT_FALSE(candidates.empty());
+        const TrunkFit fit = fitter->fit(t.camera, t.keypoints, all, t.body);
+        EXPECT_LT(angleBetween(fit.world_R_pelvis, candidates[0].world_R_pelvis), 1e-12) << "trial " << trial;
+        EXPECT_EQ(fit.ambiguity_px, candidates[0].ambiguity_px) << "trial " << trial;
+        double best_rms = 1e9;
+        for (const TrunkFit& c : candidates)
+            best_rms = std::min(best_rms, c.rms_px);
+        int nearest = -1;
+        double nearest_angle = 1e9;
+        for (int i = 0; i < (int)candidates.size(); ++i)
+        {
+            EXPECT_LE(candidates[i].rms_px, best_rms + std::max(1.0, best_rms) + 1e-12) << "trial " << trial;
+            const double a = angleBetween(candidates[i].world_R_pelvis, t.world_R_pelvis);
+            if (a < nearest_angle)
+                nearest_angle = a, nearest = i;
+        }
+        several += candidates.size() > 1;
+        if (nearest_angle < 10 * CV_PI / 180)
+            ++(nearest == 0 ? truth_first : truth_later);
+    }
+    std::printf("trunk candidates: truth first %d, among the others %d, of %d (%d with several)\n", truth_first,
+                truth_later, n_trials, several);
+    // Measured: the truth (within 10 deg) first 181, among the others 17, of 200; every trial had several.
+    EXPECT_GE(truth_first + truth_later, n_trials * 95 / 100);
+    EXPECT_GT(truth_later, 0);  // the most upright is not always the true one: the others are worth keeping
+}

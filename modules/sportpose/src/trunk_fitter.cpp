@@ -62,6 +62,12 @@ public:
     TrunkFit fit(const PinholeCamera& camera, InputArray keypoints_in, InputArray marked_in,
                  const BodyDimensions& body) const CV_OVERRIDE
     {
+        return fitCandidates(camera, keypoints_in, marked_in, body).front();
+    }
+
+    std::vector<TrunkFit> fitCandidates(const PinholeCamera& camera, InputArray keypoints_in, InputArray marked_in,
+                                        const BodyDimensions& body) const CV_OVERRIDE
+    {
         std::vector<Point3d> object;
         std::vector<Point2d> image;
         trunkCorrespondences(keypoints_in, marked_in, body, object, image);
@@ -99,37 +105,37 @@ public:
                 return a.rms < b.rms;
             })->rms;
         const double tolerance = std::max(params_.ambiguity_px, best_rms);
-        int chosen = -1;
-        double best_score = -1e9;
+        std::vector<TrunkFit> out;
+        std::vector<double> score;
         for (int i = 0; i < (int)valid.size(); ++i)
         {
-            if (valid[i].rms > best_rms + tolerance)
-                continue;
+            const Candidate& c = valid[i];
+            TrunkFit f;
             Matx33d camera_R_pelvis;
-            Rodrigues(valid[i].rvec, camera_R_pelvis);
-            const Matx33d world_R_pelvis = world_R_camera * camera_R_pelvis;
+            Rodrigues(c.rvec, camera_R_pelvis);
+            f.world_R_pelvis = world_R_camera * camera_R_pelvis;
+            f.world_t_pelvis = world_R_camera * (c.tvec - camera_t_world);
+            f.rms_px = c.rms;
+            f.points = (int)object.size();
+            f.candidates = (int)valid.size();
+            f.ambiguity_px = std::numeric_limits<double>::infinity();
+            for (int j = 0; j < (int)valid.size(); ++j)
+                if (j != i)
+                    f.ambiguity_px = std::min(f.ambiguity_px, valid[j].rms - c.rms);
+            if (c.rms > best_rms + tolerance)
+                continue;
             // The cosine between the trunk's Z and the world's, in [-1, 1]; above the floor outranks it.
-            const double score = world_R_pelvis(2, 2) + (above_floor[i] ? 10.0 : 0.0);
-            if (score > best_score)
-            {
-                best_score = score;
-                chosen = i;
-            }
+            out.push_back(f);
+            score.push_back(f.world_R_pelvis(2, 2) + (above_floor[i] ? 10.0 : 0.0));
         }
-        const Candidate& c = valid[chosen];
-        TrunkFit out;
-        Matx33d camera_R_pelvis;
-        Rodrigues(c.rvec, camera_R_pelvis);
-        out.world_R_pelvis = world_R_camera * camera_R_pelvis;
-        out.world_t_pelvis = world_R_camera * (c.tvec - camera_t_world);
-        out.rms_px = c.rms;
-        out.points = (int)object.size();
-        out.candidates = (int)valid.size();
-        out.ambiguity_px = std::numeric_limits<double>::infinity();
-        for (int i = 0; i < (int)valid.size(); ++i)
-            if (i != chosen)
-                out.ambiguity_px = std::min(out.ambiguity_px, valid[i].rms - c.rms);
-        return out;
+        std::vector<int> order(out.size());
+        for (int i = 0; i < (int)order.size(); ++i)
+            order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return score[a] > score[b]; });
+        std::vector<TrunkFit> ranked;
+        for (int i : order)
+            ranked.push_back(out[i]);
+        return ranked;
     }
 
     TrunkFit refine(const PinholeCamera& camera, InputArray keypoints_in, InputArray marked_in,

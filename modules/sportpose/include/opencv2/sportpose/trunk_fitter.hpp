@@ -71,6 +71,17 @@ public:
     CV_WRAP virtual TrunkFit fit(const PinholeCamera& camera, InputArray keypoints, InputArray marked,
                                  const BodyDimensions& body) const = 0;
 
+    /** @brief Every pose that explains the marks about equally well (within Params::ambiguity_px of the best), most
+    plausible first: the first is fit()'s. Where the image cannot tell the planar solutions apart, a caller that
+    sees several frames can choose among them by continuity (PlayerFitter does, over its key-frames).
+    @param camera the camera of the frame
+    @param keypoints FEATURE_COUNT image points (Point2d/Point2f), PosingFeature order
+    @param marked FEATURE_COUNT flags (uchar), non-zero where the key-point was marked
+    @param body the body dimensions, which fix the trunk's shape
+    @return one to a few poses; TrunkFit::ambiguity_px of each is against the others. Throws as fit() does. */
+    virtual std::vector<TrunkFit> fitCandidates(const PinholeCamera& camera, InputArray keypoints, InputArray marked,
+                                                const BodyDimensions& body) const = 0;
+
     /** @brief Refines a trunk pose on the reprojection error, starting from @p initial and keeping its branch
     of the planar ambiguity: the smooth inner step when the body dimensions change a little (the body fit).
     @param camera the camera of the frame
