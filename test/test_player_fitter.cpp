@@ -333,6 +333,69 @@ TEST(Sportpose_PlayerFitter, sequenceStandsTheTrunkOverItsContacts)
     EXPECT_GE(knee_hints_kept, knee_hints - 1);
 }
 
+// Tilts a pose's whole body by `angle` about the horizontal axis across the camera's line of sight (positive: the
+// head towards the camera) and sets it back on the floor.
+static void leanAlongTheSight(const BodyDimensions& body, const PinholeCamera& camera, double angle, BodyPose& pose)
+{
+    Vec3d sight = pose.root_position - camera.position();
+    sight[2] = 0;
+    const Vec4d q = axisAngleQuaternion(Vec3d(0, 0, 1).cross(normalize(sight)), -angle), r = pose.rootOrientation();
+    pose.setRootOrientation(Vec4d(q[0] * r[0] - q[1] * r[1] - q[2] * r[2] - q[3] * r[3],
+                                  q[0] * r[1] + q[1] * r[0] + q[2] * r[3] - q[3] * r[2],
+                                  q[0] * r[2] - q[1] * r[3] + q[2] * r[0] + q[3] * r[1],
+                                  q[0] * r[3] + q[1] * r[2] - q[2] * r[1] + q[3] * r[0]));
+    double lowest = 1e9;
+    for (const Vec3d& p : forwardKinematics(body, pose).floor_points)
+        lowest = std::min(lowest, p[2]);
+    pose.root_position[2] -= lowest;
+}
+
+TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
+{
+    // A trunk leaning away from an elevated camera by more than the camera's elevation has a planar mirror image
+    // (the depths inside it negated) that is more upright than itself: the trunk's marks cannot tell the two
+    // apart, and the most upright is the wrong one. The limbs, their hints and the contacts tell: each key-frame
+    // takes the branch on which its whole body is explained best.
+    std::mt19937 rng(31);
+    const int n_trials = trials(8);
+    int flips[2] = {0, 0}, keyframes = 0;
+    const bool compare = longTests();  // also fit with the choice off
+    for (int trial = 0; trial < n_trials; ++trial)
+    {
+        SyntheticPlayer s = makePlayer(rng, 2, 1.0, 0.3, true);
+        const PinholeCamera camera = s.cameras.cameras[0].camera;
+        for (size_t k = 0; k < s.poses.size(); ++k)
+        {
+            leanAlongTheSight(s.body, camera, -40 * CV_PI / 180, s.poses[k]);
+            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.05, rng);
+        }
+        for (int on = compare ? 0 : 1; on < 2; ++on)
+        {
+            PlayerFitter::Params params;
+            params.choose_trunk_by_body = on != 0;
+            params.fit_body = false;  // the true body: the branch is what is tested
+            const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
+            for (size_t k = 0; k < fit.keyframes.size(); ++k)
+            {
+                ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+                const Vec4d a = fit.keyframes[k].pose.rootOrientation(), b = s.poses[k].rootOrientation();
+                const double angle = 2 * std::acos(std::min(1.0, std::abs(a.dot(b))));
+                flips[on] += angle > 30 * CV_PI / 180;
+                keyframes += on;
+            }
+        }
+    }
+    std::printf("trunk branch by the whole body: %d of %d key-frames more than 30 deg off (%d with the choice off)\n",
+                flips[1], keyframes, compare ? flips[0] : -1);
+    // Measured (8 trials): 6 of 16 key-frames, 13 of 16 with the choice off (the first trial: 1 of 2, 2 of 2). The
+    // rest are trunks the marks leave ambiguous by more than the refinement's margin, or seen nearly edge-on.
+    EXPECT_LE(flips[1], keyframes / 2);
+    if (compare)
+    {
+        EXPECT_LT(flips[1], flips[0]);
+    }
+}
+
 TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
 {
     // Every spread divides a residual: zero or a negative value is bad input, named in the error.

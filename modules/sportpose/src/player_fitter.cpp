@@ -244,11 +244,11 @@ public:
     PlayerFit fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const;
 
     // One key-frame. With `fixed`, the trunk is refined from its stored pose and the roots are those stored;
-    // otherwise everything is chosen afresh and written to `chosen`. Never throws: a failure is reported in
-    // the result.
+    // otherwise everything is chosen afresh and written to `chosen`, the trunk refined from `trunk_branch` if given
+    // (another branch of its planar ambiguity). Never throws: a failure is reported in the result.
     PlayerKeyframeFit solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                     const BodyDimensions& body, const BodyPose& initial, const KeyframeChoices* fixed,
-                                    KeyframeChoices* chosen) const;
+                                    KeyframeChoices* chosen, const TrunkFit* trunk_branch = nullptr) const;
 
     // The constrained IK on given targets, and the residuals of the marks.
     PlayerKeyframeFit finishKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
@@ -276,6 +276,17 @@ public:
             return {player.stature, params_.given_stature_sigma, params_.given_stature_trunk_sigma, true};
         return {params_.stature_prior, params_.stature_sigma, params_.proportion_sigma, false};
     }
+
+    // Where the image does not tell the trunk's planar branches apart, each solved key-frame takes the branch on
+    // which the whole body (limbs, hints, contacts, limits) is explained best: each candidate solved and refined
+    // alone, on the starting body (Params::choose_trunk_by_body).
+    void chooseTrunkBranches(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                             const BodyDimensions& body, const StaturePrior& prior,
+                             std::vector<PlayerKeyframeFit>& fits, std::vector<KeyframeChoices>& choices) const;
+
+    // The whole-body refinement's options for a player with this prior.
+    detail::WholeBodyOptions wholeBodyOptions(const StaturePrior& prior, bool fit_body, double fps,
+                                              int max_iterations) const;
 
     // The limb roots that no hint decides, chosen jointly over the solved key-frames in time order
     // (smoothestLimbPlacements); the key-frames whose roots change are solved again with them.
@@ -335,7 +346,8 @@ private:
 
 PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                                   const BodyDimensions& body, const BodyPose& initial,
-                                                  const KeyframeChoices* fixed, KeyframeChoices* chosen) const
+                                                  const KeyframeChoices* fixed, KeyframeChoices* chosen,
+                                                  const TrunkFit* trunk_branch) const
 {
     PlayerKeyframeFit out;
     out.frame = kf.frame;
@@ -343,7 +355,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
     try
     {
         const std::vector<Vec3d> rest = restPelvisFrameFeatures(body);
-        TrunkFit trunk = fixed ? trunk_->refine(camera, kf.keypoints, kf.marked, body, fixed->trunk)
+        const TrunkFit* trunk_start = fixed ? &fixed->trunk : trunk_branch;
+        TrunkFit trunk = trunk_start ? trunk_->refine(camera, kf.keypoints, kf.marked, body, *trunk_start)
                                : trunk_->fit(camera, kf.keypoints, kf.marked, body);
         // On a fixed branch too: its refinement puts the trunk back where its size alone says.
         standOverContacts(kf, camera, body, rest, trunk);
@@ -632,6 +645,26 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
     return fits;
 }
 
+detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& prior, bool fit_body, double fps,
+                                                            int max_iterations) const
+{
+    detail::WholeBodyOptions o;
+    o.fit_body = fit_body;
+    o.point_sigma_px = params_.point_sigma_px;
+    o.proportion_sigma = params_.proportion_sigma;
+    o.trunk_proportion_sigma = prior.trunk_sigma;
+    o.width_proportion_sigma = params_.width_sigma;
+    o.stature = prior.stature;
+    o.stature_sigma = prior.sigma;
+    o.hint_margin = params_.hint_margin;
+    o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
+    o.root_acceleration_sigma = params_.root_acceleration_sigma;
+    o.fps = fps;
+    o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
+    o.max_iterations = max_iterations;
+    return o;
+}
+
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
                                        BodyDimensions& body, const StaturePrior& prior, bool fit_body,
@@ -652,20 +685,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     }
     if (refined.empty())
         return;
-    detail::WholeBodyOptions o;
-    o.fit_body = fit_body;
-    o.point_sigma_px = params_.point_sigma_px;
-    o.proportion_sigma = params_.proportion_sigma;
-    o.trunk_proportion_sigma = prior.trunk_sigma;
-    o.width_proportion_sigma = params_.width_sigma;
-    o.stature = prior.stature;
-    o.stature_sigma = prior.sigma;
-    o.hint_margin = params_.hint_margin;
-    o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
-    o.root_acceleration_sigma = params_.root_acceleration_sigma;
-    o.fps = fps;
-    o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
-    o.max_iterations = max_iterations;
+    const detail::WholeBodyOptions o = wholeBodyOptions(prior, fit_body, fps, max_iterations);
     BodyDimensions new_body = body;
     try
     {
@@ -860,6 +880,72 @@ private:
     int n_residuals_ = 0;
 };
 
+void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                           const BodyDimensions& body, const StaturePrior& prior,
+                                           std::vector<PlayerKeyframeFit>& fits,
+                                           std::vector<KeyframeChoices>& choices) const
+{
+    if (!params_.refine_whole_body || !params_.choose_trunk_by_body)
+        return;
+    // Enough iterations for a single key-frame's refinement to settle (with 15 the two branches' costs still
+    // differ by the start more than by the branch), and a margin (half a chi-square of 20) that another branch
+    // must win by: under weak perspective the whole body has a mirror image too, and where both branches explain
+    // the marks within it the most upright stays (motion capture, 19 clips: a margin of 3 gave 73.1 mm rr-MPJPE,
+    // 10 gave 69.2, none 73.2; doc/accuracy.md, session 10).
+    const int iterations = 60;
+    const double margin = 10;
+    for (size_t k = 0; k < fits.size(); ++k)
+    {
+        if (!fits[k].ok)
+            continue;
+        const ScenePlayerKeyframe& kf = player.keyframes[k];
+        std::vector<TrunkFit> candidates;
+        try
+        {
+            candidates = trunk_->fitCandidates(cameras[k], kf.keypoints, kf.marked, body);
+        }
+        catch (const cv::Exception&)
+        {
+            continue;
+        }
+        double best_cost = std::numeric_limits<double>::infinity();
+        for (size_t c = 0; c < candidates.size() && candidates.size() > 1; ++c)
+        {
+            // The first candidate is the branch the key-frame was solved on.
+            KeyframeChoices chosen = choices[k];
+            const PlayerKeyframeFit f =
+                c == 0 ? fits[k]
+                       : solveKeyframe(kf, cameras[k], body, fits[k].pose, nullptr, &chosen, &candidates[c]);
+            if (!f.ok)
+                continue;
+            std::vector<detail::WholeBodyKeyframe> alone(1);
+            alone[0].marks = &kf;
+            alone[0].camera = cameras[k];
+            alone[0].pose = f.pose;
+            BodyDimensions held = body;
+            double cost = std::numeric_limits<double>::infinity();
+            try
+            {
+                cost = detail::refineWholeBody(alone, held, limits_, wholeBodyOptions(prior, false, 0, iterations))
+                           .final_cost;
+            }
+            catch (const cv::Exception&)
+            {
+                continue;  // a refinement that fails (a joint behind the camera) does not choose this branch
+            }
+            if (c == 0 ? cost < best_cost : cost + margin < best_cost)
+            {
+                best_cost = cost;
+                if (c > 0)
+                {
+                    fits[k] = f;
+                    choices[k] = chosen;
+                }
+            }
+        }
+    }
+}
+
 void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
                                            const BodyDimensions& body, std::vector<PlayerKeyframeFit>& fits,
                                            std::vector<KeyframeChoices>& choices) const
@@ -954,6 +1040,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
                                              player.id.c_str(), fits.empty() ? -1 : fits[0].frame, why.c_str()));
     }
 
+    chooseTrunkBranches(player, kf_cameras, out.body, prior, fits, choices);
     chooseRootsOverTime(player, kf_cameras, out.body, fits, choices);
 
     if (params_.fit_body && params_.max_body_iterations > 0)

@@ -96,6 +96,11 @@ public:
         pose must stay from the targets) plus this weight times the distance the limb's joints travel, relative to
         their root, between neighbouring key-frames. 0 chooses each key-frame alone, by its limits. */
         CV_PROP_RW double root_smoothness = 1.0;
+        /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
+        key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
+        refined alone (the whole-body refinement's cost: every mark, the hints, contacts and joint limits), with
+        the starting body. Only with refine_whole_body. Off: the trunk fitter's choice (the most upright). */
+        CV_PROP_RW bool choose_trunk_by_body = true;
         /** The whole-body refinement's prior on the trunk's tilt from the vertical (pelvis to neck), in degrees:
         the scale of a Cauchy density, which acts like a Gaussian of this spread near upright and gives way to a
         lean the marks show. Under a telephoto lens a near-upright trunk's lean
