@@ -890,8 +890,8 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
     // Enough iterations for a single key-frame's refinement to settle (with 15 the two branches' costs still
     // differ by the start more than by the branch), and a margin (half a chi-square of 20) that another branch
     // must win by: under weak perspective the whole body has a mirror image too, and where both branches explain
-    // the marks within it the most upright stays (motion capture, 19 clips: a margin of 3 gave 73.1 mm rr-MPJPE,
-    // 10 gave 69.2, none 73.2; doc/accuracy.md, session 10).
+    // the marks within it the most upright stays (motion capture, 19 clips, seed 1: rr-MPJPE 73.2 mm without the
+    // choice, 73.1 with a margin of 3, 69.2 with 10; doc/accuracy.md, session 10).
     const int iterations = 60;
     const double margin = 10;
     for (size_t k = 0; k < fits.size(); ++k)
