@@ -888,12 +888,13 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
     if (!params_.refine_whole_body || !params_.choose_trunk_by_body)
         return;
     // Enough iterations for a single key-frame's refinement to settle (with 15 the two branches' costs still
-    // differ by the start more than by the branch), and a margin (half a chi-square of 20) that another branch
-    // must win by: under weak perspective the whole body has a mirror image too, and where both branches explain
-    // the marks within it the most upright stays (motion capture, 19 clips, seed 1: rr-MPJPE 73.2 mm without the
-    // choice, 73.1 with a margin of 3, 69.2 with 10; doc/accuracy.md, session 10).
+    // differ by the start more than by the branch), and a margin (in the cost's units, half a chi-square) that
+    // another branch must win by: under weak perspective the whole body has a mirror image too, and where both
+    // branches explain the marks about as well the most upright stays. Motion capture, 19 clips, mean rr-MPJPE of
+    // three seeds: 70.6 mm without the choice, 68.2 with a margin of 10, 67.2 with 30, 67.5 with 60 (the wrong
+    // switches won by 10-18, the right ones by up to 300; doc/accuracy.md, session 10).
     const int iterations = 60;
-    const double margin = 10;
+    const double margin = 30;
     for (size_t k = 0; k < fits.size(); ++k)
     {
         if (!fits[k].ok)
