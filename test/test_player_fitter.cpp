@@ -388,7 +388,7 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
     std::printf("trunk branch by the whole body: %d of %d key-frames more than 30 deg off (%d with the choice off)\n",
                 flips[1], keyframes, compare ? flips[0] : -1);
     // Measured (8 trials): 8 of 16 key-frames, 13 of 16 with the choice off; the first four trials 3 of 8. The
-    // rest are trunks the marks leave ambiguous by more than the refinement's margin, or seen nearly edge-on.
+    // rest are trunks whose two branches the whole body explains within the margin, or seen nearly edge-on.
     EXPECT_LE(flips[1], keyframes * 5 / 8);
     if (compare)
     {
