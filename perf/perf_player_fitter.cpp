@@ -99,6 +99,12 @@ void fitKeyframeCold(benchmark::State& state, bool refine)
 void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, params(true)); }
 void BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior(benchmark::State& state) { fitPlayer(state, params(true, 0)); }
 void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, params(false)); }
+void BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice(benchmark::State& state)
+{
+    PlayerFitter::Params p = params(true);
+    p.choose_trunk_by_body = false;  // each key-frame's trunk the most upright, not the whole body's choice
+    fitPlayer(state, p);
+}
 void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
 void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
 void BM_PlayerFitter_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitKeyframeCold(state, true); }
@@ -109,6 +115,7 @@ void BM_PlayerFitter_FitKeyframe_Cold_NoHints_SequenceOnly(benchmark::State& sta
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Cold_NoHints)->Unit(benchmark::kMillisecond);
