@@ -63,6 +63,19 @@ std::vector<uchar> trunkMask(std::initializer_list<int> features)
     return m;
 }
 
+// randomTrunk() with Gaussian noise of `noise_px` on every key-point.
+TrunkTruth noisyTrunk(std::mt19937& rng, double max_tilt, double noise_px)
+{
+    TrunkTruth t = randomTrunk(rng, max_tilt);
+    std::normal_distribution<double> noise(0, noise_px);
+    for (Point2d& p : t.keypoints)
+        p += Point2d(noise(rng), noise(rng));
+    return t;
+}
+
+const std::vector<uchar> kEveryTrunkPoint = trunkMask({FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_HIP, FEATURE_R_HIP,
+                                                       FEATURE_L_SHOULDER, FEATURE_R_SHOULDER});
+
 double angleBetween(const Matx33d& a, const Matx33d& b)
 {
     Vec3d d;
@@ -217,20 +230,16 @@ TEST(Sportpose_TrunkEPnPFitter, candidatesHoldTheTruthAndStartWithTheFit)
     // every one explains the marks within the tolerance, and the true pose is among them even where the most
     // upright (the first) is its mirror image.
     std::mt19937 rng(14);
-    std::normal_distribution<double> noise(0, 1.0);
     const Ptr<TrunkEPnPFitter> fitter = TrunkEPnPFitter::create();
-    const std::vector<uchar> all = trunkMask({FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_HIP, FEATURE_R_HIP,
-                                              FEATURE_L_SHOULDER, FEATURE_R_SHOULDER});
     int truth_first = 0, truth_later = 0, several = 0;
     const int n_trials = 200;
     for (int trial = 0; trial < n_trials; ++trial)
     {
-        TrunkTruth t = randomTrunk(rng, 40 * CV_PI / 180);
-        for (Point2d& p : t.keypoints)
-            p += Point2d(noise(rng), noise(rng));
-        const std::vector<TrunkFit> candidates = fitter->fitCandidates(t.camera, t.keypoints, all, t.body);
+        const TrunkTruth t = noisyTrunk(rng, 40 * CV_PI / 180, 1.0);
+        const std::vector<TrunkFit> candidates =
+            fitter->fitCandidates(t.camera, t.keypoints, kEveryTrunkPoint, t.body);
         ASSERT_FALSE(candidates.empty());
-        const TrunkFit fit = fitter->fit(t.camera, t.keypoints, all, t.body);
+        const TrunkFit fit = fitter->fit(t.camera, t.keypoints, kEveryTrunkPoint, t.body);
         EXPECT_LT(angleBetween(fit.world_R_pelvis, candidates[0].world_R_pelvis), 1e-12) << "trial " << trial;
         EXPECT_EQ(fit.ambiguity_px, candidates[0].ambiguity_px) << "trial " << trial;
         double best_rms = 1e9;
