@@ -110,6 +110,8 @@ public:
         for (int i = 0; i < (int)valid.size(); ++i)
         {
             const Candidate& c = valid[i];
+            if (c.rms > best_rms + tolerance)
+                continue;
             TrunkFit f;
             Matx33d camera_R_pelvis;
             Rodrigues(c.rvec, camera_R_pelvis);
@@ -122,8 +124,6 @@ public:
             for (int j = 0; j < (int)valid.size(); ++j)
                 if (j != i)
                     f.ambiguity_px = std::min(f.ambiguity_px, valid[j].rms - c.rms);
-            if (c.rms > best_rms + tolerance)
-                continue;
             // The cosine between the trunk's Z and the world's, in [-1, 1]; above the floor outranks it.
             out.push_back(f);
             score.push_back(f.world_R_pelvis(2, 2) + (above_floor[i] ? 10.0 : 0.0));
