@@ -909,8 +909,10 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
         {
             continue;
         }
+        if (candidates.size() < 2)
+            continue;  // the image decides
         double best_cost = std::numeric_limits<double>::infinity();
-        for (size_t c = 0; c < candidates.size() && candidates.size() > 1; ++c)
+        for (size_t c = 0; c < candidates.size(); ++c)
         {
             // The first candidate is the branch the key-frame was solved on.
             KeyframeChoices chosen = choices[k];
