@@ -30,6 +30,24 @@ inline cv::Vec4d axisAngleQuaternion(const cv::Vec3d& axis, double angle)
     return cv::Vec4d(std::cos(angle / 2), a[0], a[1], a[2]);
 }
 
+//! The Hamilton product a * b of quaternions [w, x, y, z].
+inline cv::Vec4d quaternionProduct(const cv::Vec4d& a, const cv::Vec4d& b)
+{
+    return cv::Vec4d(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
+                     a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
+                     a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
+                     a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]);
+}
+
+//! Moves a pose up or down until the lowest point of the body touches the floor.
+inline void standOnFloor(const cv::sportpose::BodyDimensions& body, cv::sportpose::BodyPose& pose)
+{
+    double lowest = 1e9;
+    for (const cv::Vec3d& p : cv::sportpose::forwardKinematics(body, pose).floor_points)
+        lowest = std::min(lowest, p[2]);
+    pose.root_position[2] -= lowest;
+}
+
 //! Draws a feasible local rotation for every limb joint (within `fraction` of its range); the spine, neck and
 //! clavicles stay at rest so that the trunk is the rigid body the trunk fitter models.
 inline cv::sportpose::BodyPose rigidTrunkPose(const cv::sportpose::BodyDimensions& body,
@@ -62,18 +80,9 @@ inline cv::sportpose::BodyPose rigidTrunkPose(const cv::sportpose::BodyDimension
     const cv::Vec4d heading = axisAngleQuaternion(cv::Vec3d(0, 0, 1), 2 * CV_PI * u(rng));
     const cv::Vec4d tilt = axisAngleQuaternion(cv::Vec3d(u(rng) - 0.5, u(rng) - 0.5, 0) + cv::Vec3d(1e-3, 0, 0),
                                                max_tilt * u(rng));
-    // heading * tilt
-    const cv::Vec4d& a = heading;
-    const cv::Vec4d& b = tilt;
-    pose.setRootOrientation(cv::Vec4d(a[0] * b[0] - a[1] * b[1] - a[2] * b[2] - a[3] * b[3],
-                                      a[0] * b[1] + a[1] * b[0] + a[2] * b[3] - a[3] * b[2],
-                                      a[0] * b[2] - a[1] * b[3] + a[2] * b[0] + a[3] * b[1],
-                                      a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0]));
+    pose.setRootOrientation(quaternionProduct(heading, tilt));
     pose.root_position = cv::Vec3d(20 * (u(rng) - 0.5), 20 * (u(rng) - 0.5), 0);
-    double lowest = 1e9;
-    for (const cv::Vec3d& p : forwardKinematics(body, pose).floor_points)
-        lowest = std::min(lowest, p[2]);
-    pose.root_position[2] -= lowest;  // the lowest point of the body touches the floor
+    standOnFloor(body, pose);
     return pose;
 }
 

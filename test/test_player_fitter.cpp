@@ -340,14 +340,8 @@ static void leanAlongTheSight(const BodyDimensions& body, const PinholeCamera& c
     Vec3d sight = pose.root_position - camera.position();
     sight[2] = 0;
     const Vec4d q = axisAngleQuaternion(Vec3d(0, 0, 1).cross(normalize(sight)), -angle), r = pose.rootOrientation();
-    pose.setRootOrientation(Vec4d(q[0] * r[0] - q[1] * r[1] - q[2] * r[2] - q[3] * r[3],
-                                  q[0] * r[1] + q[1] * r[0] + q[2] * r[3] - q[3] * r[2],
-                                  q[0] * r[2] - q[1] * r[3] + q[2] * r[0] + q[3] * r[1],
-                                  q[0] * r[3] + q[1] * r[2] - q[2] * r[1] + q[3] * r[0]));
-    double lowest = 1e9;
-    for (const Vec3d& p : forwardKinematics(body, pose).floor_points)
-        lowest = std::min(lowest, p[2]);
-    pose.root_position[2] -= lowest;
+    pose.setRootOrientation(quaternionProduct(q, r));
+    standOnFloor(body, pose);
 }
 
 TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
