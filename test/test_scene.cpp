@@ -89,6 +89,7 @@ TEST(Sportpose_Scene, readsTheContractExample)
     EXPECT_EQ(k.depth_hints[FEATURE_R_KNEE], -1);
     EXPECT_EQ(k.depth_hints[FEATURE_L_WRIST], 0);
     EXPECT_TRUE(k.contacts[FEATURE_L_ANKLE] && k.contacts[FEATURE_R_ANKLE]);
+    EXPECT_FALSE(k.isSameDepth(FEATURE_L_WRIST));  // the contract's example has none
     ASSERT_EQ(s.balls.size(), 1u);
     EXPECT_TRUE(s.balls[0].keyframes[0].has_ground);
     EXPECT_EQ(s.balls[0].keyframes[0].ground, Point2d(1190, 640));
@@ -139,14 +140,16 @@ TEST(Sportpose_Scene, yamlReadsLikeJson)
         "floor:\n  rectangle: [40.0, 20.0]\n"
         "  keyframes:\n    - { frame: 3, corners: [[312, 880], [1610, 870], [1350, 420], [560, 425]] }\n"
         "players:\n  - id: p1\n    keyframes:\n"
-        "      - frame: 3\n        keypoints: { pelvis: [960, 600], l_elbow: [990, 560] }\n"
-        "        depth_hints: { l_elbow: -1 }\n        contacts: [r_ankle]\n";
+        "      - frame: 3\n        keypoints: { pelvis: [960, 600], l_elbow: [990, 560], r_knee: [950, 700] }\n"
+        "        depth_hints: { l_elbow: -1 }\n        contacts: [r_ankle]\n        same_depth: [r_knee]\n";
     const Scene s = parseScene(yaml, true, "scene.yml");
     EXPECT_EQ(s.intrinsics, Scene::INTRINSICS_PER_KEYFRAME);
     EXPECT_EQ(s.frame_range, Vec2i(3, 3));
     ASSERT_EQ(s.players.size(), 1u);
     EXPECT_EQ(s.players[0].keyframes[0].depth_hints[FEATURE_L_ELBOW], -1);
     EXPECT_TRUE(s.players[0].keyframes[0].contacts[FEATURE_R_ANKLE]);
+    EXPECT_TRUE(s.players[0].keyframes[0].isSameDepth(FEATURE_R_KNEE));
+    EXPECT_FALSE(s.players[0].keyframes[0].isSameDepth(FEATURE_L_ELBOW));
     EXPECT_EQ(s.floor_keyframes[0].corners[1], Point2d(1610, 870));
 }
 
@@ -274,6 +277,21 @@ TEST(Sportpose_Scene, rejectsBadPlayers)
     j = contractExample();
     j["players"][0]["keyframes"][0]["contacts"] = {"l_ankle", "l_toe"};
     expectError(j, "contacts[1]", "unknown key-point name");
+    j = contractExample();
+    j["players"][0]["keyframes"][0]["same_depth"] = {"l_wirst"};
+    expectError(j, "same_depth[0]", "unknown key-point name");
+    j = contractExample();
+    j["players"][0]["keyframes"][0]["same_depth"] = {"l_wrist", "head"};
+    expectError(j, "same_depth[1]", "no parent");
+    j = contractExample();
+    j["players"][0]["keyframes"][0]["same_depth"] = {"r_wrist"};
+    expectError(j, "same_depth[0]", "not marked");
+    j = contractExample();
+    j["players"][0]["keyframes"][0]["same_depth"] = {"l_elbow"};
+    expectError(j, "same_depth[0]", "depth hint too");
+    j = contractExample();
+    j["players"][0]["keyframes"][0]["same_depth"] = {"l_wrist", "l_wrist"};
+    expectError(j, "same_depth[1]", "twice");
     j = contractExample();
     j["players"][0]["keyframes"].push_back(j["players"][0]["keyframes"][0]);
     expectError(j, "players[0].keyframes[1].frame", "given twice");

@@ -16,8 +16,14 @@ namespace sportpose {
 using nlohmann::json;
 
 ScenePlayerKeyframe::ScenePlayerKeyframe()
-    : keypoints(FEATURE_COUNT), marked(FEATURE_COUNT, 0), depth_hints(FEATURE_COUNT, 0), contacts(FEATURE_COUNT, 0)
+    : keypoints(FEATURE_COUNT), marked(FEATURE_COUNT, 0), depth_hints(FEATURE_COUNT, 0), contacts(FEATURE_COUNT, 0),
+      same_depth(FEATURE_COUNT, 0)
 {
+}
+
+bool ScenePlayerKeyframe::isSameDepth(int feature) const
+{
+    return feature >= 0 && (size_t)feature < same_depth.size() && same_depth[feature] != 0;
 }
 
 int ScenePlayerKeyframe::markedCount() const
@@ -299,6 +305,24 @@ private:
                 if (kf.contacts[f])
                     c.fail("\"" + c.string() + "\" is listed twice");
                 kf.contacts[f] = 1;
+            }
+        const Node same_depth = k["same_depth"];
+        if (same_depth.exists())
+            for (size_t i = 0, n = same_depth.arraySize(); i < n; ++i)
+            {
+                const Node s = same_depth.at(i);
+                const std::string name = s.string();
+                const int f = featureIndex(s, name);
+                if (depthHintParent(f) < 0)
+                    s.fail("\"" + name + "\" has no parent to be at the depth of (same_depth goes on elbows, wrists, "
+                           "knees and ankles)");
+                if (!kf.marked[f])
+                    s.fail("\"" + name + "\" is at its parent's depth but is not marked");
+                if (kf.depth_hints[f] != 0)
+                    s.fail("\"" + name + "\" carries a depth hint too (nearer or farther, or the same depth: one)");
+                if (kf.same_depth[f])
+                    s.fail("\"" + name + "\" is listed twice");
+                kf.same_depth[f] = 1;
             }
         return kf;
     }

@@ -40,11 +40,18 @@ struct CV_EXPORTS_W_SIMPLE ScenePlayerKeyframe
     for depth hints may carry one: elbows (parent shoulder), wrists (elbow), knees (hip), ankles (knee). */
     CV_PROP_RW std::vector<int> depth_hints;
     CV_PROP_RW std::vector<uchar> contacts;    //!< 1 where the key-point touches the floor at this key-frame
+    /** 1 where the user saw the joint at about its parent's depth (the third answer to "nearer or farther?": a
+    bone seen at its full length), on the joints that may carry a depth hint; never together with a hint. The
+    solver holds such a joint within PlayerFitter::Params::same_depth_tolerance of its parent's depth, which
+    fixes the bone's length from its image. May be empty (nothing marked so). */
+    CV_PROP_RW std::vector<uchar> same_depth;
 
     //! An empty key-frame: nothing marked.
     ScenePlayerKeyframe();
     //! The number of marked key-points.
     int markedCount() const;
+    //! Whether the user marked @p feature at about its parent's depth (see same_depth).
+    bool isSameDepth(int feature) const;
 };
 
 //! @brief One player: an id, an optional stature and the key-frames where the player was marked.
