@@ -134,6 +134,16 @@ inline cv::sportpose::ScenePlayerKeyframe markPlayer(const cv::sportpose::BodyDi
     return k;
 }
 
+//! What a user who answers "nearer, farther or the same depth?" adds to markPlayer()'s marks: every joint that may
+//! carry a hint and got none (within its `hint_min_m` of its parent's depth) is marked at its parent's depth.
+inline void markSameDepth(cv::sportpose::ScenePlayerKeyframe& k)
+{
+    using namespace cv::sportpose;
+    k.same_depth.assign(FEATURE_COUNT, 0);
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+        k.same_depth[f] = depthHintParent(f) >= 0 && k.marked[f] && k.depth_hints[f] == 0;
+}
+
 //! The fitter's options for marks that are exact: the upright prior, which biases them, off.
 inline cv::sportpose::PlayerFitter::Params exactMarksParams()
 {

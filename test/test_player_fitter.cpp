@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 
 #include <opencv2/sportpose/player_fitter.hpp>
 
@@ -387,6 +388,74 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
     if (compare)
     {
         EXPECT_LT(flips[1], flips[0]);
+    }
+}
+
+TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
+{
+    // Limbs 8 % shorter than the table's for the (given) stature, key-frames at 1 px. A bone the user sees at its
+    // full length and marks so fixes its own length, and is where a length off the table moves the far end most in
+    // depth (+-sqrt(L^2 - l^2)): with the marks the fit must keep those joints at their parent's depth, where
+    // without them the table's longer bones swing the joints out of it.
+    std::mt19937 rng(41);
+    const JointLimits limits;
+    std::vector<double> off[2];  // metres: |fitted - true depth difference to the parent| of the marked joints
+    int marked = 0;
+    const bool compare = longTests();  // also fit without the marks
+    for (int trial = 0; trial < trials(3, 1); ++trial)
+    {
+        SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.5, true);
+        for (double BodyDimensions::*m : {&BodyDimensions::thigh, &BodyDimensions::shank, &BodyDimensions::upper_arm,
+                                          &BodyDimensions::forearm})
+            s.body.*m *= 0.92;
+        s.player.stature = s.body.stature();
+        const PinholeCamera camera = s.cameras.cameras[0].camera;
+        for (size_t k = 0; k < s.poses.size(); ++k)
+        {
+            // Poses with at least two bones seen at full length (about one bone in thirteen is, at random).
+            for (int n = 0; n < 2; )
+            {
+                s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.5, 8 * CV_PI / 180);
+                s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.01, rng);
+                markSameDepth(s.player.keyframes[k]);
+                n = (int)std::count(s.player.keyframes[k].same_depth.begin(), s.player.keyframes[k].same_depth.end(),
+                                    1);
+            }
+        }
+        ScenePlayer unmarked = s.player;
+        for (ScenePlayerKeyframe& k : unmarked.keyframes)
+            k.same_depth.clear();
+        for (int with = compare ? 0 : 1; with < 2; ++with)
+        {
+            const PlayerFit fit = PlayerFitter::create()->fit(with ? s.player : unmarked, s.cameras);
+            for (size_t k = 0; k < fit.keyframes.size(); ++k)
+            {
+                ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+                const std::vector<Vec3d> truth = posingFeatures(s.body, s.poses[k]);
+                const std::vector<Vec3d>& x = fit.keyframes[k].features;
+                for (int f = 0; f < FEATURE_COUNT; ++f)
+                {
+                    if (!s.player.keyframes[k].isSameDepth(f))
+                        continue;
+                    const int parent = depthHintParent(f);
+                    const Vec3d d = camera.rayDirection(s.player.keyframes[k].keypoints[f]);
+                    off[with].push_back(std::abs((x[f] - x[parent]).dot(d) - (truth[f] - truth[parent]).dot(d)));
+                    marked += with;
+                }
+            }
+        }
+    }
+    auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
+    std::printf("same-depth marks: %d joints, depth to the parent %.1f mm off on average (%.1f mm without the marks), "
+                "%.1f mm at most\n", marked, 1000 * mean(off[1]), compare ? 1000 * mean(off[0]) : -1.0,
+                1000 * *std::max_element(off[1].begin(), off[1].end()));
+    // Measured (3 trials): 21 joints, 33 mm off on average (177 mm without the marks), 82 mm at most; the first
+    // trial alone: 8 joints, 33 mm (138 mm). The bound lets a joint 3 cm off its parent's depth either way (where
+    // the truth may be 3 cm off the other way), then gives way like a hint, 2 cm per unit, against the marks.
+    EXPECT_LT(mean(off[1]), 0.045);
+    if (compare)
+    {
+        EXPECT_LT(mean(off[1]), 0.3 * mean(off[0]));
     }
 }
 

@@ -211,6 +211,7 @@ public:
         CV_CheckGT(p.width_sigma, 0.0, "PlayerFitter: width_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
+        CV_CheckGE(p.same_depth_tolerance, 0.0, "PlayerFitter: same_depth_tolerance must be non-negative");
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
@@ -657,6 +658,7 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     o.stature = prior.stature;
     o.stature_sigma = prior.sigma;
     o.hint_margin = params_.hint_margin;
+    o.same_depth_tolerance = params_.same_depth_tolerance;
     o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
     o.root_acceleration_sigma = params_.root_acceleration_sigma;
     o.fps = fps;

@@ -62,8 +62,9 @@ struct Block
 class KeyframeModel
 {
 public:
-    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin, double upright_sigma)
-        : kf_(kf), limits_(limits), hint_margin_(hint_margin),
+    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin,
+                  double same_depth_tolerance, double upright_sigma)
+        : kf_(kf), limits_(limits), hint_margin_(hint_margin), same_depth_tolerance_(same_depth_tolerance),
           sin_upright_sigma_(upright_sigma > 0 ? std::sin(upright_sigma) : 0.0)
     {
         int offset = 6;
@@ -82,6 +83,8 @@ public:
                 continue;
             n_residuals_ += 2;
             if (m.depth_hints[f] != 0 && depthHintParent(f) >= 0)
+                ++n_residuals_;
+            if (m.isSameDepth(f) && depthHintParent(f) >= 0)
                 ++n_residuals_;
             if (m.contacts[f])
                 ++n_residuals_;
@@ -177,6 +180,14 @@ public:
                 const double wrong_side = m.depth_hints[f] > 0 ? depth - parent_depth : parent_depth - depth;
                 r[row++] = hinge(wrong_side + hint_margin_) / kHintSlack;
             }
+            if (m.isSameDepth(f) && parent >= 0)
+            {
+                // Read as the hints are, along the joint's line of sight: a bone seen at its full length. Where a
+                // bone is nearly across the line of sight a small error in its length moves its far end most in
+                // depth (+-sqrt(L^2 - l^2)); this mark pins both that depth and the length.
+                const double depth = rays_[f].dot(p - eye_), parent_depth = rays_[f].dot(kin.features[parent] - eye_);
+                r[row++] = hinge(std::abs(depth - parent_depth) - same_depth_tolerance_) / kHintSlack;
+            }
             if (m.contacts[f])
             {
                 const double contact_height = isAnkle(f) ? body.ankle_height : 0.05;
@@ -255,6 +266,7 @@ private:
     std::vector<Block> blocks_;
     int n_params_ = 0, n_residuals_ = 0;
     double hint_margin_;
+    double same_depth_tolerance_;
     double sin_upright_sigma_;  // 0: no upright prior
     Vec3d eye_;
     Matx33d camera_R_world_;
@@ -374,7 +386,7 @@ public:
         : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma)
     {
         for (const WholeBodyKeyframe& kf : kfs)
-            models_.emplace_back(kf, limits, o.hint_margin, o.upright_sigma);
+            models_.emplace_back(kf, limits, o.hint_margin, o.same_depth_tolerance, o.upright_sigma);
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
         prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma,

@@ -35,6 +35,7 @@ struct WholeBodyOptions
     double stature_sigma = 0.10;     //!< its relative spread
     int max_iterations = 200;        //!< LM iterations at most
     double hint_margin = 0.02;       //!< metres a hinted joint lies on its side of its parent's depth, at least
+    double same_depth_tolerance = 0.03;  //!< metres a joint marked at its parent's depth may lie off it, at most
     double upright_sigma = 0;        //!< radians, the scale of the trunk's Cauchy prior about upright (0: none)
     double root_acceleration_sigma = 0;  //!< m/s^2, the root's acceleration between key-frames (0: no prior)
     double fps = 25;                 //!< frames per second of the key-frames' frame numbers
@@ -60,7 +61,8 @@ bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
 shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the body dimensions,
 by one Levenberg–Marquardt over all key-frames (Schur complement on the body and the root positions). Residuals: the
 reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its
-side of the point of its ray closest to the parent; the trunk's tilt from the vertical (pelvis to neck) under a
+side of the point of its ray closest to the parent; each joint marked at its parent's depth as a bound on the
+difference, `same_depth_tolerance`; the trunk's tilt from the vertical (pelvis to neck) under a
 Cauchy prior of scale `upright_sigma`; a floor contact as the joint's height at most 3 cm above its contact height;
 the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is projected
 onto them at the end); a weak prior towards the start for each coordinate (the spine's split between its joints, and

@@ -91,6 +91,13 @@ public:
         and the body fit keeps the bones short. 0 reads a hint as a side alone (for hints that only keep the roots
         of an earlier solve, as the annotator's live fit adds). */
         CV_PROP_RW double hint_margin = 0.02;
+        /** How far (metres, along the joint's line of sight) the whole-body refinement lets a joint the user marked
+        at its parent's depth (ScenePlayerKeyframe::same_depth) lie from it, at most. Such a bone is seen at its
+        full length, which fixes its length, and is where a length a few per cent off would move its far end most
+        in depth. On the motion-capture evaluation (same depth marked where the hints' 3 cm are not exceeded):
+        0.03 took rr-MPJPE from 69.5 to 65.3 mm and the bone-length error from 6.3 to 5.1 % (seed 1; 0.04: 65.8,
+        0.06: 66.2; doc/accuracy.md, session 11). */
+        CV_PROP_RW double same_depth_tolerance = 0.03;
         /** Where no depth hint decides between a limb joint's two ray-sphere roots, the roots are chosen jointly
         over the key-frames (in time order): the least sum of each choice's joint-limit cost (metres the feasible
         pose must stay from the targets) plus this weight times the distance the limb's joints travel, relative to
