@@ -81,6 +81,11 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_TRUE(scene.camera_keyframes.empty());
     const json s = json::parse(readFile(scene_path));
     EXPECT_TRUE(s["players"][0]["keyframes"][0].contains("depth_hints"));
+    // With hints every joint that may carry one is answered: nearer, farther, or at its parent's depth.
+    for (const cv::sportpose::ScenePlayerKeyframe& k : scene.players[0].keyframes)
+        for (int f = 0; f < cv::sportpose::FEATURE_COUNT; ++f)
+            if (cv::sportpose::depthHintParent(f) >= 0)
+                EXPECT_NE(k.depth_hints[f] != 0, k.isSameDepth(f)) << cv::sportpose::posingFeatureName(f);
 }
 
 /* The same run with the capture's standing height given (--stature): a stature the user knows must not make the

@@ -24,7 +24,7 @@ const char* kUsage =
     "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
     "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
-    "                            [--motion-prior M/S2]\n\n"
+    "                            [--motion-prior M/S2] [--no-same-depth]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -36,7 +36,8 @@ const char* kUsage =
     "0, N, 2N, ...; the clip is cut after the last whole step): the four floor corners (Gaussian noise\n"
     "--corner-noise px) and the 14 key-points (--noise px); with --hints also the depth hints of elbows, wrists,\n"
     "knees and ankles where the joint is more than 3 cm nearer or farther than its parent along its line of sight\n"
-    "(the solver's meaning, doc/multibody_fit.md), and the ankles below 11 cm as floor contacts.\n\n"
+    "(the solver's meaning, doc/multibody_fit.md), the others of them as at their parent's depth (same_depth),\n"
+    "and the ankles below 11 cm as floor contacts.\n\n"
     "  CLIP.bvh              a BVH clip with a recognised skeleton (CMU, CMU-131, martial arts, Bandai-Namco)\n"
     "  --camera-height H     metres above the floor (default 12)\n"
     "  --camera-distance D   metres, horizontal, to the rectangle's centre (default 40)\n"
@@ -47,6 +48,8 @@ const char* kUsage =
     "  --corner-noise PX     floor-corner noise, sigma per coordinate, pixels (default 1)\n"
     "  --keyframe-step N     a key-frame every N frames (default 5)\n"
     "  --hints               mark depth hints and floor contacts (default: automatic mode, none)\n"
+    "  --no-same-depth       with --hints, leave the joints within 3 cm of their parent's depth unmarked\n"
+    "                        (the hints as sessions 1-10 of doc/accuracy.md marked them)\n"
     "  --stature             write the capture's standing height into the scene (sole to the top of the head:\n"
     "                        the legs, the longest pelvis-to-head distance of the clip and the model's ankle\n"
     "                        and head top; default: the stature is unknown to the solver)\n"
@@ -131,6 +134,8 @@ Options parse(Args& args)
             s.keyframe_step = integer(args.numbers(a, 1)[0], a, 1);
         else if (a == "--hints")
             s.hints = true;
+        else if (a == "--no-same-depth")
+            s.same_depth = false;
         else if (a == "--stature")
             s.give_stature = true;
         else if (a == "--frames")
@@ -254,6 +259,7 @@ int runEvalMocap(Args& args)
                   {"corner_noise_px", s.corner_noise_px},
                   {"keyframe_step", s.keyframe_step},
                   {"hints", s.hints},
+                  {"same_depth", s.hints && s.same_depth},
                   {"stature_given", s.give_stature},
                   {"seed", s.seed},
                   {"upright_prior_deg", o.params.upright_sigma_deg},

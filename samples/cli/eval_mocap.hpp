@@ -30,6 +30,7 @@ struct EvalMocapSetup
     int keyframe_step = 5;            //!< a player (and floor) key-frame every N frames
     bool hints = false;               //!< depth hints and floor contacts as a user would mark them
     double hint_threshold = 0.03;     //!< metres: a hint only where the depth difference exceeds it
+    bool same_depth = true;           //!< with `hints`, mark "same depth" where the difference does not exceed it
     double contact_height = 0.11;     //!< metres: an ankle below this touches the floor
     bool give_stature = false;        //!< write the true stature into the scene (a user who knows it)
     unsigned long long seed = 1;      //!< the noise's seed

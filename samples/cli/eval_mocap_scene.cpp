@@ -248,7 +248,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
         floor_kf.push_back({{"frame", f}, {"corners", c}});
 
         const std::vector<Vec3d>& X = ms.truth[f];
-        json kp = json::object(), hints = json::object(), contacts = json::array();
+        json kp = json::object(), hints = json::object(), contacts = json::array(), same_depth = json::array();
         for (int i = 0; i < FEATURE_COUNT; ++i)
         {
             const Point2d u = cam.project(X[i]);
@@ -267,6 +267,8 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
                 const double along = norm(X[i] - C) - (X[parent] - C).dot(ray);
                 if (std::abs(along) > o.hint_threshold)
                     hints[posingFeatureName(i)] = along < 0 ? 1 : -1;
+                else if (o.same_depth)
+                    same_depth.push_back(posingFeatureName(i));
             }
             for (int i : {FEATURE_L_ANKLE, FEATURE_R_ANKLE})
                 if (X[i][2] < o.contact_height)
@@ -277,6 +279,8 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
         {
             k["depth_hints"] = hints;
             k["contacts"] = contacts;
+            if (!same_depth.empty())
+                k["same_depth"] = same_depth;
         }
         player_kf.push_back(k);
     }
