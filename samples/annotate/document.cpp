@@ -202,6 +202,8 @@ void removePoint(Scene& scene, const PointRef& ref)
         kf.marked[ref.index] = 0;
         kf.depth_hints[ref.index] = 0;
         kf.contacts[ref.index] = 0;
+        if (kf.isSameDepth(ref.index))
+            kf.same_depth[ref.index] = 0;
         if (kf.markedCount() == 0)
             keyframes.erase(keyframes.begin() + k);
         break;

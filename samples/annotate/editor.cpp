@@ -303,10 +303,21 @@ void Editor::cycleHint()
         return;
     }
     Scene& scene = doc_.beginEdit();
-    int& hint = playerKeyframe(scene, selection_.track, selection_.frame).depth_hints[selection_.index];
-    hint = hint == 0 ? 1 : hint == 1 ? -1 : 0;  // none -> nearer -> farther -> none
-    status_ = name + (hint == 1 ? ": nearer the camera than " : hint == -1 ? ": farther from the camera than " : ": no depth hint")
-              + (hint != 0 ? posingFeatureName(parent) : std::string());
+    ScenePlayerKeyframe& kf = playerKeyframe(scene, selection_.track, selection_.frame);
+    kf.same_depth.resize(FEATURE_COUNT, 0);
+    int& hint = kf.depth_hints[selection_.index];
+    uchar& same = kf.same_depth[selection_.index];
+    // none -> nearer -> farther -> at the same depth -> none
+    if (same)
+        same = 0;
+    else if (hint == -1)
+        hint = 0, same = 1;
+    else
+        hint = hint == 0 ? 1 : -1;
+    status_ = name + (hint == 1    ? ": nearer the camera than " + posingFeatureName(parent)
+                      : hint == -1 ? ": farther from the camera than " + posingFeatureName(parent)
+                      : same       ? ": at the same depth as " + posingFeatureName(parent) + " (seen at full length)"
+                                   : std::string(": no depth hint"));
 }
 
 void Editor::toggleContact()

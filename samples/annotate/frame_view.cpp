@@ -189,9 +189,9 @@ void drawMarks(const Painter& pt, const Editor& editor)
                 cv::rectangle(pt.img, c - cv::Point(pt.thick(6), pt.thick(6)), c + cv::Point(pt.thick(6), pt.thick(6)),
                               cv::Scalar(255, 255, 255), pt.thick(1));
             cv::circle(pt.img, c, pt.thick(4), colour, cv::FILLED, cv::LINE_AA);
-            if (kf.depth_hints[j] != 0)
-                pt.text(kf.depth_hints[j] > 0 ? "+" : "-", c + cv::Point(-pt.thick(14), -pt.thick(4)),
-                        cv::Scalar(255, 255, 255), 0.6);
+            if (kf.depth_hints[j] != 0 || kf.isSameDepth(j))
+                pt.text(kf.depth_hints[j] > 0 ? "+" : kf.depth_hints[j] < 0 ? "-" : "=",
+                        c + cv::Point(-pt.thick(14), -pt.thick(4)), cv::Scalar(255, 255, 255), 0.6);
         }
     }
     for (size_t b = 0; b < scene.balls.size(); ++b)
@@ -241,7 +241,7 @@ const char* kHelp[] = {
     "p  mark the current player at this frame (a or P: add a player), Tab: next player, t: stature",
     "   click the key-points in the order shown; s: occluded (skip), BackSpace: back one",
     "b  mark the current ball (l or B: add a ball, n: next ball): the ball, then the floor under it (s: none)",
-    "h  depth hint of the selected point: none -> nearer -> farther     c  floor contact",
+    "h  depth hint of the selected point: none -> nearer -> farther -> same depth     c  floor contact",
     "drag a point to move it, x/Delete removes it     u/Ctrl+Z undo   y/Ctrl+Y redo",
     "w/Ctrl+S  save scene and reconstruction     o  reset the 3D view     q/Esc  quit     ?  this help",
 };

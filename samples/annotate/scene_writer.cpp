@@ -76,7 +76,8 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
         {
             if (k.markedCount() == 0)
                 continue;
-            Json keypoints = Json::object(), hints = Json::object(), contacts = Json::array();
+            Json keypoints = Json::object(), hints = Json::object(), contacts = Json::array(),
+                 same_depth = Json::array();
             for (int f = 0; f < FEATURE_COUNT; ++f)
             {
                 if (!k.marked[f])
@@ -87,12 +88,16 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
                     hints[name] = k.depth_hints[f] > 0 ? 1 : -1;
                 if (k.contacts[f])
                     contacts.push_back(name);
+                if (k.isSameDepth(f) && k.depth_hints[f] == 0 && depthHintParent(f) >= 0)
+                    same_depth.push_back(name);
             }
             Json kf = {{"frame", k.frame}, {"keypoints", keypoints}};
             if (!hints.empty())
                 kf["depth_hints"] = hints;
             if (!contacts.empty())
                 kf["contacts"] = contacts;
+            if (!same_depth.empty())
+                kf["same_depth"] = same_depth;
             keyframes.push_back(kf);
         }
         if (keyframes.empty())

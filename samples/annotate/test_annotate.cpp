@@ -157,8 +157,13 @@ TEST(Sportpose_Annotate, depth_hint_cycles_on_the_selected_point_and_contact_tog
     EXPECT_EQ(kf().depth_hints[FEATURE_L_KNEE], 1);
     t.replay(R"([{"key": "h"}])");
     EXPECT_EQ(kf().depth_hints[FEATURE_L_KNEE], -1);
+    t.replay(R"([{"key": "h"}])");  // at the same depth as the hip: no hint, a same-depth mark
+    EXPECT_EQ(kf().depth_hints[FEATURE_L_KNEE], 0);
+    EXPECT_TRUE(kf().isSameDepth(FEATURE_L_KNEE));
+    EXPECT_NE(t.session.editor().status().find("same depth"), std::string::npos);
     t.replay(R"([{"key": "h"}])");
     EXPECT_EQ(kf().depth_hints[FEATURE_L_KNEE], 0);
+    EXPECT_FALSE(kf().isSameDepth(FEATURE_L_KNEE));
     t.replay(R"([{"key": "c"}])");
     EXPECT_EQ(kf().contacts[FEATURE_L_KNEE], 1);
     t.replay(R"([{"key": "c"}])");
@@ -174,6 +179,11 @@ TEST(Sportpose_Annotate, depth_hint_cycles_on_the_selected_point_and_contact_tog
     const Scene back = parseScene(formatScene(t.scene()), false, "written");
     EXPECT_EQ(back.players[0].keyframes[0].depth_hints[FEATURE_L_KNEE], 1);
     EXPECT_EQ(back.players[0].keyframes[0].contacts[FEATURE_L_KNEE], 1);
+    // A same-depth mark (farther, then same depth) round-trips too, without a hint beside it.
+    t.replay(R"([{"mouse": "click", "x": 313, "y": 261}, {"key": "h"}, {"key": "h"}])");
+    const Scene again = parseScene(formatScene(t.scene()), false, "written");
+    EXPECT_EQ(again.players[0].keyframes[0].depth_hints[FEATURE_L_KNEE], 0);
+    EXPECT_TRUE(again.players[0].keyframes[0].isSameDepth(FEATURE_L_KNEE));
 }
 
 TEST(Sportpose_Annotate, dragging_a_point_moves_it_and_one_undo_puts_it_back)
