@@ -95,8 +95,8 @@ public:
         at its parent's depth (ScenePlayerKeyframe::same_depth) lie from it, at most. Such a bone is seen at its
         full length, which fixes its length, and is where a length a few per cent off would move its far end most
         in depth. On the motion-capture evaluation (same depth marked where the hints' 3 cm are not exceeded):
-        0.03 took rr-MPJPE from 69.5 to 65.3 mm and the bone-length error from 6.3 to 5.1 % (seed 1; 0.04: 65.8,
-        0.06: 66.2; doc/accuracy.md, session 11). */
+        0.03 took rr-MPJPE from 67.2 to 63.3 mm and the bone-length error from 6.5 to 5.4 % (means of three seeds;
+        on seed 1, 0.04 gave 65.8 and 0.06 66.2 against 65.3; doc/accuracy.md, session 11). */
         CV_PROP_RW double same_depth_tolerance = 0.03;
         /** Where no depth hint decides between a limb joint's two ray-sphere roots, the roots are chosen jointly
         over the key-frames (in time order): the least sum of each choice's joint-limit cost (metres the feasible
