@@ -30,8 +30,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
                 __builtin_trap();
             for (const auto& p : scene.players)
                 for (const auto& k : p.keyframes)
+                {
                     if (k.keypoints.size() != cv::sportpose::FEATURE_COUNT || k.markedCount() == 0)
                         __builtin_trap();
+                    for (int f = 0; f < cv::sportpose::FEATURE_COUNT; ++f)
+                        if (k.isSameDepth(f) && (k.depth_hints[f] != 0 || !k.marked[f]))
+                            __builtin_trap();
+                }
         }
         catch (const cv::Exception&)
         {
