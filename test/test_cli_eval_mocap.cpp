@@ -40,8 +40,10 @@ refinement, its 2 cm hint margin and the roots chosen over time): rr-MPJPE 140.9
 PA-MPJPE 97.8 mm, absolute 231 mm, pelvis 247 mm, bones 4.9 %, focal 0.1 % (with the margin alone: 127.8, 89.6,
 90.7 mm, pelvis 384 mm, bones 6.6 %; without it: 138.4, 108.8, 95.1 mm, pelvis 261 mm, bones 5.4 %; the sequence
 alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %). Two key-frames pin the depth weakly: the pelvis moves
-by decimetres between variants that the 19 clips of doc/accuracy.md tell apart. The thresholds leave room for
-noise in the solver's choices, not for a broken harness or solver. */
+by decimetres between variants that the 19 clips of doc/accuracy.md tell apart. Session 11 (the scene's same-depth
+marks): rr 142.1 mm, key-frames 89.1, PA 100.9, absolute 123, pelvis 151 mm, bones 4.5 % (without the marks,
+`--no-same-depth`: 153.9, 106.5, 111.1, 122, 133). The thresholds leave room for noise in the solver's choices,
+not for a broken harness or solver. */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_thresholds)
 {
     const std::string dir = tempDir("eval_mocap");
@@ -55,9 +57,9 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
         ASSERT_TRUE(j.contains(key) && j[key].is_number()) << key << " in " << r.out;
     EXPECT_EQ(j["frames"].get<int>(), 5);
     EXPECT_EQ(j["keyframes"].get<int>(), 2);
-    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 160.0);
-    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 135.0);
-    EXPECT_LT(j["pa_mpjpe_mm"].get<double>(), 125.0);
+    EXPECT_LT(j["rr_mpjpe_mm"].get<double>(), 155.0);
+    EXPECT_LT(j["keyframe_rr_mpjpe_mm"].get<double>(), 110.0);
+    EXPECT_LT(j["pa_mpjpe_mm"].get<double>(), 115.0);
     EXPECT_LT(j["mpjpe_mm"].get<double>(), 450.0);
     EXPECT_LT(j["root_error_mm"].get<double>(), 450.0);
     EXPECT_LT(j["bone_length_error_pct"].get<double>(), 10.0);
