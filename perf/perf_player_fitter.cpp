@@ -22,7 +22,7 @@ struct Player
     std::vector<BodyPose> poses;
 };
 
-Player makePlayer(int keyframes, double hint_m = 0.03)
+Player makePlayer(int keyframes, double hint_m = 0.03, bool same_depth = false)
 {
     std::mt19937 rng(7);
     Player p;
@@ -41,6 +41,8 @@ Player makePlayer(int keyframes, double hint_m = 0.03)
         if (k == 0)
             camera = cameraOnPlayer(p.poses[0].root_position, p.body.stature(), 250, rng);
         p.marks.keyframes.push_back(markPlayer(p.body, p.poses[k], camera, 5 * k, 1.0, hint_m, 0.05, rng));
+        if (same_depth)
+            markSameDepth(p.marks.keyframes.back());
     }
     KeyframeCamera kc;
     kc.camera = camera;
@@ -56,9 +58,9 @@ PlayerFitter::Params params(bool refine, double root_acceleration_sigma = Player
     return p;
 }
 
-void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params)
+void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params, bool same_depth = false)
 {
-    const Player p = makePlayer(6);
+    const Player p = makePlayer(6, 0.03, same_depth);
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
     for (auto _ : state)
     {
@@ -105,6 +107,8 @@ void BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice(benchmark::State& state)
     p.choose_trunk_by_body = false;  // each key-frame's trunk the most upright, not the whole body's choice
     fitPlayer(state, p);
 }
+// The same marks with every unhinted limb joint also marked at its parent's depth (the scene's same_depth).
+void BM_PlayerFitter_Fit_6Keyframes_SameDepth(benchmark::State& state) { fitPlayer(state, params(true), true); }
 void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
 void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
 void BM_PlayerFitter_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitKeyframeCold(state, true); }
@@ -116,6 +120,7 @@ BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterat
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SameDepth)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Cold_NoHints)->Unit(benchmark::kMillisecond);
