@@ -396,13 +396,17 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
     // Limbs 8 % shorter than the table's for the (given) stature, key-frames at 1 px. A bone the user sees at its
     // full length and marks so fixes its own length, and is where a length off the table moves the far end most in
     // depth (+-sqrt(L^2 - l^2)): with the marks the fit must keep those joints at their parent's depth, where
-    // without them the table's longer bones swing the joints out of it.
+    // without them the table's longer bones swing the joints out of it. An accuracy comparison (minutes under the
+    // sanitizers), so the Release suite only; the sanitizers see the same-depth residual in the eval-mocap excerpt
+    // (cmu_jump_excerpt_scores_within_regression_thresholds: its second key-frame has both wrists at their elbows'
+    // depth).
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(41);
     const JointLimits limits;
     std::vector<double> off[2];  // metres: |fitted - true depth difference to the parent| of the marked joints
     int marked = 0;
-    const bool compare = longTests();  // also fit without the marks
-    for (int trial = 0; trial < trials(3, 1); ++trial)
+    for (int trial = 0; trial < 3; ++trial)
     {
         SyntheticPlayer s = makePlayer(rng, 3, 0.0, 0.5, true);
         for (double BodyDimensions::*m : {&BodyDimensions::thigh, &BodyDimensions::shank, &BodyDimensions::upper_arm,
@@ -425,7 +429,7 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
         ScenePlayer unmarked = s.player;
         for (ScenePlayerKeyframe& k : unmarked.keyframes)
             k.same_depth.clear();
-        for (int with = compare ? 0 : 1; with < 2; ++with)
+        for (int with = 0; with < 2; ++with)
         {
             const PlayerFit fit = PlayerFitter::create()->fit(with ? s.player : unmarked, s.cameras);
             for (size_t k = 0; k < fit.keyframes.size(); ++k)
@@ -447,16 +451,13 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
     }
     auto mean = [](const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.0) / v.size(); };
     std::printf("same-depth marks: %d joints, depth to the parent %.1f mm off on average (%.1f mm without the marks), "
-                "%.1f mm at most\n", marked, 1000 * mean(off[1]), compare ? 1000 * mean(off[0]) : -1.0,
+                "%.1f mm at most\n", marked, 1000 * mean(off[1]), 1000 * mean(off[0]),
                 1000 * *std::max_element(off[1].begin(), off[1].end()));
-    // Measured (3 trials): 21 joints, 33 mm off on average (177 mm without the marks), 82 mm at most; the first
-    // trial alone: 8 joints, 33 mm (138 mm). The bound lets a joint 3 cm off its parent's depth either way (where
-    // the truth may be 3 cm off the other way), then gives way like a hint, 2 cm per unit, against the marks.
+    // Measured: 21 joints, 33 mm off on average (177 mm without the marks), 82 mm at most. The bound lets a joint
+    // 3 cm off its parent's depth either way (where the truth may be 3 cm off the other way), then gives way like a
+    // hint, 2 cm per unit, against the marks.
     EXPECT_LT(mean(off[1]), 0.045);
-    if (compare)
-    {
-        EXPECT_LT(mean(off[1]), 0.3 * mean(off[0]));
-    }
+    EXPECT_LT(mean(off[1]), 0.3 * mean(off[0]));
 }
 
 TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
