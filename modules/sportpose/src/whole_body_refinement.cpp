@@ -169,6 +169,8 @@ public:
                 r[row++] = kBehindCamera;
             }
             const int parent = depthHintParent(f);
+            // The joint's and its parent's depth along the joint's line of sight, as the hints are read.
+            auto depthAlongRay = [&](const Vec3d& x) { return rays_[f].dot(x - eye_); };
             if (m.depth_hints[f] != 0 && parent >= 0)
             {
                 // +1: nearer than the point of the joint's line of sight closest to the parent (the solver's
@@ -176,7 +178,7 @@ public:
                 // parent (a bone too short to reach any depth: the ray misses its sphere) satisfies every hint,
                 // and the body fit keeps the bones short: on the 19 clips of doc/accuracy.md 14 % of the hinted
                 // depth signs came out wrong that way, 1.4 % with 2 cm.
-                const double depth = rays_[f].dot(p - eye_), parent_depth = rays_[f].dot(kin.features[parent] - eye_);
+                const double depth = depthAlongRay(p), parent_depth = depthAlongRay(kin.features[parent]);
                 const double wrong_side = m.depth_hints[f] > 0 ? depth - parent_depth : parent_depth - depth;
                 r[row++] = hinge(wrong_side + hint_margin_) / kHintSlack;
             }
@@ -185,8 +187,8 @@ public:
                 // Read as the hints are, along the joint's line of sight: a bone seen at its full length. Where a
                 // bone is nearly across the line of sight a small error in its length moves its far end most in
                 // depth (+-sqrt(L^2 - l^2)); this mark pins both that depth and the length.
-                const double depth = rays_[f].dot(p - eye_), parent_depth = rays_[f].dot(kin.features[parent] - eye_);
-                r[row++] = hinge(std::abs(depth - parent_depth) - same_depth_tolerance_) / kHintSlack;
+                const double gap = depthAlongRay(p) - depthAlongRay(kin.features[parent]);
+                r[row++] = hinge(std::abs(gap) - same_depth_tolerance_) / kHintSlack;
             }
             if (m.contacts[f])
             {
