@@ -15,6 +15,7 @@ add_executable(sportpose_overlay
   overlay_options.cpp
   overlay_painter.cpp
   progress_bar.cpp
+  stderr_capture.cpp
   video_input.cpp
   video_output.cpp
   yuv_canvas.cpp)

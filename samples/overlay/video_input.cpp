@@ -12,6 +12,20 @@ namespace sportpose_overlay {
 
 VideoInput::VideoInput(const std::string& path, int threads) : path_(path)
 {
+    // A constructor that throws runs no destructor: what open() allocated before its error is freed here.
+    try
+    {
+        open(path, threads);
+    }
+    catch (...)
+    {
+        release();
+        throw;
+    }
+}
+
+void VideoInput::open(const std::string& path, int threads)
+{
     format_ = avformat_alloc_context();
     if (!format_)
         throw OverlayError("out of memory");
@@ -77,6 +91,11 @@ VideoInput::VideoInput(const std::string& path, int threads) : path_(path)
 }
 
 VideoInput::~VideoInput()
+{
+    release();
+}
+
+void VideoInput::release()
 {
     av_frame_free(&decoded_);
     sws_freeContext(sws_);

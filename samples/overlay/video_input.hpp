@@ -62,6 +62,8 @@ public:
     const std::string& readError() const { return read_error_; }
 
 private:
+    void open(const std::string& path, int threads);
+    void release();
     bool toYuv420(AVFrame* frame);
     bool truncatedAudio(const AVPacket* packet) const;
 

@@ -5,17 +5,34 @@
 
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 extern "C" {
 #include <libavutil/opt.h>
 }
 
 #include "overlay_error.hpp"
+#include "stderr_capture.hpp"
 
 namespace sportpose_overlay {
 
 VideoOutput::VideoOutput(const std::string& path, const VideoOutputSettings& s)
     : path_(path), temporary_(path + ".tmp-" + std::to_string(::getpid()))
+{
+    // A constructor that throws runs no destructor: what open() allocated, and the temporary file should the
+    // header fail, are removed here.
+    try
+    {
+        open(s);
+    }
+    catch (...)
+    {
+        release();
+        throw;
+    }
+}
+
+void VideoOutput::open(const VideoOutputSettings& s)
 {
     const AVCodec* codec = avcodec_find_encoder_by_name(s.codec.c_str());
     if (!codec || codec->type != AVMEDIA_TYPE_VIDEO)
@@ -51,11 +68,20 @@ VideoOutput::VideoOutput(const std::string& path, const VideoOutputSettings& s)
         throw OverlayError("cannot create an MP4 muxer: " + avErrorText(r));
     if (muxer_->oformat->flags & AVFMT_GLOBALHEADER)
         encoder_->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-    r = avcodec_open2(encoder_, codec, nullptr);
+    std::string library_says;
+    {
+        StderrCapture capture;  // libx264 prints a bad preset's error itself
+        r = avcodec_open2(encoder_, codec, nullptr);
+        if (r < 0)
+            library_says = lastLibraryMessage(capture.take());
+    }
     if (r < 0)
-        throw OverlayError("cannot open the encoder " + s.codec + " (--preset " + s.preset + ", --crf " +
-                           std::to_string(s.crf) + ", " + std::to_string(s.width) + "x" +
-                           std::to_string(s.height) + "): " + avErrorText(r));
+    {
+        std::ostringstream what;
+        what << "cannot open the encoder " << s.codec << " (--preset " << s.preset << ", --crf " << s.crf << ", "
+             << s.width << "x" << s.height << "): " << (library_says.empty() ? avErrorText(r) : library_says);
+        throw OverlayError(what.str());
+    }
 
     video_out_ = avformat_new_stream(muxer_, nullptr);
     if (!video_out_)
@@ -97,6 +123,11 @@ VideoOutput::VideoOutput(const std::string& path, const VideoOutputSettings& s)
 
 VideoOutput::~VideoOutput()
 {
+    release();
+}
+
+void VideoOutput::release()
+{
     if (muxer_ && muxer_->pb)
     {
         avio_closep(&muxer_->pb);
@@ -104,6 +135,7 @@ VideoOutput::~VideoOutput()
             std::remove(temporary_.c_str());
     }
     avformat_free_context(muxer_);
+    muxer_ = nullptr;
     avcodec_free_context(&encoder_);
     av_packet_free(&packet_);
 }

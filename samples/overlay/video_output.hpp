@@ -59,6 +59,8 @@ public:
     long framesWritten() const { return frames_; }
 
 private:
+    void open(const VideoOutputSettings& s);
+    void release();
     void drain(bool flushing);
     void mux(AVPacket* packet);
 

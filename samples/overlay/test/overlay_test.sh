@@ -38,6 +38,8 @@ setup)
     "$FFMPEG" -v error -y -i flat.mp4 -c copy -f mpegts flat.ts || exit 1
     head -c $(( $(wc -c <flat.ts) * 6 / 10 )) flat.ts >truncated.ts
     head -c 4096 flat.mp4 >corrupt.mp4 && head -c 60000 /dev/urandom >>corrupt.mp4
+    # A file libav opens that has no video: the error comes after the demuxer was set up.
+    "$FFMPEG" -v error -y -f lavfi -i sine=frequency=440:duration=1 -c:a aac audio_only.m4a || exit 1
     # A longer clip for the interrupt case, as MPEG-TS fed through a pipe.
     "$FFMPEG" -v error -y -f lavfi -i color=c=0x607080:s=320x240:r=25:d=8 -c:v libx264 -preset veryfast \
         -pix_fmt yuv420p -f mpegts long.ts || exit 1
@@ -77,8 +79,11 @@ sizeMismatchIsAnError)
     ;;
 corruptVideoIsAnError)
     expect_error corrupt_out.mp4 -i corrupt.mp4 -r recon.json
+    # Random bytes: libav may take them for some container with no video stream, or for none at all.
     head -c 2000 /dev/urandom >noise.mp4
     expect_error corrupt_out.mp4 -i noise.mp4 -r recon.json
+    expect_error corrupt_out.mp4 -i audio_only.m4a -r recon.json
+    grep -q 'has no video stream' $case_name.stderr || fail "the message does not say there is no video"
     ;;
 badReconstructionIsAnError)
     expect_error badrecon_out.mp4 -i flat.mp4 -r bad_recon.json
@@ -90,6 +95,10 @@ badUsageIsAnError)
     expect_error usage_out.mp4 -i flat.mp4 -r recon.json --crf lots
     expect_error usage_out.mp4 -i flat.mp4 -r recon.json --codec no_such_codec
     expect_error usage_out.mp4 -i flat.mp4 -r recon.json --bogus
+    # Errors after the encoder and the muxer were set up: nothing may be left behind, nothing leak.
+    expect_error usage_out.mp4 -i flat.mp4 -r recon.json --preset no_such_preset
+    grep -q "invalid preset 'no_such_preset'" $case_name.stderr || fail "the message does not say what x264 said"
+    expect_error no_such_folder/usage_out.mp4 -i flat.mp4 -r recon.json
     "$OVERLAY" --help >$case_name.help 2>&1 || fail "--help exits $?"
     grep -q -- '--preset' $case_name.help || fail "--help does not list --preset"
     ;;
