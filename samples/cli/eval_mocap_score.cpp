@@ -101,6 +101,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     const Vec3d C = ms.camera.position();
     Sums all, key, between;
     std::vector<double> trunk_deg;
+    json keyframe_trunk = json::array(), keyframe_rr = json::array();
     int trunk_flips = 0, planar_flips = 0, missing = 0;
     double bone_truth[9] = {0}, bone_fit[9] = {0};
     int bone_fit_n = 0;
@@ -150,6 +151,8 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
         if (is_key[f])
         {
             trunk_deg.push_back(trunkRotationDeg(p, t));
+            keyframe_trunk.push_back(trunk_deg.back());
+            keyframe_rr.push_back(rr * 1000);
             if (trunk_deg.back() > 30)
                 ++trunk_flips;
             if (trunkPlanarFlip(p, t, normalize(t[FEATURE_PELVIS] - C)))
@@ -160,10 +163,12 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
         }
     }
 
-    json bones = json::object();
+    json bones = json::object(), bone_lengths = json::object();
     double bone_err = 0;
     for (int b = 0; b < 9; ++b)
     {
+        if (bone_fit_n)
+            bone_lengths[kBoneNames[b]] = {bone_fit[b] / bone_fit_n, bone_truth[b]};
         const double e = bone_fit_n ? 100 * std::abs(bone_fit[b] / bone_fit_n - bone_truth[b]) / bone_truth[b]
                                     : std::numeric_limits<double>::quiet_NaN();
         bones[kBoneNames[b]] = nullable(e);
@@ -215,11 +220,15 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["per_joint_rr_mm"] = perJoint(all);
     j["keyframe_per_joint_rr_mm"] = perJoint(key);
     j["bone_error_pct"] = bones;
+    j["bone_length_m"] = bone_lengths;  // [fitted (mean over the key-frames), true (mean over the frames)]
     j["trunk_rotation_error_deg_median"] =
         trunk_deg.empty() ? json() : json(trunk_deg[trunk_deg.size() / 2]);
     j["trunk_rotation_error_deg_max"] = trunk_deg.empty() ? json() : json(trunk_deg.back());
     j["trunk_flip_keyframes"] = trunk_flips;  // key-frames whose trunk is more than 30 degrees off
     j["trunk_planar_flip_keyframes"] = planar_flips;  // of those counted, the planar (IPPE) ambiguity taken wrongly
+    // Each scored key-frame in frame order: where along the clip the errors are.
+    j["keyframe_trunk_rotation_error_deg"] = keyframe_trunk;
+    j["keyframe_rr_mm"] = keyframe_rr;
     j["reprojection_px_mean"] = reproj_n ? json(reproj / reproj_n) : json();
     j["failed_keyframes"] = player.failed_keyframes;
     j["unscored_frames"] = missing;
