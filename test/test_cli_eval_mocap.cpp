@@ -138,6 +138,7 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, kClip}, "two clips"},
         {{"eval-mocap", kClip, "--upright-prior", "90"}, "upright prior of 90 degrees"},
         {{"eval-mocap", kClip, "--motion-prior", "-5"}, "negative motion prior"},
+        {{"eval-mocap", kClip, "--trunk-spike", "180"}, "trunk spike of 180 degrees"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);
@@ -154,6 +155,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_NE(help.out.find("--keyframe-step"), std::string::npos);
     EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
+    EXPECT_NE(help.out.find("--trunk-spike"), std::string::npos);
     const CliRun top = runCli({"--help"});
     EXPECT_NE(top.out.find("eval-mocap"), std::string::npos);
 }

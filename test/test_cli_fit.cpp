@@ -305,6 +305,8 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"upright prior not a number", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "x"}, "upright"},
         {"negative motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "-1"}, "--motion-prior"},
         {"infinite motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "inf"}, "--motion-prior"},
+        {"negative trunk spike", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "-1"}, "--trunk-spike"},
+        {"trunk spike of 180 degrees", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "180"}, "[0, 180)"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -447,7 +449,8 @@ TEST(Sportpose_CliFit, helpDescribesTheCommand)
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
-                             "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "exit codes"})
+                             "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "--trunk-spike",
+                             "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);

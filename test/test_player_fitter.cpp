@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <numeric>
 
+#include <opencv2/sportpose/interpolation.hpp>
 #include <opencv2/sportpose/player_fitter.hpp>
 
 #include "synthetic_players.hpp"
@@ -391,6 +392,69 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
     }
 }
 
+TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
+{
+    // A player who stands leaning away from an elevated camera through five key-frames, moving only the limbs: on
+    // the middle one only the trunk is marked, so neither the trunk's marks nor the limbs tell its planar mirror
+    // image (more upright) from the truth, and it takes the mirror. Its neighbours, fully marked with hints and
+    // contacts, take the truth where the whole body tells them; the middle key-frame then turns away from where
+    // they agree it is, and is solved again with them.
+    std::mt19937 rng(41);
+    const int n_trials = trials(6, 3);
+    int wrong[2] = {0, 0}, middles = 0;
+    for (int trial = 0; trial < n_trials; ++trial)
+    {
+        SyntheticPlayer s = makePlayer(rng, 5, 1.0, 0.3, true);
+        const PinholeCamera camera = s.cameras.cameras[0].camera;
+        for (size_t k = 0; k < s.poses.size(); ++k)
+        {
+            s.poses[k].setRootOrientation(s.poses[0].rootOrientation());
+            s.poses[k].root_position = s.poses[0].root_position;
+            leanAlongTheSight(s.body, camera, -40 * CV_PI / 180, s.poses[k]);
+            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(5 * k), 1.0, 0.03, 0.05, rng);
+        }
+        ScenePlayerKeyframe& middle = s.player.keyframes[2];
+        for (int f : {FEATURE_L_KNEE, FEATURE_R_KNEE, FEATURE_L_ANKLE, FEATURE_R_ANKLE, FEATURE_L_ELBOW, FEATURE_R_ELBOW,
+                      FEATURE_L_WRIST, FEATURE_R_WRIST})
+        {
+            middle.marked[f] = 0;
+            middle.depth_hints[f] = 0;
+            middle.contacts[f] = 0;
+        }
+        std::vector<double> error_deg[2];
+        for (int on = 0; on < 2; ++on)
+        {
+            PlayerFitter::Params params;
+            params.trunk_spike_deg = on ? 40 : 0;
+            params.fit_body = false;  // the true body: the trunk's branch is what is tested
+            const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
+            for (size_t k = 0; k < fit.keyframes.size(); ++k)
+            {
+                ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+                const double angle =
+                    rotationAngle(fit.keyframes[k].pose.rootOrientation(), s.poses[k].rootOrientation()) * 180 / CV_PI;
+                error_deg[on].push_back(angle);
+                if (k == 2)
+                {
+                    wrong[on] += angle > 30;
+                }
+                else if (on)
+                {
+                    EXPECT_NEAR(angle, error_deg[0][k], 1e-9) << "only the spike is solved again";
+                }
+            }
+        }
+        ++middles;
+        std::printf("trial %d: trunk error per key-frame, deg, without / with the repair:", trial);
+        for (size_t k = 0; k < error_deg[0].size(); ++k)
+            std::printf(" %.0f/%.0f", error_deg[0][k], error_deg[1][k]);
+        std::printf("\n");
+    }
+    std::printf("middle key-frame more than 30 deg off: %d of %d with the repair, %d without\n", wrong[1], middles,
+                wrong[0]);
+    EXPECT_LT(wrong[1], wrong[0]);
+}
+
 TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
 {
     // Limbs 8 % shorter than the table's for the (given) stature, key-frames at 1 px. A bone the user sees at its
@@ -466,7 +530,8 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::stature_sigma, &PlayerFitter::Params::given_stature_sigma,
           &PlayerFitter::Params::proportion_sigma, &PlayerFitter::Params::given_stature_trunk_sigma,
-          &PlayerFitter::Params::width_sigma, &PlayerFitter::Params::point_sigma_px})
+          &PlayerFitter::Params::width_sigma, &PlayerFitter::Params::point_sigma_px,
+          &PlayerFitter::Params::trunk_spike_sigma})
         for (double value : {0.0, -0.1})
         {
             PlayerFitter::Params p;
@@ -484,14 +549,24 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     {
         EXPECT_NE(std::string(e.what()).find("given_stature_trunk_sigma"), std::string::npos) << e.what();
     }
-    // The upright prior's scale: 0 turns it off; a right angle or more, or a negative one, is no spread of a tilt.
-    for (double deg : {-1.0, 90.0, 120.0})
+    // The angles, 0 turning each off: the upright prior's scale a right angle or more is no spread of a tilt, the
+    // trunk spike's half a turn no turn away; neither may be negative.
+    const struct
     {
+        double PlayerFitter::Params::*deg;
+        std::vector<double> bad;
+    } angles[] = {{&PlayerFitter::Params::upright_sigma_deg, {-1.0, 90.0, 120.0}},
+                  {&PlayerFitter::Params::trunk_spike_deg, {-1.0, 180.0}}};
+    for (const auto& angle : angles)
+    {
+        for (double deg : angle.bad)
+        {
+            p = PlayerFitter::Params();
+            p.*angle.deg = deg;
+            EXPECT_THROW(PlayerFitter::create(p), cv::Exception) << deg;
+        }
         p = PlayerFitter::Params();
-        p.upright_sigma_deg = deg;
-        EXPECT_THROW(PlayerFitter::create(p), cv::Exception) << deg;
+        p.*angle.deg = 0;
+        EXPECT_NO_THROW(PlayerFitter::create(p));
     }
-    p = PlayerFitter::Params();
-    p.upright_sigma_deg = 0;
-    EXPECT_NO_THROW(PlayerFitter::create(p));
 }

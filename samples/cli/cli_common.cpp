@@ -51,6 +51,14 @@ double uprightPriorDeg(Args& args, const std::string& option)
     return deg;
 }
 
+double trunkSpikeDeg(Args& args, const std::string& option)
+{
+    const double deg = args.numbers(option, 1)[0];
+    if (!(deg >= 0 && deg < 180))
+        throw CliError(option + ": the trunk spike's angle must be in [0, 180) degrees (0 turns the repair off)");
+    return deg;
+}
+
 double motionPriorSigma(Args& args, const std::string& option)
 {
     const double sigma = args.numbers(option, 1)[0];

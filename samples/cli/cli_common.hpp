@@ -49,6 +49,9 @@ double parseNumber(const std::string& text, const std::string& what);
 //! The value of `--upright-prior DEG` (PlayerFitter::Params::upright_sigma_deg), checked to lie in [0, 90).
 double uprightPriorDeg(Args& args, const std::string& option);
 
+//! The value of `--trunk-spike DEG` (PlayerFitter::Params::trunk_spike_deg), checked to lie in [0, 180).
+double trunkSpikeDeg(Args& args, const std::string& option);
+
 //! The value of `--motion-prior M/S2` (PlayerFitter::Params::root_acceleration_sigma), checked to be >= 0.
 double motionPriorSigma(Args& args, const std::string& option);
 

@@ -24,7 +24,7 @@ const char* kUsage =
     "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
     "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
-    "                            [--motion-prior M/S2] [--no-same-depth]\n\n"
+    "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -62,6 +62,8 @@ const char* kUsage =
     "                        as `sportpose fit --upright-prior`)\n"
     "  --motion-prior M/S2   the solver's prior on the root's acceleration between key-frames, m/s^2 (default\n"
     "                        5; 0: off; as `sportpose fit --motion-prior`)\n"
+    "  --trunk-spike DEG     the solver's repair of a key-frame whose trunk turns away from its neighbours'\n"
+    "                        (default 40; 0: off; as `sportpose fit --trunk-spike`)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -71,8 +73,9 @@ const char* kUsage =
     "                         \"focal_error_pct\" (|mean key-frame focal / true - 1|), \"seconds\" (parsing and\n"
     "                         solving the scene), and diagnostics: keyframe_/inbetween_ figures, per-joint\n"
     "                         root-relative errors, errors along and across the line of sight, trunk rotation\n"
-    "                         errors, key-frames off by > 30 degrees and planar trunk flips, focal_px,\n"
-    "                         stature_m, the set-up}\n\n"
+    "                         errors (also per key-frame, with its root-relative error), key-frames off\n"
+    "                         by > 30 degrees and planar trunk flips, fitted and true bone lengths,\n"
+    "                         focal_px, stature_m, the set-up}\n\n"
     "exit codes: 0 success, 2 bad usage or input (also a clip that does not fit in the view), 3 unsolvable\n";
 
 struct Options
@@ -160,6 +163,8 @@ Options parse(Args& args)
             o.params.upright_sigma_deg = uprightPriorDeg(args, a);
         else if (a == "--motion-prior")
             o.params.root_acceleration_sigma = motionPriorSigma(args, a);
+        else if (a == "--trunk-spike")
+            o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -264,6 +269,7 @@ int runEvalMocap(Args& args)
                   {"seed", s.seed},
                   {"upright_prior_deg", o.params.upright_sigma_deg},
                   {"motion_prior_ms2", o.params.root_acceleration_sigma},
+                  {"trunk_spike_deg", o.params.trunk_spike_deg},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

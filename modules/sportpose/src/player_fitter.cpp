@@ -6,6 +6,7 @@
 #include "limb_placement_path.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
+#include "trunk_spikes.hpp"
 #include "whole_body_refinement.hpp"
 
 #include <array>
@@ -216,6 +217,9 @@ public:
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckGE(p.root_acceleration_sigma, 0.0, "PlayerFitter: root_acceleration_sigma must be non-negative");
+        CV_CheckGE(p.trunk_spike_deg, 0.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
+        CV_CheckLT(p.trunk_spike_deg, 180.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
+        CV_CheckGT(p.trunk_spike_sigma, 0.0, "PlayerFitter: trunk_spike_sigma must be positive");
         params_ = p;
     }
 
@@ -270,6 +274,12 @@ public:
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
                          bool fit_body, double fps, int max_iterations = 200) const;
 
+    // A pose as the whole-body refinement left it (feet above the floor as they will be levelled) made final in @p f:
+    // the feet levelled within the ankles' limits, the limbs of a foot that still dips re-solved, the marks scored.
+    // False when a joint ends up behind the camera or the fit is not finite. @p floor_ik: made at first need.
+    bool finishRefinedPose(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                           PlayerKeyframeFit& f, Ptr<ConstrainedIKSkeleton>& floor_ik) const;
+
     // The priors of a player's body fits: its given stature, or the typical one.
     StaturePrior staturePrior(const ScenePlayer& player) const
     {
@@ -294,6 +304,13 @@ public:
     void chooseRootsOverTime(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
                              const BodyDimensions& body, std::vector<PlayerKeyframeFit>& fits,
                              std::vector<KeyframeChoices>& choices) const;
+
+    // After the whole-body refinement, each key-frame whose trunk turns away from where its neighbours agree it is
+    // (detail::findTrunkSpikes()) solved again from each trunk branch and from its neighbours' trunk, refined alone
+    // on the fitted body, keeping the least cost plus the distance from its neighbours' trunk
+    // (Params::trunk_spike_deg, trunk_spike_sigma).
+    void repairTrunkSpikes(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras, PlayerFit& out,
+                           const StaturePrior& prior) const;
 
 private:
     // The body's scale and the trunk's depth trade off, and root choices made at a wrong scale can trap the LM: a
@@ -667,6 +684,35 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     return o;
 }
 
+bool PlayerFitterImpl::finishRefinedPose(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                         const BodyDimensions& body, PlayerKeyframeFit& f,
+                                         Ptr<ConstrainedIKSkeleton>& floor_ik) const
+{
+    // Each foot level within its ankle's limits, as the refinement held it above the floor.
+    f.pose = limits_.project(levelFeet(body, f.pose));
+    // The floor is a stiff penalty in the refinement, and a foot that cannot be level within its ankle's limits
+    // may still dip: the IK's floor step re-solves only the limbs through the floor.
+    double lowest = 0;
+    for (const Vec3d& p : forwardKinematics(body, f.pose).floor_points)
+        lowest = std::min(lowest, p[2]);
+    if (lowest < 0)
+    {
+        if (!floor_ik)
+            floor_ik = ConstrainedIKSkeleton::create(body, limits_);
+        f.pose = floor_ik->enforceConstraints(f.pose);
+    }
+    f.features = posingFeatures(body, f.pose);
+    try
+    {
+        scoreReprojection(kf, camera, f);
+    }
+    catch (const cv::Exception&)
+    {
+        return false;
+    }
+    return f.ok;
+}
+
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
                                        BodyDimensions& body, const StaturePrior& prior, bool fit_body,
@@ -702,30 +748,9 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     for (size_t i = 0; i < refined.size(); ++i)
     {
         PlayerKeyframeFit& f = new_fits[index[i]];
-        // Each foot level within its ankle's limits, as the refinement held it above the floor.
-        f.pose = limits_.project(levelFeet(new_body, refined[i].pose));
-        // The floor is a stiff penalty in the refinement, and a foot that cannot be level within its ankle's limits
-        // may still dip: the IK's floor step re-solves only the limbs through the floor.
-        double lowest = 0;
-        for (const Vec3d& p : forwardKinematics(new_body, f.pose).floor_points)
-            lowest = std::min(lowest, p[2]);
-        if (lowest < 0)
-        {
-            if (!floor_ik)
-                floor_ik = ConstrainedIKSkeleton::create(new_body, limits_);
-            f.pose = floor_ik->enforceConstraints(f.pose);
-        }
-        f.features = posingFeatures(new_body, f.pose);
-        try
-        {
-            scoreReprojection(*kfs[index[i]], cameras[index[i]], f);
-        }
-        catch (const cv::Exception&)
-        {
+        f.pose = refined[i].pose;
+        if (!finishRefinedPose(*kfs[index[i]], cameras[index[i]], new_body, f, floor_ik))
             return;  // a joint behind the camera: keep the sequential fit
-        }
-        if (!f.ok)
-            return;
     }
     fits = new_fits;
     body = new_body;
@@ -1000,6 +1025,107 @@ void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std:
     }
 }
 
+void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                         PlayerFit& out, const StaturePrior& prior) const
+{
+    if (!params_.refine_whole_body || !(params_.trunk_spike_deg > 0))
+        return;
+    std::vector<size_t> order;
+    for (size_t k = 0; k < out.keyframes.size(); ++k)
+        if (out.keyframes[k].ok)
+            order.push_back(k);
+    std::sort(order.begin(), order.end(),
+              [&](size_t a, size_t b) { return player.keyframes[a].frame < player.keyframes[b].frame; });
+    std::vector<std::vector<Vec3d> > features;
+    std::vector<int> frames;
+    for (size_t k : order)
+    {
+        features.push_back(out.keyframes[k].features);
+        frames.push_back(player.keyframes[k].frame);
+    }
+    const std::vector<detail::TrunkSpike> spikes =
+        detail::findTrunkSpikes(features, frames, params_.trunk_spike_deg * CV_PI / 180);
+    // As many iterations as the branch choice gives a key-frame alone (chooseTrunkBranches), on the fitted body,
+    // already standing on its contacts.
+    detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, 60);
+    alone_options.start_on_contacts = false;
+    const BodyDimensions& body = out.body;
+    auto refinedAlone = [&](size_t k, BodyPose& pose) {
+        std::vector<detail::WholeBodyKeyframe> alone(1);
+        alone[0].marks = &player.keyframes[k];
+        alone[0].camera = cameras[k];
+        alone[0].pose = pose;
+        BodyDimensions held = body;
+        const double cost = detail::refineWholeBody(alone, held, limits_, alone_options).final_cost;
+        pose = alone[0].pose;
+        return cost;
+    };
+    Ptr<ConstrainedIKSkeleton> floor_ik;
+    for (const detail::TrunkSpike& spike : spikes)
+    {
+        // Each spike is judged against its neighbours as the refinement left them (features[]), repaired or not.
+        const size_t k = order[spike.at];
+        const ScenePlayerKeyframe& kf = player.keyframes[k];
+        auto total = [&](BodyPose& pose) {
+            const double cost = refinedAlone(k, pose);
+            return cost + detail::trunkSpikePrior(posingFeatures(body, pose), features[spike.before],
+                                                  features[spike.after], spike.t, params_.trunk_spike_sigma);
+        };
+        // The starts: each branch of the trunk's planar ambiguity, and the trunk turned to its neighbours'.
+        std::vector<TrunkFit> starts;
+        try
+        {
+            starts = trunk_->fitCandidates(cameras[k], kf.keypoints, kf.marked, body);
+        }
+        catch (const cv::Exception&)
+        {
+        }
+        const BodyPose& own = out.keyframes[k].pose;
+        TrunkFit turned;
+        Matx33d world_R_expected, world_R_own, world_R_pelvis;
+        Rodrigues(rvecFromQuaternion(spike.expected), world_R_expected);
+        Rodrigues(rvecFromQuaternion(detail::trunkFrame(features[spike.at])), world_R_own);
+        Rodrigues(rvecFromQuaternion(own.rootOrientation()), world_R_pelvis);
+        turned.world_R_pelvis = world_R_expected * world_R_own.t() * world_R_pelvis;
+        turned.world_t_pelvis = own.root_position;
+        starts.push_back(turned);
+        double best_cost;
+        try
+        {
+            BodyPose pose = own;
+            best_cost = total(pose);
+        }
+        catch (const cv::Exception&)
+        {
+            continue;  // the key-frame alone cannot be refined: leave it
+        }
+        PlayerKeyframeFit best;
+        for (const TrunkFit& start : starts)
+        {
+            KeyframeChoices chosen;
+            PlayerKeyframeFit f = solveKeyframe(kf, cameras[k], body, own, nullptr, &chosen, &start);
+            if (!f.ok)
+                continue;
+            double cost;
+            try
+            {
+                cost = total(f.pose);
+            }
+            catch (const cv::Exception&)
+            {
+                continue;  // a joint behind the camera: not this start
+            }
+            if (cost < best_cost && finishRefinedPose(kf, cameras[k], body, f, floor_ik))
+            {
+                best_cost = cost;
+                best = f;
+            }
+        }
+        if (best.ok)
+            out.keyframes[k] = best;
+    }
+}
+
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     CV_Assert(!cameras.cameras.empty());
@@ -1105,6 +1231,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
         refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body, cameras.fps);
+        repairTrunkSpikes(player, kf_cameras, out, prior);
     }
     return out;
 }

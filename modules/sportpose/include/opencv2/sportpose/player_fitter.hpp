@@ -128,6 +128,25 @@ public:
         rr-MPJPE from 77.2 to 76.0 mm (means of three seeds; doc/accuracy.md, session 8). A steady motion costs
         nothing, however unevenly the key-frames are spaced; a jump's 9.8 m/s^2 costs two sigmas. 0 turns it off. */
         CV_PROP_RW double root_acceleration_sigma = 5.0;
+        /** Last, a key-frame whose trunk (hips, shoulders) turns more than this many degrees away from where the
+        key-frames on either side agree it is, and farther than they are from each other (a turn away and back
+        within two key-frame steps while its neighbours nearly agree), is solved again: from each branch of its
+        trunk's planar ambiguity and from its neighbours' trunk, each refined alone on the fitted body, keeping the
+        least whole-body cost plus the distance of its trunk from its neighbours' (`trunk_spike_sigma`), its own
+        pose included. Where both mirror images explain the marks about equally, the whole sequence tells which
+        one the player was in; a steady turn, however fast, is no spike. On the motion-capture evaluation (19
+        clips) 40 took the rr-MPJPE from 63.3 to 62.1 mm and the key-frames' from 59.9 to 58.7 mm (means of three
+        seeds; seed 1: 65.3 to 62.5, four clips 2-18 mm better, none worse; 30 and 50 did the same;
+        doc/accuracy.md, session 12). 0 turns it off (a player who really twists and back within two key-frame
+        steps). */
+        CV_PROP_RW double trunk_spike_deg = 40.0;
+        /** Metres: the spread of a repaired key-frame's head, hips and shoulders (relative to its pelvis) about the
+        interpolation of its neighbours' (`trunk_spike_deg`). The shoulders and head count, so that a pelvis turned
+        back by a spine bent the other way is no cheaper (with the turn of the trunk frame alone as the prior, 20
+        degrees, the Bandai walk's spike came back with its head 27 cm off: 68 to 143 mm on that key-frame). 0.07
+        gave 62.3 mm against 62.5 on seed 1 (one more clip repaired, its pelvis 8 cm farther off) and the same as
+        0.10 on seeds 2 and 3; 0.15 gave 62.6 on seed 1. */
+        CV_PROP_RW double trunk_spike_sigma = 0.10;
     };
 
     /** @brief Creates a fitter.
