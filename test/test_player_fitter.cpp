@@ -452,6 +452,8 @@ TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
     }
     std::printf("middle key-frame more than 30 deg off: %d of %d with the repair, %d without\n", wrong[1], middles,
                 wrong[0]);
+    // Measured: 2 of 6 with the repair, 6 of 6 without (the first three trials: 1 of 3, 3 of 3); the two left are
+    // trials whose neighbours took the mirror image too.
     EXPECT_LT(wrong[1], wrong[0]);
 }
 

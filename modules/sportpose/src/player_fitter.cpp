@@ -1043,8 +1043,6 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         features.push_back(out.keyframes[k].features);
         frames.push_back(player.keyframes[k].frame);
     }
-    const std::vector<detail::TrunkSpike> spikes =
-        detail::findTrunkSpikes(features, frames, params_.trunk_spike_deg * CV_PI / 180);
     // As many iterations as the branch choice gives a key-frame alone (chooseTrunkBranches), on the fitted body,
     // already standing on its contacts.
     detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, 60);
@@ -1061,9 +1059,22 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         return cost;
     };
     Ptr<ConstrainedIKSkeleton> floor_ik;
-    for (const detail::TrunkSpike& spike : spikes)
+    // The worst spike first, and the rest found again after each repair: while a spike stands, a neighbour of it can
+    // look like one too (motion capture, martial_04: the key-frame before a 57-degree spike was drawn towards it,
+    // 31 to 57 degrees off). Each key-frame is tried once.
+    std::vector<uchar> tried(order.size(), 0);
+    for (;;)
     {
-        // Each spike is judged against its neighbours as the refinement left them (features[]), repaired or not.
+        const std::vector<detail::TrunkSpike> spikes =
+            detail::findTrunkSpikes(features, frames, params_.trunk_spike_deg * CV_PI / 180);
+        const detail::TrunkSpike* worst = nullptr;
+        for (const detail::TrunkSpike& s : spikes)
+            if (!tried[s.at] && (!worst || s.deviation > worst->deviation))
+                worst = &s;
+        if (!worst)
+            break;
+        const detail::TrunkSpike spike = *worst;
+        tried[spike.at] = 1;
         const size_t k = order[spike.at];
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         auto total = [&](BodyPose& pose) {
@@ -1122,7 +1133,10 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
             }
         }
         if (best.ok)
+        {
             out.keyframes[k] = best;
+            features[spike.at] = best.features;
+        }
     }
 }
 

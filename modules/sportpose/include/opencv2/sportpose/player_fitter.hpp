@@ -135,8 +135,8 @@ public:
         least whole-body cost plus the distance of its trunk from its neighbours' (`trunk_spike_sigma`), its own
         pose included. Where both mirror images explain the marks about equally, the whole sequence tells which
         one the player was in; a steady turn, however fast, is no spike. On the motion-capture evaluation (19
-        clips) 40 took the rr-MPJPE from 63.3 to 62.1 mm and the key-frames' from 59.9 to 58.7 mm (means of three
-        seeds; seed 1: 65.3 to 62.5, four clips 2-18 mm better, none worse; 30 and 50 did the same;
+        clips) 40 took the rr-MPJPE from 63.3 to 61.5 mm and the key-frames' from 59.9 to 58.0 mm (means of three
+        seeds; 10 clip runs of 57 better by 2-21 mm, 2 worse by 1-2 mm; on seed 1, 30 and 50 did the same as 40;
         doc/accuracy.md, session 12). 0 turns it off (a player who really twists and back within two key-frame
         steps). */
         CV_PROP_RW double trunk_spike_deg = 40.0;
