@@ -274,6 +274,11 @@ public:
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
                          bool fit_body, double fps, int max_iterations = 200) const;
 
+    // Key-frame @p kf refined alone by the whole-body refinement with @p body held (@p options: fit_body off), from
+    // and into @p pose; returns the refinement's final cost. Throws as detail::refineWholeBody() does.
+    double refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                        const detail::WholeBodyOptions& options, BodyPose& pose) const;
+
     // A pose as the whole-body refinement left it (feet above the floor as they will be levelled) made final in @p f:
     // the feet levelled within the ankles' limits, the limbs of a foot that still dips re-solved, the marks scored.
     // False when a joint ends up behind the camera or the fit is not finite. @p floor_ik: made at first need.
@@ -684,6 +689,20 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     return o;
 }
 
+double PlayerFitterImpl::refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                      const BodyDimensions& body, const detail::WholeBodyOptions& options,
+                                      BodyPose& pose) const
+{
+    std::vector<detail::WholeBodyKeyframe> alone(1);
+    alone[0].marks = &kf;
+    alone[0].camera = camera;
+    alone[0].pose = pose;
+    BodyDimensions held = body;
+    const double cost = detail::refineWholeBody(alone, held, limits_, options).final_cost;
+    pose = alone[0].pose;
+    return cost;
+}
+
 bool PlayerFitterImpl::finishRefinedPose(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                          const BodyDimensions& body, PlayerKeyframeFit& f,
                                          Ptr<ConstrainedIKSkeleton>& floor_ik) const
@@ -948,16 +967,11 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
                        : solveKeyframe(kf, cameras[k], body, fits[k].pose, nullptr, &chosen, &candidates[c]);
             if (!f.ok)
                 continue;
-            std::vector<detail::WholeBodyKeyframe> alone(1);
-            alone[0].marks = &kf;
-            alone[0].camera = cameras[k];
-            alone[0].pose = f.pose;
-            BodyDimensions held = body;
             double cost = std::numeric_limits<double>::infinity();
             try
             {
-                cost = detail::refineWholeBody(alone, held, limits_, wholeBodyOptions(prior, false, 0, iterations))
-                           .final_cost;
+                BodyPose refined = f.pose;
+                cost = refinedAlone(kf, cameras[k], body, wholeBodyOptions(prior, false, 0, iterations), refined);
             }
             catch (const cv::Exception&)
             {
@@ -1048,16 +1062,6 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
     detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, 60);
     alone_options.start_on_contacts = false;
     const BodyDimensions& body = out.body;
-    auto refinedAlone = [&](size_t k, BodyPose& pose) {
-        std::vector<detail::WholeBodyKeyframe> alone(1);
-        alone[0].marks = &player.keyframes[k];
-        alone[0].camera = cameras[k];
-        alone[0].pose = pose;
-        BodyDimensions held = body;
-        const double cost = detail::refineWholeBody(alone, held, limits_, alone_options).final_cost;
-        pose = alone[0].pose;
-        return cost;
-    };
     Ptr<ConstrainedIKSkeleton> floor_ik;
     // The worst spike first, and the rest found again after each repair: while a spike stands, a neighbour of it can
     // look like one too (motion capture, martial_04: the key-frame before a 57-degree spike was drawn towards it,
@@ -1078,7 +1082,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         const size_t k = order[spike.at];
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         auto total = [&](BodyPose& pose) {
-            const double cost = refinedAlone(k, pose);
+            const double cost = refinedAlone(kf, cameras[k], body, alone_options, pose);
             return cost + detail::trunkSpikePrior(posingFeatures(body, pose), features[spike.before],
                                                   features[spike.after], spike.t, params_.trunk_spike_sigma);
         };
@@ -1090,6 +1094,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         }
         catch (const cv::Exception&)
         {
+            // no branch from the trunk's marks alone: the neighbours' trunk is still a start
         }
         const BodyPose& own = out.keyframes[k].pose;
         TrunkFit turned;
