@@ -43,20 +43,28 @@ std::string Args::value(const std::string& option)
     return next();
 }
 
-double uprightPriorDeg(Args& args, const std::string& option)
+namespace {
+
+// An angle option in [0, upper) degrees, 0 turning off what it sets; `what` names it in the error.
+double degreesBelow(Args& args, const std::string& option, int upper, const std::string& what)
 {
     const double deg = args.numbers(option, 1)[0];
-    if (!(deg >= 0 && deg < 90))
-        throw CliError(option + ": the upright prior's scale must be in [0, 90) degrees (0 turns it off)");
+    if (!(deg >= 0 && deg < upper))
+        throw CliError(option + ": " + what + " must be in [0, " + std::to_string(upper) +
+                       ") degrees (0 turns it off)");
     return deg;
+}
+
+}  // namespace
+
+double uprightPriorDeg(Args& args, const std::string& option)
+{
+    return degreesBelow(args, option, 90, "the upright prior's scale");
 }
 
 double trunkSpikeDeg(Args& args, const std::string& option)
 {
-    const double deg = args.numbers(option, 1)[0];
-    if (!(deg >= 0 && deg < 180))
-        throw CliError(option + ": the trunk spike's angle must be in [0, 180) degrees (0 turns the repair off)");
-    return deg;
+    return degreesBelow(args, option, 180, "the trunk spike's angle");
 }
 
 double motionPriorSigma(Args& args, const std::string& option)

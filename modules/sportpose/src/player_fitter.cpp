@@ -1069,8 +1069,15 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
     std::vector<uchar> tried(order.size(), 0);
     for (;;)
     {
-        const std::vector<detail::TrunkSpike> spikes =
-            detail::findTrunkSpikes(features, frames, params_.trunk_spike_deg * CV_PI / 180);
+        std::vector<detail::TrunkSpike> spikes;
+        try
+        {
+            spikes = detail::findTrunkSpikes(features, frames, params_.trunk_spike_deg * CV_PI / 180);
+        }
+        catch (const cv::Exception&)
+        {
+            return;  // a trunk without a frame (hips and shoulders in a line): the refinement's fit stands
+        }
         const detail::TrunkSpike* worst = nullptr;
         for (const detail::TrunkSpike& s : spikes)
             if (!tried[s.at] && (!worst || s.deviation > worst->deviation))
