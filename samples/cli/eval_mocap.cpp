@@ -74,8 +74,9 @@ const char* kUsage =
     "                         solving the scene), and diagnostics: keyframe_/inbetween_ figures, per-joint\n"
     "                         root-relative errors, errors along and across the line of sight, trunk rotation\n"
     "                         errors (also per key-frame, with its root-relative error), key-frames off\n"
-    "                         by > 30 degrees and planar trunk flips, fitted and true bone lengths,\n"
-    "                         focal_px, stature_m, the set-up}\n\n"
+    "                         by > 30 degrees and planar trunk flips, fitted and true bone lengths and\n"
+    "                         trunk spans (pelvis to head, to the shoulders, shoulder width), focal_px,\n"
+    "                         stature_m, the set-up}\n\n"
     "exit codes: 0 success, 2 bad usage or input (also a clip that does not fit in the view), 3 unsolvable\n";
 
 struct Options

@@ -84,6 +84,21 @@ const int kBones[][2] = {{FEATURE_L_HIP, FEATURE_L_KNEE},       {FEATURE_R_HIP, 
 const char* kBoneNames[] = {"l_thigh", "r_thigh", "l_shank", "r_shank", "l_upper_arm", "r_upper_arm",
                             "l_forearm", "r_forearm", "pelvis_width"};
 
+/* The trunk's dimensions, which no bone of the score spans: a head error that is a wrong trunk height rather than
+   a wrong trunk rotation shows here. */
+const int kTrunkSpans = 3;
+const char* kTrunkSpanNames[] = {"pelvis_to_head", "pelvis_to_shoulders", "shoulder_width"};
+double trunkSpan(const std::vector<Vec3d>& p, int span)
+{
+    const Vec3d shoulders = 0.5 * (p[FEATURE_L_SHOULDER] + p[FEATURE_R_SHOULDER]);
+    switch (span)
+    {
+    case 0: return norm(p[FEATURE_HEAD] - p[FEATURE_PELVIS]);
+    case 1: return norm(shoulders - p[FEATURE_PELVIS]);
+    default: return norm(p[FEATURE_L_SHOULDER] - p[FEATURE_R_SHOULDER]);
+    }
+}
+
 }  // namespace
 
 json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
@@ -104,12 +119,15 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     json keyframe_trunk = json::array(), keyframe_rr = json::array();
     int trunk_flips = 0, planar_flips = 0, missing = 0;
     double bone_truth[9] = {0}, bone_fit[9] = {0};
+    double trunk_truth[kTrunkSpans] = {0}, trunk_fit[kTrunkSpans] = {0};
     int bone_fit_n = 0;
     for (size_t f = 0; f < ms.truth.size(); ++f)
     {
         const std::vector<Vec3d>& t = ms.truth[f];
         for (int b = 0; b < 9; ++b)
             bone_truth[b] += norm(t[kBones[b][0]] - t[kBones[b][1]]) / ms.truth.size();
+        for (int s = 0; s < kTrunkSpans; ++s)
+            trunk_truth[s] += trunkSpan(t, s) / ms.truth.size();
         const auto it = by_frame.find((int)f);
         if (it == by_frame.end())
         {
@@ -159,11 +177,15 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
                 ++planar_flips;
             for (int b = 0; b < 9; ++b)
                 bone_fit[b] += norm(p[kBones[b][0]] - p[kBones[b][1]]);
+            for (int s = 0; s < kTrunkSpans; ++s)
+                trunk_fit[s] += trunkSpan(p, s);
             ++bone_fit_n;
         }
     }
 
-    json bones = json::object(), bone_lengths = json::object();
+    json bones = json::object(), bone_lengths = json::object(), trunk_lengths = json::object();
+    for (int s = 0; s < kTrunkSpans && bone_fit_n; ++s)
+        trunk_lengths[kTrunkSpanNames[s]] = {trunk_fit[s] / bone_fit_n, trunk_truth[s]};
     double bone_err = 0;
     for (int b = 0; b < 9; ++b)
     {
@@ -221,6 +243,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["keyframe_per_joint_rr_mm"] = perJoint(key);
     j["bone_error_pct"] = bones;
     j["bone_length_m"] = bone_lengths;  // [fitted (mean over the key-frames), true (mean over the frames)]
+    j["trunk_length_m"] = trunk_lengths;  // the same for the trunk's spans
     j["trunk_rotation_error_deg_median"] =
         trunk_deg.empty() ? json() : json(trunk_deg[trunk_deg.size() / 2]);
     j["trunk_rotation_error_deg_max"] = trunk_deg.empty() ? json() : json(trunk_deg.back());
