@@ -125,9 +125,12 @@ TEST(Sportpose_PlayerFitter, noiseKeepsStatisticsBounded)
     };
     std::printf("player fit at 1 px: median root-relative joint error %.1f mm, median reprojection %.2f px, "
                 "median bone error %.1f %%\n", median(joint_mm), median(reprojection), median(bone_pct));
+    // Measured: 64.9 mm, 0.47 px, 10.5 %. These bodies are the table's, so the priors are exactly right for them:
+    // the trunk's lengths held at 12 % instead of 8 % (Params::trunk_sigma, for real trunks that are not the
+    // table's) cost the limbs a little here (9.3 % at 8 %) while the joints came out better (76.8 mm at 8 %).
     EXPECT_LT(median(joint_mm), 80.0);
     EXPECT_LT(median(reprojection), 2.0);
-    EXPECT_LT(median(bone_pct), 10.0);
+    EXPECT_LT(median(bone_pct), 12.0);
 }
 
 TEST(Sportpose_PlayerFitter, onePhotoWithoutStature)
@@ -526,12 +529,91 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
     EXPECT_LT(mean(off[1]), 0.3 * mean(off[0]));
 }
 
+// A crouch on flat feet: the pelvis tilted forwards by `tilt`, the thighs `thigh` forwards of the vertical, the shanks
+// leaning `lean` forwards over feet flat on the floor (the ankles dorsiflexed by `lean`), standing on the floor.
+static BodyPose crouch(const BodyDimensions& body, const JointLimits& limits, double tilt, double thigh, double lean,
+                       double heading)
+{
+    BodyPose pose = BodyPose::rest(body);
+    pose.setRootOrientation(quaternionProduct(axisAngleQuaternion(Vec3d(0, 0, 1), heading),
+                                              axisAngleQuaternion(Vec3d(1, 0, 0), -tilt)));
+    for (int side = 0; side < 2; ++side)
+    {
+        const int hip = side ? JOINT_R_HIP : JOINT_L_HIP, knee = side ? JOINT_R_KNEE : JOINT_L_KNEE;
+        const int ankle = side ? JOINT_R_ANKLE : JOINT_L_ANKLE;
+        pose.setRotation(hip, axisAngleQuaternion(Vec3d(1, 0, 0), thigh + tilt));
+        pose.setRotation(knee, axisAngleQuaternion(Vec3d(-1, 0, 0), thigh + lean));
+        pose.setRotation(ankle, axisAngleQuaternion(Vec3d(1, 0, 0), lean));
+        pose.setRotation(side ? JOINT_R_SHOULDER : JOINT_L_SHOULDER, axisAngleQuaternion(Vec3d(1, 0, 0), thigh));
+    }
+    pose = limits.project(pose);
+    standOnFloor(body, pose);
+    return pose;
+}
+
+TEST(Sportpose_PlayerFitter, crouchKeepsItsShanksLeaningOverFlatFeet)
+{
+    // A player crouching to jump, shanks leaning 32-40 degrees over flat feet (marked on the floor), shanks 12 %
+    // longer than the table's (as CMU subject 13's are). With the ankle's dorsiflexion held at its unloaded 20
+    // degrees (AAOS) a flat foot under such a shank dips its toe through the floor: the fit stands the shank up
+    // and makes it shorter to meet the same marks, and the ankle lands in the wrong depth. The weight-bearing
+    // range the limits give (40) lets the shank lean as it does.
+    std::mt19937 rng(57);
+    const double deg = CV_PI / 180;
+    const JointLimits loaded;
+    JointLimits unloaded;
+    for (int ankle : {JOINT_L_ANKLE, JOINT_R_ANKLE})
+        unloaded.joints[ankle].swing1[1] = 20 * deg;
+    BodyDimensions body(uniform(rng, 1.65, 1.85));
+    body.shank *= 1.12;
+    SyntheticPlayer s;
+    s.body = body;
+    s.player.id = "p";
+    s.player.stature = body.stature();
+    const double heading = uniform(rng, -CV_PI, CV_PI);
+    PinholeCamera camera;
+    for (int k = 0; k < 3; ++k)
+    {
+        s.poses.push_back(crouch(body, loaded, uniform(rng, 20, 35) * deg, uniform(rng, 50, 65) * deg,
+                                 uniform(rng, 32, 40) * deg, heading));
+        if (k == 0)
+            camera = cameraOnPlayer(s.poses[0].root_position, body.stature(), 250, rng);
+        s.player.keyframes.push_back(markPlayer(body, s.poses[k], camera, 5 * k, 1.0, 0.03, 0.01, rng));
+        ASSERT_EQ(s.player.keyframes[k].contacts[FEATURE_L_ANKLE], 1) << "the feet are flat on the floor";
+    }
+    KeyframeCamera kc;
+    kc.camera = camera;
+    s.cameras.cameras.push_back(kc);
+    double shank_error[2], ankle_error[2];
+    for (int weight = 0; weight < 2; ++weight)
+    {
+        const PlayerFit fit = PlayerFitter::create(PlayerFitter::Params(), weight ? loaded : unloaded)
+                                  ->fit(s.player, s.cameras);
+        shank_error[weight] = 100 * std::abs(fit.body.shank / body.shank - 1);
+        ankle_error[weight] = 0;
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            const std::vector<Vec3d> truth = posingFeatures(body, s.poses[k]);
+            const std::vector<Vec3d>& x = fit.keyframes[k].features;
+            for (int f : {FEATURE_L_ANKLE, FEATURE_R_ANKLE})
+                ankle_error[weight] += norm((x[f] - x[FEATURE_PELVIS]) - (truth[f] - truth[FEATURE_PELVIS])) / 6;
+        }
+    }
+    std::printf("crouch: shank length %.1f %% off, ankles %.0f mm off (pelvis-relative); dorsiflexion held at 20 "
+                "degrees: %.1f %%, %.0f mm\n", shank_error[1], 1000 * ankle_error[1], shank_error[0],
+                1000 * ankle_error[0]);
+    EXPECT_LT(shank_error[1], 0.5 * shank_error[0]);
+    EXPECT_LT(ankle_error[1], 0.5 * ankle_error[0]);
+}
+
 TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
 {
     // Every spread divides a residual: zero or a negative value is bad input, named in the error.
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::stature_sigma, &PlayerFitter::Params::given_stature_sigma,
           &PlayerFitter::Params::proportion_sigma, &PlayerFitter::Params::given_stature_trunk_sigma,
+          &PlayerFitter::Params::trunk_sigma,
           &PlayerFitter::Params::width_sigma, &PlayerFitter::Params::point_sigma_px,
           &PlayerFitter::Params::trunk_spike_sigma})
         for (double value : {0.0, -0.1})

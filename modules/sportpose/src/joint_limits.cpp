@@ -297,7 +297,11 @@ JointLimits::JointLimits() : joints(JOINT_COUNT)
     // Left knee: flexion about -X brings the shank backwards.
     joints[JOINT_L_KNEE] = JointLimit::hinge(-X, Vec2d(0, deg(150)));
     // Left ankle, foot along +Y. e1 = X: + dorsiflexion; e2 = -Z: + adduction; twist about +Y: + eversion.
-    joints[JOINT_L_ANKLE] = ballDeg(Y, X, -50, 20, -10, 20, -35, 15);
+    // Dorsiflexion 40: a player's weight bends the ankle twice as far as the AAOS's unloaded 20 (a crouch, a
+    // take-off or a landing with the shank leaning 35-45 degrees over a flat foot; doc/skeleton.md). At 20 the foot of
+    // such a shank had to dip its toe through the floor, so the fit stood the shank up and shortened it instead
+    // (eval-mocap, CMU 13 jumps: shanks 20 % short, ankles 18 cm off).
+    joints[JOINT_L_ANKLE] = ballDeg(Y, X, -50, 40, -10, 20, -35, 15);
     const int left[] = {JOINT_L_CLAVICLE, JOINT_L_SHOULDER, JOINT_L_ELBOW, JOINT_L_WRIST,
                         JOINT_L_HIP, JOINT_L_KNEE, JOINT_L_ANKLE};
     const int right[] = {JOINT_R_CLAVICLE, JOINT_R_SHOULDER, JOINT_R_ELBOW, JOINT_R_WRIST,

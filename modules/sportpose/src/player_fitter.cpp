@@ -36,7 +36,6 @@ const std::array<LimbSpec, 4> kLimbs = {{
     {FEATURE_R_SHOULDER, FEATURE_R_ELBOW, FEATURE_R_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
 }};
 
-// Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
 // A key-frame that could not be solved: why, and nothing half-solved left in it.
 void markFailed(const cv::Exception& e, PlayerKeyframeFit& out)
 {
@@ -84,9 +83,18 @@ BodyPose levelFeet(const BodyDimensions& body, const BodyPose& pose)
     return level;
 }
 
+// Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
 double contactHeight(int feature, const BodyDimensions& body)
 {
     return (feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE) ? body.ankle_height : 0.05;
+}
+
+bool hasFloorContact(const ScenePlayer& player)
+{
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+        if (std::count(kf.contacts.begin(), kf.contacts.end(), 1) > 0)
+            return true;
+    return false;
 }
 
 // Which ray-sphere root each limb joint took (0 nearer, 1 farther), and the trunk's branch: fixed while the body
@@ -209,6 +217,7 @@ public:
         CV_CheckGT(p.given_stature_sigma, 0.0, "PlayerFitter: given_stature_sigma must be positive");
         CV_CheckGT(p.proportion_sigma, 0.0, "PlayerFitter: proportion_sigma must be positive");
         CV_CheckGT(p.given_stature_trunk_sigma, 0.0, "PlayerFitter: given_stature_trunk_sigma must be positive");
+        CV_CheckGT(p.trunk_sigma, 0.0, "PlayerFitter: trunk_sigma must be positive");
         CV_CheckGT(p.width_sigma, 0.0, "PlayerFitter: width_sigma must be positive");
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
@@ -290,7 +299,11 @@ public:
     {
         if (player.stature > 0)
             return {player.stature, params_.given_stature_sigma, params_.given_stature_trunk_sigma, true};
-        return {params_.stature_prior, params_.stature_sigma, params_.proportion_sigma, false};
+        // A floor contact pins the player's depth, and so the trunk's size in metres; without one the trunk's size is
+        // what sets the scale, and is held as the limbs are (eval-mocap automatic mode, seed 1: rr-MPJPE 128.5 mm at
+        // proportion_sigma, 138.6 mm at trunk_sigma).
+        return {params_.stature_prior, params_.stature_sigma,
+                hasFloorContact(player) ? params_.trunk_sigma : params_.proportion_sigma, false};
     }
 
     // Where the image does not tell the trunk's planar branches apart, each solved key-frame takes the branch on
@@ -1157,10 +1170,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     CV_Assert(!cameras.cameras.empty());
     // Without a floor contact nothing pins the scale of the adjustment but the priors, and it can run away
     // (eval-mocap automatic mode: a 12 m body): the adjustment is only used with contacts.
-    bool contacts = false;
-    for (const ScenePlayerKeyframe& kf : player.keyframes)
-        contacts = contacts || std::count(kf.contacts.begin(), kf.contacts.end(), 1) > 0;
-    if (params_.adjust_on_rays && contacts)
+    if (params_.adjust_on_rays && hasFloorContact(player))
         return fitOnRays(player, cameras);
     PlayerFit out;
     out.id = player.id;

@@ -63,9 +63,18 @@ public:
         CV_PROP_RW double proportion_sigma = 0.08;   //!< relative spread of a segment around its share of the stature
         /** Relative spread of the trunk's lengths (spine, neck, head, sternum) around their share of a given
         stature (its widths: `width_sigma`). With the stature known, the trunk's size is seen at the depth the
-        contacts and the stature pin, and a real trunk can be 20 % off the table; with it unknown, the trunk's
-        size is what sets the scale, and `proportion_sigma` holds it (doc/accuracy.md). */
+        contacts and the stature pin, and a real trunk can be 20 % off the table; with it unknown, see
+        `trunk_sigma` (doc/accuracy.md). */
         CV_PROP_RW double given_stature_trunk_sigma = 0.20;
+        /** Relative spread of the trunk's lengths around their share of an unknown stature, for a player with a
+        floor contact; without one the trunk's size is what sets the scale, and `proportion_sigma` holds it. The
+        contacts pin the depth, but under a telephoto lens a trunk's size and its lean along the line of sight
+        still trade off, and the stature the legs imply pulls the trunk to the table's share: real trunks are often
+        shorter for their legs (CMU subject 13: legs 10 % longer, trunk 10 % shorter than the table). Held at
+        `proportion_sigma`, once the ankles' weight-bearing range let the shanks come out long, the trunk came out
+        up to 11 % tall and the head 10 cm off. 0.12 took 3.2 mm off the evaluation's rr-MPJPE and 2.3 mm off its
+        PA-MPJPE together with that range (means of three seeds; doc/accuracy.md, session 13). */
+        CV_PROP_RW double trunk_sigma = 0.12;
         /** Relative spread of the body's widths (pelvis width, the shoulders' sternoclavicular width and
         clavicles) around their share of the stature, whether the stature is given or not. In the image a width
         and a turn of the trunk trade off unless the player faces the camera, and real bodies are often narrower
