@@ -591,14 +591,19 @@ TEST(Sportpose_PlayerFitter, crouchKeepsItsShanksLeaningOverFlatFeet)
                                   ->fit(s.player, s.cameras);
         shank_error[weight] = 100 * std::abs(fit.body.shank / body.shank - 1);
         ankle_error[weight] = 0;
+        int ankles = 0;
         for (size_t k = 0; k < fit.keyframes.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
             const std::vector<Vec3d> truth = posingFeatures(body, s.poses[k]);
             const std::vector<Vec3d>& x = fit.keyframes[k].features;
             for (int f : {FEATURE_L_ANKLE, FEATURE_R_ANKLE})
-                ankle_error[weight] += norm((x[f] - x[FEATURE_PELVIS]) - (truth[f] - truth[FEATURE_PELVIS])) / 6;
+            {
+                ankle_error[weight] += norm((x[f] - x[FEATURE_PELVIS]) - (truth[f] - truth[FEATURE_PELVIS]));
+                ++ankles;
+            }
         }
+        ankle_error[weight] /= ankles;
     }
     std::printf("crouch: shank length %.1f %% off, ankles %.0f mm off (pelvis-relative); dorsiflexion held at 20 "
                 "degrees: %.1f %%, %.0f mm\n", shank_error[1], 1000 * ankle_error[1], shank_error[0],
