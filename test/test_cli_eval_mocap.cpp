@@ -87,7 +87,9 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     for (const cv::sportpose::ScenePlayerKeyframe& k : scene.players[0].keyframes)
         for (int f = 0; f < cv::sportpose::FEATURE_COUNT; ++f)
             if (cv::sportpose::depthHintParent(f) >= 0)
+            {
                 EXPECT_NE(k.depth_hints[f] != 0, k.isSameDepth(f)) << cv::sportpose::posingFeatureName(f);
+            }
 }
 
 /* The same run with the capture's standing height given (--stature): a stature the user knows must not make the
@@ -139,6 +141,7 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--upright-prior", "90"}, "upright prior of 90 degrees"},
         {{"eval-mocap", kClip, "--motion-prior", "-5"}, "negative motion prior"},
         {{"eval-mocap", kClip, "--trunk-spike", "180"}, "trunk spike of 180 degrees"},
+        {{"eval-mocap", kClip, "--trunk-motion-prior", "nan"}, "NaN trunk motion prior"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);
@@ -156,6 +159,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-spike"), std::string::npos);
+    EXPECT_NE(help.out.find("--trunk-motion-prior"), std::string::npos);
     const CliRun top = runCli({"--help"});
     EXPECT_NE(top.out.find("eval-mocap"), std::string::npos);
 }

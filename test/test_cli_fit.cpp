@@ -307,6 +307,8 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"infinite motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "inf"}, "--motion-prior"},
         {"negative trunk spike", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "-1"}, "--trunk-spike"},
         {"trunk spike of 180 degrees", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "180"}, "[0, 180)"},
+        {"negative trunk motion prior", s.file.dump(), {"SCENE", "-o", recon, "--trunk-motion-prior", "-2"},
+         "--trunk-motion-prior"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -450,7 +452,7 @@ TEST(Sportpose_CliFit, helpDescribesTheCommand)
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
                              "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "--trunk-spike",
-                             "exit codes"})
+                             "--trunk-motion-prior", "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);

@@ -658,4 +658,14 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
         p.*angle.deg = 0;
         EXPECT_NO_THROW(PlayerFitter::create(p));
     }
+    // The motion priors' spreads: 0 turns each off, a negative one is bad input.
+    for (double PlayerFitter::Params::*sigma :
+         {&PlayerFitter::Params::root_acceleration_sigma, &PlayerFitter::Params::trunk_acceleration_sigma})
+    {
+        p = PlayerFitter::Params();
+        p.*sigma = -0.5;
+        EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+        p.*sigma = 0;
+        EXPECT_NO_THROW(PlayerFitter::create(p));
+    }
 }

@@ -71,7 +71,7 @@ double motionPriorSigma(Args& args, const std::string& option)
 {
     const double sigma = args.numbers(option, 1)[0];
     if (!(sigma >= 0))  // numbers() has refused what is not finite
-        throw CliError(option + ": the motion prior's spread must be >= 0 m/s^2 (0 turns it off)");
+        throw CliError(option + ": the prior's spread must be >= 0 m/s^2 (0 turns it off)");
     return sigma;
 }
 

@@ -52,7 +52,8 @@ double uprightPriorDeg(Args& args, const std::string& option);
 //! The value of `--trunk-spike DEG` (PlayerFitter::Params::trunk_spike_deg), checked to lie in [0, 180).
 double trunkSpikeDeg(Args& args, const std::string& option);
 
-//! The value of `--motion-prior M/S2` (PlayerFitter::Params::root_acceleration_sigma), checked to be >= 0.
+/** The value of `--motion-prior M/S2` (PlayerFitter::Params::root_acceleration_sigma) or `--trunk-motion-prior
+M/S2` (trunk_acceleration_sigma), checked to be >= 0. */
 double motionPriorSigma(Args& args, const std::string& option);
 
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.

@@ -24,7 +24,8 @@ const char* kUsage =
     "                            [--noise PX] [--keyframe-step N] [--hints] [--seed S] [--write-scene FILE]\n"
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
     "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
-    "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n\n"
+    "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n"
+    "                            [--trunk-motion-prior M/S2]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -64,6 +65,8 @@ const char* kUsage =
     "                        5; 0: off; as `sportpose fit --motion-prior`)\n"
     "  --trunk-spike DEG     the solver's repair of a key-frame whose trunk turns away from its neighbours'\n"
     "                        (default 40; 0: off; as `sportpose fit --trunk-spike`)\n"
+    "  --trunk-motion-prior M/S2 the solver's prior on the acceleration of the shoulders and hips relative to\n"
+    "                        the pelvis between key-frames (default 2; 0: off; as `sportpose fit`)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -166,6 +169,8 @@ Options parse(Args& args)
             o.params.root_acceleration_sigma = motionPriorSigma(args, a);
         else if (a == "--trunk-spike")
             o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
+        else if (a == "--trunk-motion-prior")
+            o.params.trunk_acceleration_sigma = motionPriorSigma(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -271,6 +276,7 @@ int runEvalMocap(Args& args)
                   {"upright_prior_deg", o.params.upright_sigma_deg},
                   {"motion_prior_ms2", o.params.root_acceleration_sigma},
                   {"trunk_spike_deg", o.params.trunk_spike_deg},
+                  {"trunk_motion_prior_ms2", o.params.trunk_acceleration_sigma},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

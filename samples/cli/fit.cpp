@@ -22,7 +22,7 @@ namespace {
 
 const char* kUsage =
     "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json] [--upright-prior DEG] [--motion-prior M/S2]\n"
-    "                     [--trunk-spike DEG]\n\n"
+    "                     [--trunk-spike DEG] [--trunk-motion-prior M/S2]\n\n"
     "Reads a scene (what a user marked: floor rectangles or cameras, player key-points, balls; JSON, or YAML\n"
     "when the name ends in .yml/.yaml), solves the camera of every camera key-frame, fits every player and\n"
     "places every ball, and writes the reconstruction RECON (JSON): one entry per frame of the frame range for\n"
@@ -43,6 +43,10 @@ const char* kUsage =
     "  --trunk-spike DEG   solve again a key-frame whose trunk turns more than DEG away from where the key-frames\n"
     "                      on either side agree it is (default 40; 0 turns it off, for a player who twists and\n"
     "                      back within two key-frames; PlayerFitter::Params::trunk_spike_deg)\n"
+    "  --trunk-motion-prior M/S2 the spread of the prior on the acceleration of a player's shoulders and hips\n"
+    "                      relative to the pelvis between key-frames, m/s^2 (default 2; 0 turns it off;\n"
+    "                      PlayerFitter::Params::trunk_acceleration_sigma): a trunk turn that the marks hardly\n"
+    "                      see follows its neighbours'\n"
     "  --json              print one JSON object on stdout:\n"
     "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"
     "                       \"keyframes\": distinct frame numbers that are a key-frame of any track (floor,\n"
@@ -82,6 +86,8 @@ FitOptions parse(Args& args)
             o.params.root_acceleration_sigma = motionPriorSigma(args, a);
         else if (a == "--trunk-spike")
             o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
+        else if (a == "--trunk-motion-prior")
+            o.params.trunk_acceleration_sigma = motionPriorSigma(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
         else if (o.scene.empty())

@@ -226,6 +226,7 @@ public:
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckGE(p.root_acceleration_sigma, 0.0, "PlayerFitter: root_acceleration_sigma must be non-negative");
+        CV_CheckGE(p.trunk_acceleration_sigma, 0.0, "PlayerFitter: trunk_acceleration_sigma must be non-negative");
         CV_CheckGE(p.trunk_spike_deg, 0.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
         CV_CheckLT(p.trunk_spike_deg, 180.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
         CV_CheckGT(p.trunk_spike_sigma, 0.0, "PlayerFitter: trunk_spike_sigma must be positive");
@@ -696,6 +697,7 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     o.same_depth_tolerance = params_.same_depth_tolerance;
     o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
     o.root_acceleration_sigma = params_.root_acceleration_sigma;
+    o.trunk_acceleration_sigma = params_.trunk_acceleration_sigma;
     o.fps = fps;
     o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;

@@ -29,10 +29,17 @@ bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle)
 namespace {
 
 // The joints whose rotation moves a posing feature. The wrists and ankles move only the hands and feet, which
-// nothing sees (the feet are levelled after).
+// nothing sees (the feet are levelled after). The trunk's joints come first (kTrunkJointCount): with the trunk's
+// motion prior their coordinates are shared between key-frames in the normal equations.
 const int kPosedJoints[] = {JOINT_LUMBAR,     JOINT_THORACIC, JOINT_NECK,       JOINT_HEAD,       JOINT_L_CLAVICLE,
-                            JOINT_L_SHOULDER, JOINT_L_ELBOW,  JOINT_R_CLAVICLE, JOINT_R_SHOULDER, JOINT_R_ELBOW,
+                            JOINT_R_CLAVICLE, JOINT_L_SHOULDER, JOINT_L_ELBOW,  JOINT_R_SHOULDER, JOINT_R_ELBOW,
                             JOINT_L_HIP,      JOINT_L_KNEE,   JOINT_R_HIP,      JOINT_R_KNEE};
+const int kTrunkJointCount = 6;
+// The trunk's points that its motion prior follows, relative to the pelvis (what the trunk's turn, lean and bend
+// move). Not the head, which its neck turns on its own: with it, CMU subject 13's jumps came out up to 9 mm worse
+// (rr-MPJPE of three seeds 55.7 against 54.8 mm without; doc/accuracy.md, session 14).
+const int kTrunkPoints[] = {FEATURE_L_SHOULDER, FEATURE_R_SHOULDER, FEATURE_L_HIP, FEATURE_R_HIP};
+const int kTrunkPointCount = 4;
 
 bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
 
@@ -76,6 +83,7 @@ public:
             offset += type == JointLimit::BALL ? 3 : 1;
         }
         n_params_ = offset;
+        n_trunk_params_ = blocks_[kTrunkJointCount].offset;
         const ScenePlayerKeyframe& m = *kf.marks;
         for (int f = 0; f < FEATURE_COUNT; ++f)
         {
@@ -104,6 +112,8 @@ public:
     }
 
     int parameterCount() const { return n_params_; }
+    //! The root's 6 and the trunk joints' coordinates: the parameters that move the trunk's points (the first).
+    int trunkParameterCount() const { return n_trunk_params_; }
     int residualCount() const { return n_residuals_; }
 
     //! The parameters of a pose: root position, zero increment, limit coordinates.
@@ -266,7 +276,7 @@ private:
     const WholeBodyKeyframe& kf_;
     const JointLimits& limits_;
     std::vector<Block> blocks_;
-    int n_params_ = 0, n_residuals_ = 0;
+    int n_params_ = 0, n_trunk_params_ = 0, n_residuals_ = 0;
     double hint_margin_;
     double same_depth_tolerance_;
     double sin_upright_sigma_;  // 0: no upright prior
@@ -304,72 +314,83 @@ struct State
     Eigen::VectorXd body;
 };
 
+// The reference spacing of the motion priors: key-frames 0.2 s apart, where a spread is its option's.
+const double kReferenceSpacing = 0.2;  // s
+
+// A motion prior's term: the second divided difference of a quantity over the times of three key-frames (in time
+// order), as the three weights of their values, over the spread.
+struct AccelerationTerm
+{
+    int k[3];
+    double c[3];
+};
+
+// The terms at every key-frame between two others. The spread is @p sigma at key-frames 0.2 s apart and grows as
+// 1 / sqrt(time) for closer ones, as the mean of a white-noise acceleration over that time does: a footstrike's
+// 15 m/s^2 is real over 0.04 s and averages out over 0.2 s. (One spread for every spacing cost 14 mm rr-MPJPE with a
+// key-frame on every frame; doc/accuracy.md, session 8.) None for sigma 0.
+std::vector<AccelerationTerm> accelerationTerms(const std::vector<WholeBodyKeyframe>& kfs, double fps, double sigma)
+{
+    std::vector<AccelerationTerm> terms;
+    if (!(sigma > 0) || !(fps > 0) || kfs.size() < 3)
+        return terms;
+    std::vector<int> order(kfs.size());
+    for (size_t k = 0; k < kfs.size(); ++k)
+        order[k] = (int)k;
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return kfs[a].marks->frame < kfs[b].marks->frame; });
+    for (size_t i = 1; i + 1 < order.size(); ++i)
+    {
+        const int k0 = order[i - 1], k1 = order[i], k2 = order[i + 1];
+        const double d1 = (kfs[k1].marks->frame - kfs[k0].marks->frame) / fps;
+        const double d2 = (kfs[k2].marks->frame - kfs[k1].marks->frame) / fps;
+        if (!(d1 > 0) || !(d2 > 0))
+            continue;  // two key-frames of one frame: no time between them
+        const double spread = sigma * std::sqrt(kReferenceSpacing / (0.5 * (d1 + d2)));
+        terms.push_back({{k0, k1, k2},
+                         {2 / (d1 * (d1 + d2) * spread), -2 / (d1 * d2 * spread), 2 / (d2 * (d1 + d2) * spread)}});
+    }
+    return terms;
+}
+
 // WholeBodyOptions::root_acceleration_sigma: the root's acceleration at each key-frame between two others (the
-// second divided difference of the root positions over the key-frames' times) under a Gaussian. Its spread is the
-// option's at key-frames 0.2 s apart and grows as 1 / sqrt(time) for closer ones, as the mean of a white-noise
-// acceleration over that time does: a footstrike's 15 m/s^2 is real over 0.04 s and averages out over 0.2 s. (One
-// spread for every spacing cost 14 mm rr-MPJPE with a key-frame on every frame; doc/accuracy.md, session 8.)
-// A linear residual: its Gauss-Newton terms are exact.
+// second divided difference of the root positions over the key-frames' times) under a Gaussian. A linear residual:
+// its Gauss-Newton terms are exact.
 class RootMotionPrior
 {
 public:
     RootMotionPrior(const std::vector<WholeBodyKeyframe>& kfs, double fps, double sigma)
+        : terms_(accelerationTerms(kfs, fps, sigma))
     {
-        if (!(sigma > 0) || !(fps > 0) || kfs.size() < 3)
-            return;
-        std::vector<int> order(kfs.size());
-        for (size_t k = 0; k < kfs.size(); ++k)
-            order[k] = (int)k;
-        std::stable_sort(order.begin(), order.end(),
-                         [&](int a, int b) { return kfs[a].marks->frame < kfs[b].marks->frame; });
-        for (size_t i = 1; i + 1 < order.size(); ++i)
-        {
-            const int k0 = order[i - 1], k1 = order[i], k2 = order[i + 1];
-            const double d1 = (kfs[k1].marks->frame - kfs[k0].marks->frame) / fps;
-            const double d2 = (kfs[k2].marks->frame - kfs[k1].marks->frame) / fps;
-            if (!(d1 > 0) || !(d2 > 0))
-                continue;  // two key-frames of one frame: no time between them
-            const double spread = sigma * std::sqrt(kReferenceSpacing / (0.5 * (d1 + d2)));
-            terms_.push_back({{k0, k1, k2},
-                              {2 / (d1 * (d1 + d2) * spread), -2 / (d1 * d2 * spread), 2 / (d2 * (d1 + d2) * spread)}});
-        }
     }
 
     double squaredNorm(const State& s) const
     {
         double c = 0;
-        for (const Term& t : terms_)
+        for (const AccelerationTerm& t : terms_)
             c += residual(s, t).squaredNorm();
         return c;
     }
 
     // Adds J^T J and J^T r to the normal equations of the shared unknowns (the body's @p nb first, then each
-    // key-frame's root position).
-    void addNormalEquations(const State& s, int nb, Eigen::MatrixXd& S, Eigen::VectorXd& g) const
+    // key-frame's @p stride, of which the root position is the first 3).
+    void addNormalEquations(const State& s, int nb, int stride, Eigen::MatrixXd& S, Eigen::VectorXd& g) const
     {
-        for (const Term& t : terms_)
+        for (const AccelerationTerm& t : terms_)
         {
             const Eigen::Vector3d r = residual(s, t);
             for (int a = 0; a < 3; ++a)
             {
-                const int row = nb + 3 * t.k[a];
+                const int row = nb + stride * t.k[a];
                 g.segment(row, 3) += t.c[a] * r;
                 for (int b = 0; b < 3; ++b)
-                    S.block(row, nb + 3 * t.k[b], 3, 3).diagonal().array() += t.c[a] * t.c[b];
+                    S.block(row, nb + stride * t.k[b], 3, 3).diagonal().array() += t.c[a] * t.c[b];
             }
         }
     }
 
 private:
-    static constexpr double kReferenceSpacing = 0.2;  // s, between key-frames, where the spread is the option's
-
-    struct Term
-    {
-        int k[3];     // key-frames, in time
-        double c[3];  // their roots' weights in the acceleration, over sigma
-    };
-
-    static Eigen::Vector3d residual(const State& s, const Term& t)
+    static Eigen::Vector3d residual(const State& s, const AccelerationTerm& t)
     {
         Eigen::Vector3d r = Eigen::Vector3d::Zero();
         for (int a = 0; a < 3; ++a)
@@ -377,7 +398,7 @@ private:
         return r;
     }
 
-    std::vector<Term> terms_;
+    std::vector<AccelerationTerm> terms_;
 };
 
 class Problem
@@ -385,10 +406,14 @@ class Problem
 public:
     Problem(std::vector<WholeBodyKeyframe>& kfs, const BodyDimensions& body, const JointLimits& limits,
             const WholeBodyOptions& o)
-        : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma)
+        : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma),
+          trunk_terms_(accelerationTerms(kfs, o.fps, o.trunk_acceleration_sigma))
     {
         for (const WholeBodyKeyframe& kf : kfs)
             models_.emplace_back(kf, limits, o.hint_margin, o.same_depth_tolerance, o.upright_sigma);
+        // The unknowns each key-frame shares in the reduced system: the root position (the root's motion prior
+        // couples neighbouring key-frames'), and with the trunk's motion prior every coordinate that moves the trunk.
+        stride_ = trunk_terms_.empty() ? 3 : models_[0].trunkParameterCount();
         prior_.log_stature_prior = std::log(o.stature);
         prior_.stature_sigma = o.stature_sigma;
         prior_.proportion_sigmas = prior_.shape.proportionSigmas(o.proportion_sigma, o.trunk_proportion_sigma,
@@ -429,6 +454,28 @@ public:
         models_[k].residuals(x, pose, body, options_.point_sigma_px, r.data());
     }
 
+    // The trunk's points of key-frame k relative to its pelvis (kTrunkPoints, world frame) for its parameters @p x.
+    Eigen::VectorXd trunkPoints(const State& s, size_t k, const Eigen::VectorXd& x, const BodyDimensions& body) const
+    {
+        const std::vector<Vec3d> f = posingFeatures(body, models_[k].poseOf(x, s.world_R_pelvis[k], kfs_[k].pose));
+        Eigen::VectorXd p(3 * kTrunkPointCount);
+        for (int i = 0; i < kTrunkPointCount; ++i)
+            for (int c = 0; c < 3; ++c)
+                p[3 * i + c] = f[kTrunkPoints[i]][c] - f[FEATURE_PELVIS][c];
+        return p;
+    }
+
+    // WholeBodyOptions::trunk_acceleration_sigma: a term's residual from its key-frames' trunk points (the spread
+    // is in the term's weights). Not linear in the parameters: its Gauss-Newton terms use the derivatives of the
+    // trunk points by each key-frame's shared unknowns (Linearisation::D, Db).
+    static Eigen::VectorXd trunkResidual(const AccelerationTerm& t, const std::vector<Eigen::VectorXd>& points)
+    {
+        Eigen::VectorXd r = Eigen::VectorXd::Zero(3 * kTrunkPointCount);
+        for (int a = 0; a < 3; ++a)
+            r += t.c[a] * points[t.k[a]];
+        return r;
+    }
+
     double cost(const State& s) const
     {
         const BodyDimensions body = bodyOf(s.body);
@@ -440,6 +487,14 @@ public:
             c += r.squaredNorm();
         }
         c += motion_.squaredNorm(s);
+        if (!trunk_terms_.empty())
+        {
+            std::vector<Eigen::VectorXd> points;
+            for (size_t k = 0; k < kfs_.size(); ++k)
+                points.push_back(trunkPoints(s, k, s.x[k], body));
+            for (const AccelerationTerm& t : trunk_terms_)
+                c += trunkResidual(t, points).squaredNorm();
+        }
         if (options_.fit_body)
         {
             r.resize(prior_.residualCount());
@@ -458,6 +513,10 @@ public:
         std::vector<Eigen::VectorXd> g;     // per key-frame: J_k^T r_k
         Eigen::MatrixXd C;                  // body: sum J_kb^T J_kb + J_b^T J_b
         Eigen::VectorXd g_body;
+        // With the trunk's motion prior, per key-frame: its trunk points, and their derivatives by its shared
+        // unknowns and by the body.
+        std::vector<Eigen::VectorXd> P;
+        std::vector<Eigen::MatrixXd> D, Db;
     };
 
     Linearisation linearise(const State& s) const
@@ -495,10 +554,26 @@ public:
             }
             L.B.push_back(J.transpose() * J);
             L.E.push_back(J.transpose() * Jb);
-            // The shared unknowns are the body and the root position (the first 3 of the key-frame's own).
-            const int own = n - 3;
-            L.W.emplace_back(own, nb + 3);
-            L.W.back() << L.E.back().bottomRows(own), L.B.back().bottomLeftCorner(own, 3);
+            // The shared unknowns are the body and the first stride_ of the key-frame's own.
+            const int own = n - stride_;
+            L.W.emplace_back(own, nb + stride_);
+            L.W.back() << L.E.back().bottomRows(own), L.B.back().bottomLeftCorner(own, stride_);
+            if (!trunk_terms_.empty())
+            {
+                const Eigen::VectorXd p0 = trunkPoints(s, k, s.x[k], body);
+                Eigen::MatrixXd D = Eigen::MatrixXd::Zero(p0.size(), stride_), Db(p0.size(), nb);
+                for (int j = 3; j < stride_; ++j)  // the root position does not move them
+                {
+                    Eigen::VectorXd x = s.x[k];
+                    x[j] += h;
+                    D.col(j) = (trunkPoints(s, k, x, body) - p0) / h;
+                }
+                for (int j = 0; j < nb; ++j)
+                    Db.col(j) = (trunkPoints(s, k, s.x[k], shifted_bodies[j]) - p0) / h;
+                L.P.push_back(p0);
+                L.D.push_back(D);
+                L.Db.push_back(Db);
+            }
             L.g.push_back(J.transpose() * r0);
             L.C += Jb.transpose() * Jb;
             L.g_body += Jb.transpose() * r0;
@@ -522,38 +597,52 @@ public:
     }
 
     // The state after the damped step; false when a damped system cannot be solved. The shared unknowns are the
-    // body and every key-frame's root position (the motion prior couples those of neighbouring key-frames); each
-    // key-frame's orientation and joint coordinates are eliminated first (Schur complement), so the system solved
-    // is as small as the body plus three per key-frame.
+    // body and every key-frame's first stride_ (the root position, which the root's motion prior couples between
+    // neighbouring key-frames, and with the trunk's motion prior the trunk's coordinates); each key-frame's other
+    // coordinates are eliminated first (Schur complement), so the system solved is as small as the body plus
+    // stride_ per key-frame.
     bool step(const State& s, const Linearisation& L, double lambda, State& next) const
     {
         auto damp = [lambda](Eigen::MatrixXd& A) {
             for (int i = 0; i < A.rows(); ++i)
                 A(i, i) += lambda * std::max(A(i, i), 1e-6);
         };
-        const int nb = (int)L.C.rows(), K = (int)kfs_.size(), ns = nb + 3 * K;
+        const int m = stride_, nb = (int)L.C.rows(), K = (int)kfs_.size(), ns = nb + m * K;
         Eigen::MatrixXd S = Eigen::MatrixXd::Zero(ns, ns);
         Eigen::VectorXd g = Eigen::VectorXd::Zero(ns);
         S.topLeftCorner(nb, nb) = L.C;
         g.head(nb) = L.g_body;
         for (int k = 0; k < K; ++k)
         {
-            const int at = nb + 3 * k;
-            S.block(at, at, 3, 3) = L.B[k].topLeftCorner(3, 3);
+            const int at = nb + m * k;
+            S.block(at, at, m, m) = L.B[k].topLeftCorner(m, m);
             if (nb > 0)
             {
-                S.block(at, 0, 3, nb) = L.E[k].topRows(3);
-                S.block(0, at, nb, 3) = L.E[k].topRows(3).transpose();
+                S.block(at, 0, m, nb) = L.E[k].topRows(m);
+                S.block(0, at, nb, m) = L.E[k].topRows(m).transpose();
             }
-            g.segment(at, 3) = L.g[k].head(3);
+            g.segment(at, m) = L.g[k].head(m);
         }
-        motion_.addNormalEquations(s, nb, S, g);
+        motion_.addNormalEquations(s, nb, m, S, g);
+        for (const AccelerationTerm& t : trunk_terms_)
+        {
+            const Eigen::VectorXd r = trunkResidual(t, L.P);
+            Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), ns);
+            for (int a = 0; a < 3; ++a)
+            {
+                J.block(0, nb + m * t.k[a], r.size(), m) += t.c[a] * L.D[t.k[a]];
+                if (nb > 0)
+                    J.leftCols(nb) += t.c[a] * L.Db[t.k[a]];
+            }
+            S.noalias() += J.transpose() * J;
+            g.noalias() += J.transpose() * r;
+        }
         damp(S);
         // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W).
         std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv(K);
         for (int k = 0; k < K; ++k)
         {
-            const int n = (int)L.B[k].rows() - 3;
+            const int n = (int)L.B[k].rows() - m;
             Eigen::MatrixXd B = L.B[k].bottomRightCorner(n, n);
             damp(B);
             B_inv[k].compute(B);
@@ -561,15 +650,15 @@ public:
                 return false;
             const Eigen::MatrixXd BiW = B_inv[k].solve(L.W[k]);
             const Eigen::VectorXd Big = B_inv[k].solve(L.g[k].tail(n));
-            const int at = nb + 3 * k;
+            const int at = nb + m * k;
             const Eigen::MatrixXd WtBiW = L.W[k].transpose() * BiW;
             const Eigen::VectorXd WtBig = L.W[k].transpose() * Big;
             S.topLeftCorner(nb, nb) -= WtBiW.topLeftCorner(nb, nb);
-            S.block(0, at, nb, 3) -= WtBiW.topRightCorner(nb, 3);
-            S.block(at, 0, 3, nb) -= WtBiW.bottomLeftCorner(3, nb);
-            S.block(at, at, 3, 3) -= WtBiW.bottomRightCorner(3, 3);
+            S.block(0, at, nb, m) -= WtBiW.topRightCorner(nb, m);
+            S.block(at, 0, m, nb) -= WtBiW.bottomLeftCorner(m, nb);
+            S.block(at, at, m, m) -= WtBiW.bottomRightCorner(m, m);
             g.head(nb) -= WtBig.head(nb);
-            g.segment(at, 3) -= WtBig.tail(3);
+            g.segment(at, m) -= WtBig.tail(m);
         }
         Eigen::LLT<Eigen::MatrixXd> S_inv(S);
         if (S_inv.info() != Eigen::Success)
@@ -583,13 +672,13 @@ public:
             next.body += delta_body;
         for (int k = 0; k < K; ++k)
         {
-            const int n = (int)L.B[k].rows() - 3, at = nb + 3 * k;
-            Eigen::VectorXd shared_k(nb + 3);
-            shared_k << delta_body, delta_shared.segment(at, 3);
+            const int n = (int)L.B[k].rows() - m, at = nb + m * k;
+            Eigen::VectorXd shared_k(nb + m);
+            shared_k << delta_body, delta_shared.segment(at, m);
             const Eigen::VectorXd delta_own = B_inv[k].solve(-L.g[k].tail(n) - L.W[k] * shared_k);
             if (!delta_own.allFinite())
                 return false;
-            next.x[k].head(3) += delta_shared.segment(at, 3);
+            next.x[k].head(m) += delta_shared.segment(at, m);
             next.x[k].tail(n) += delta_own;
             Matx33d increment;
             Rodrigues(Vec3d(next.x[k][3], next.x[k][4], next.x[k][5]), increment);
@@ -617,6 +706,8 @@ private:
     std::vector<KeyframeModel> models_;
     BodyPrior prior_;
     RootMotionPrior motion_;
+    std::vector<AccelerationTerm> trunk_terms_;
+    int stride_ = 3;
 };
 
 // The factor by which key-frame @p kf's distance from the camera must be scaled to put its marked contacts at

@@ -38,6 +38,8 @@ struct WholeBodyOptions
     double same_depth_tolerance = 0.03;  //!< metres a joint marked at its parent's depth may lie off it, at most
     double upright_sigma = 0;        //!< radians, the scale of the trunk's Cauchy prior about upright (0: none)
     double root_acceleration_sigma = 0;  //!< m/s^2, the root's acceleration between key-frames (0: no prior)
+    //! m/s^2, the acceleration of the trunk's points (head, shoulders, hips) relative to the pelvis (0: no prior)
+    double trunk_acceleration_sigma = 0;
     double fps = 25;                 //!< frames per second of the key-frames' frame numbers
     /** Before the LM, put the marked floor contacts on the floor: each key-frame moved along the lines of sight
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
@@ -59,7 +61,8 @@ bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle);
 
 /** Refines every key-frame's root pose and the joint angles that move a posing feature (spine, neck, head, clavicles,
 shoulders, elbows, hips, knees; in the swing-twist coordinates of their limits), and optionally the body dimensions,
-by one Levenberg–Marquardt over all key-frames (Schur complement on the body and the root positions). Residuals: the
+by one Levenberg–Marquardt over all key-frames (Schur complement on the body and the root positions, and with the
+trunk's motion prior the trunk's coordinates). Residuals: the
 reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its
 side of the point of its ray closest to the parent; each joint marked at its parent's depth as a bound on the
 difference, `same_depth_tolerance`; the trunk's tilt from the vertical (pelvis to neck) under a
@@ -67,7 +70,8 @@ Cauchy prior of scale `upright_sigma`; a floor contact as the joint's height at 
 the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is projected
 onto them at the end); a weak prior towards the start for each coordinate (the spine's split between its joints, and
 the twist of a straight limb, are not seen; exact marks keep an exact start); the root's acceleration at every
-key-frame between two others (`root_acceleration_sigma`; times from the marks' frames and `fps`); and the body
+key-frame between two others (`root_acceleration_sigma`; times from the marks' frames and `fps`); the acceleration
+of the shoulders and hips relative to the pelvis at the same key-frames (`trunk_acceleration_sigma`); and the body
 priors of PlayerFitter. The wrists' and ankles' rotations move no feature and are kept; the feet are held above the
 floor as they will be levelled (levelFootRotation(), within the ankles' limits). Under a telephoto lens the rigid
 trunk alone gives its turn and depth badly: here every mark informs them, and the contacts pin the absolute depth.
