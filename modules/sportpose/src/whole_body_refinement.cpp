@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "whole_body_refinement.hpp"
 #include "body_parameters.hpp"
+#include "reduced_system.hpp"
 #include "upright_prior.hpp"
 
 #include <Eigen/Dense>
@@ -372,19 +373,22 @@ public:
         return c;
     }
 
-    // Adds J^T J and J^T r to the normal equations of the shared unknowns (the body's @p nb first, then each
-    // key-frame's @p stride, of which the root position is the first 3).
-    void addNormalEquations(const State& s, int nb, int stride, Eigen::MatrixXd& S, Eigen::VectorXd& g) const
+    // Adds J^T J and J^T r to the reduced system, whose key-frames' shared unknowns begin with the root position.
+    void addNormalEquations(const State& s, ReducedSystem& S) const
     {
+        const int shared = S.keyframeSize();
         for (const AccelerationTerm& t : terms_)
         {
             const Eigen::Vector3d r = residual(s, t);
             for (int a = 0; a < 3; ++a)
             {
-                const int row = nb + stride * t.k[a];
-                g.segment(row, 3) += t.c[a] * r;
-                for (int b = 0; b < 3; ++b)
-                    S.block(row, nb + stride * t.k[b], 3, 3).diagonal().array() += t.c[a] * t.c[b];
+                S.gradient().segment(S.at(t.k[a]), 3) += t.c[a] * r;
+                for (int b = a; b < 3; ++b)  // S(b, a) is S(a, b)'s transpose
+                {
+                    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(shared, shared);
+                    X.topLeftCorner(3, 3).diagonal().setConstant(t.c[a] * t.c[b]);
+                    S.addKeyframes(t.k[a], t.k[b], X);
+                }
             }
         }
     }
@@ -603,68 +607,60 @@ public:
     // stride_ per key-frame.
     bool step(const State& s, const Linearisation& L, double lambda, State& next) const
     {
-        auto damp = [lambda](Eigen::MatrixXd& A) {
-            for (int i = 0; i < A.rows(); ++i)
-                A(i, i) += lambda * std::max(A(i, i), 1e-6);
-        };
-        const int m = stride_, nb = (int)L.C.rows(), K = (int)kfs_.size(), ns = nb + m * K;
-        Eigen::MatrixXd S = Eigen::MatrixXd::Zero(ns, ns);
-        Eigen::VectorXd g = Eigen::VectorXd::Zero(ns);
-        S.topLeftCorner(nb, nb) = L.C;
+        const int m = stride_, nb = (int)L.C.rows(), K = (int)kfs_.size();
+        ReducedSystem S(nb, m, K);
+        Eigen::VectorXd& g = S.gradient();
+        S.body() = L.C;
         g.head(nb) = L.g_body;
         for (int k = 0; k < K; ++k)
         {
-            const int at = nb + m * k;
-            S.block(at, at, m, m) = L.B[k].topLeftCorner(m, m);
-            if (nb > 0)
-            {
-                S.block(at, 0, m, nb) = L.E[k].topRows(m);
-                S.block(0, at, nb, m) = L.E[k].topRows(m).transpose();
-            }
-            g.segment(at, m) = L.g[k].head(m);
+            S.keyframe(k) = L.B[k].topLeftCorner(m, m);
+            S.bodyKeyframe(k) = L.E[k].topRows(m).transpose();
+            g.segment(S.at(k), m) = L.g[k].head(m);
         }
-        motion_.addNormalEquations(s, nb, m, S, g);
+        motion_.addNormalEquations(s, S);
         for (const AccelerationTerm& t : trunk_terms_)
         {
+            // J = [J_body, c_a D_a for the term's three key-frames]: its normal equations block by block.
             const Eigen::VectorXd r = trunkResidual(t, L.P);
-            Eigen::MatrixXd J = Eigen::MatrixXd::Zero(r.size(), ns);
+            Eigen::MatrixXd J_body = Eigen::MatrixXd::Zero(r.size(), nb);
+            for (int a = 0; a < 3 && nb > 0; ++a)
+                J_body += t.c[a] * L.Db[t.k[a]];
+            S.body().noalias() += J_body.transpose() * J_body;
+            g.head(nb).noalias() += J_body.transpose() * r;
             for (int a = 0; a < 3; ++a)
             {
-                J.block(0, nb + m * t.k[a], r.size(), m) += t.c[a] * L.D[t.k[a]];
-                if (nb > 0)
-                    J.leftCols(nb) += t.c[a] * L.Db[t.k[a]];
+                const Eigen::MatrixXd J_a = t.c[a] * L.D[t.k[a]];
+                S.bodyKeyframe(t.k[a]).noalias() += J_body.transpose() * J_a;
+                g.segment(S.at(t.k[a]), m).noalias() += J_a.transpose() * r;
+                for (int b = a; b < 3; ++b)  // S(b, a) is S(a, b)'s transpose
+                    S.addKeyframes(t.k[a], t.k[b], J_a.transpose() * (t.c[b] * L.D[t.k[b]]));
             }
-            S.noalias() += J.transpose() * J;
-            g.noalias() += J.transpose() * r;
         }
-        damp(S);
+        S.damp(lambda);
         // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W).
         std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv(K);
         for (int k = 0; k < K; ++k)
         {
             const int n = (int)L.B[k].rows() - m;
             Eigen::MatrixXd B = L.B[k].bottomRightCorner(n, n);
-            damp(B);
+            for (int i = 0; i < n; ++i)
+                B(i, i) += lambda * std::max(B(i, i), 1e-6);
             B_inv[k].compute(B);
             if (B_inv[k].info() != Eigen::Success)
                 return false;
             const Eigen::MatrixXd BiW = B_inv[k].solve(L.W[k]);
             const Eigen::VectorXd Big = B_inv[k].solve(L.g[k].tail(n));
-            const int at = nb + m * k;
             const Eigen::MatrixXd WtBiW = L.W[k].transpose() * BiW;
             const Eigen::VectorXd WtBig = L.W[k].transpose() * Big;
-            S.topLeftCorner(nb, nb) -= WtBiW.topLeftCorner(nb, nb);
-            S.block(0, at, nb, m) -= WtBiW.topRightCorner(nb, m);
-            S.block(at, 0, m, nb) -= WtBiW.bottomLeftCorner(m, nb);
-            S.block(at, at, m, m) -= WtBiW.bottomRightCorner(m, m);
+            S.body() -= WtBiW.topLeftCorner(nb, nb);
+            S.bodyKeyframe(k) -= WtBiW.topRightCorner(nb, m);
+            S.keyframe(k) -= WtBiW.bottomRightCorner(m, m);
             g.head(nb) -= WtBig.head(nb);
-            g.segment(at, m) -= WtBig.tail(m);
+            g.segment(S.at(k), m) -= WtBig.tail(m);
         }
-        Eigen::LLT<Eigen::MatrixXd> S_inv(S);
-        if (S_inv.info() != Eigen::Success)
-            return false;
-        const Eigen::VectorXd delta_shared = S_inv.solve(-g);
-        if (!delta_shared.allFinite())
+        Eigen::VectorXd delta_shared;
+        if (!S.solve(delta_shared))
             return false;
         const Eigen::VectorXd delta_body = delta_shared.head(nb);
         next = s;
@@ -672,7 +668,7 @@ public:
             next.body += delta_body;
         for (int k = 0; k < K; ++k)
         {
-            const int n = (int)L.B[k].rows() - m, at = nb + m * k;
+            const int n = (int)L.B[k].rows() - m, at = S.at(k);
             Eigen::VectorXd shared_k(nb + m);
             shared_k << delta_body, delta_shared.segment(at, m);
             const Eigen::VectorXd delta_own = B_inv[k].solve(-L.g[k].tail(n) - L.W[k] * shared_k);
