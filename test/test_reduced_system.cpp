@@ -1,0 +1,86 @@
+// This file is part of sportpose. Property tests of the whole-body refinement's reduced system (src/reduced_system.hpp):
+// stored by blocks and factored sparse, it solves what the dense matrix of the same blocks solves.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "reduced_system.hpp"
+
+using cv::sportpose::detail::ReducedSystem;
+
+namespace {
+
+// Random blocks of a key-frame chain: a body arrow and each key-frame coupled to the next two (a motion prior's
+// term), written both into @p S and into the dense @p A; positive definite by a dominant diagonal.
+void fillChain(std::mt19937& rng, int nb, int m, int K, ReducedSystem& S, Eigen::MatrixXd& A)
+{
+    std::normal_distribution<double> n01(0, 1);
+    auto random = [&](int rows, int cols) {
+        Eigen::MatrixXd X(rows, cols);
+        for (int j = 0; j < cols; ++j)
+            for (int i = 0; i < rows; ++i)
+                X(i, j) = n01(rng);
+        return X;
+    };
+    A = Eigen::MatrixXd::Zero(S.size(), S.size());
+    const Eigen::MatrixXd body = random(nb, nb);
+    S.body() = body * body.transpose();
+    A.topLeftCorner(nb, nb) = S.body();
+    for (int k = 0; k < K; ++k)
+    {
+        S.bodyKeyframe(k) = random(nb, m);
+        A.block(0, S.at(k), nb, m) = S.bodyKeyframe(k);
+        A.block(S.at(k), 0, m, nb) = S.bodyKeyframe(k).transpose();
+        for (int d = 1; d <= 2 && k + d < K; ++d)
+        {
+            // Added from the later key-frame's side for one pair: the transpose must land in the same block.
+            const Eigen::MatrixXd X = random(m, m);
+            if (d == 1)
+                S.addKeyframes(k, k + d, X);
+            else
+                S.addKeyframes(k + d, k, X.transpose());
+            A.block(S.at(k), S.at(k + d), m, m) += X;
+            A.block(S.at(k + d), S.at(k), m, m) += X.transpose();
+        }
+    }
+    for (int k = 0; k < K; ++k)
+    {
+        const Eigen::MatrixXd X = random(m, m);
+        const Eigen::MatrixXd diagonal = X * X.transpose() + 10.0 * (nb + 3 * m) * Eigen::MatrixXd::Identity(m, m);
+        S.addKeyframes(k, k, diagonal);
+        A.block(S.at(k), S.at(k), m, m) += diagonal;
+    }
+    S.body() += 10.0 * (nb + K * m) * Eigen::MatrixXd::Identity(nb, nb);
+    A.topLeftCorner(nb, nb) += 10.0 * (nb + K * m) * Eigen::MatrixXd::Identity(nb, nb);
+    S.gradient() = random(S.size(), 1);
+}
+
+}  // namespace
+
+TEST(Sportpose_ReducedSystem, solvesWhatTheDenseMatrixSolves)
+{
+    std::mt19937 rng(81);
+    for (const int K : {1, 3, 12})
+    {
+        ReducedSystem S(5, 4, K);
+        Eigen::MatrixXd A;
+        fillChain(rng, 5, 4, K, S, A);
+        S.damp(0.1);
+        for (int i = 0; i < A.rows(); ++i)
+            A(i, i) += 0.1 * std::max(A(i, i), 1e-6);
+        Eigen::VectorXd x;
+        ASSERT_TRUE(S.solve(x)) << K;
+        const Eigen::VectorXd dense = A.llt().solve(-S.gradient());
+        EXPECT_LT((x - dense).norm(), 1e-9 * (1 + dense.norm())) << K;
+    }
+}
+
+TEST(Sportpose_ReducedSystem, refusesASystemThatIsNotPositiveDefinite)
+{
+    ReducedSystem S(1, 2, 2);
+    S.body()(0, 0) = 1;
+    S.addKeyframes(0, 0, Eigen::Matrix2d::Identity());
+    S.addKeyframes(1, 1, -Eigen::Matrix2d::Identity());
+    Eigen::VectorXd x;
+    EXPECT_FALSE(S.solve(x));
+}
