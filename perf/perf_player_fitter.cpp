@@ -100,6 +100,12 @@ void fitKeyframeCold(benchmark::State& state, bool refine)
 
 void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, params(true)); }
 void BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior(benchmark::State& state) { fitPlayer(state, params(true, 0)); }
+void BM_PlayerFitter_Fit_6Keyframes_NoTrunkMotionPrior(benchmark::State& state)
+{
+    PlayerFitter::Params p = params(true);
+    p.trunk_acceleration_sigma = 0;
+    fitPlayer(state, p);
+}
 void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, params(false)); }
 void BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice(benchmark::State& state)
 {
@@ -118,6 +124,7 @@ void BM_PlayerFitter_FitKeyframe_Cold_NoHints_SequenceOnly(benchmark::State& sta
 
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkMotionPrior)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SameDepth)->Unit(benchmark::kMillisecond)->Iterations(1);
