@@ -36,11 +36,6 @@ const std::array<LimbSpec, 4> kLimbs = {{
     {FEATURE_R_SHOULDER, FEATURE_R_ELBOW, FEATURE_R_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
 }};
 
-// How far (in units of Params::point_sigma_px, mean over the marks) a key-frame's first solve may miss its marks
-// and still start the body fit. In the goal setting of doc/accuracy.md (seed 1) four of the 195 first solves miss
-// by more than this (85-356 px: trunks placed metres off by their size), the next worst by 42 px.
-const double kFirstPassMissSigmas = 25.0;
-
 // A key-frame that could not be solved: why, and nothing half-solved left in it.
 void markFailed(const cv::Exception& e, PlayerKeyframeFit& out)
 {
@@ -1195,42 +1190,18 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     std::vector<PinholeCamera> kf_cameras;
     std::vector<KeyframeChoices> choices(player.keyframes.size());
     std::vector<PlayerKeyframeFit> fits;
-    std::vector<char> missed(player.keyframes.size(), 0);
     BodyPose previous;
     for (size_t k = 0; k < player.keyframes.size(); ++k)
     {
         kf_cameras.push_back(cameras.nearest(player.keyframes[k].frame));
         fits.push_back(solveKeyframe(player.keyframes[k], kf_cameras[k], out.body, previous, nullptr, &choices[k]));
-        // A solve that misses its marks by far is no start for the body fit or the choices over time: its trunk
-        // was placed metres off by its size alone (eval-mocap, the Bandai dash with the stature given: a
-        // pelvis 24 m too far and under the floor, every mark 300 px off, and the body fitted to it came out
-        // with 5 cm shanks). It is left out of them, as a key-frame that could not be solved, and solved again
-        // with the fitted body.
-        PlayerKeyframeFit& f = fits.back();
-        if (f.ok && f.reprojection_px > kFirstPassMissSigmas * params_.point_sigma_px)
-        {
-            f.ok = false;
-            f.failure = cv::format("the first solve is %.0f px off its marks", f.reprojection_px);
-            missed[k] = 1;
-        }
-        if (f.ok)
-            previous = f.pose;
+        if (fits.back().ok)
+            previous = fits.back().pose;
     }
     std::vector<int> solvable;
     for (size_t k = 0; k < fits.size(); ++k)
         if (fits[k].ok)
             solvable.push_back((int)k);
-    if (solvable.empty())
-    {
-        // Every first solve missed: the body fit starts from them all the same, as it did before the check.
-        for (size_t k = 0; k < fits.size(); ++k)
-            if (missed[k])
-            {
-                fits[k].ok = true;
-                fits[k].failure.clear();
-                solvable.push_back((int)k);
-            }
-    }
     if (solvable.empty())
     {
         std::string why = fits.empty() ? "no key-frames" : fits[0].failure;
