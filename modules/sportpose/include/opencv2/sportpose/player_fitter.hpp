@@ -143,8 +143,8 @@ public:
         player 250 px tall has hips about 30 px wide and shoulders 50, so with 2 px of noise each key-frame alone
         sees the trunk's turn within 10-25 degrees (the planar ambiguity, doc/accuracy.md), while a trunk turns
         smoothly over 0.2 s: on the motion-capture evaluation the fitted shoulders' and head's second differences
-        between key-frames were twice the capture's. 2 took rr-MPJPE from 58.3 to 54.3 mm, the key-frames' from
-        54.8 to 50.1 and PA-MPJPE from 47.1 to 42.9 (means of three seeds; doc/accuracy.md, session 14). The head
+        between key-frames were twice the capture's. 2 took rr-MPJPE from 58.3 to 54.5 mm, the key-frames' from
+        54.8 to 50.0 and PA-MPJPE from 47.1 to 43.4 (means of three seeds; doc/accuracy.md, session 14). The head
         is left out: its neck is free, and held it cost CMU subject 13's jumps up to 9 mm. 0 turns it off. */
         CV_PROP_RW double trunk_acceleration_sigma = 2.0;
         /** Last, a key-frame whose trunk (hips, shoulders) turns more than this many degrees away from where the
