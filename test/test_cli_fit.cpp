@@ -423,7 +423,9 @@ TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
     // Three exact key-frames of one player 1/25 s apart whose root jumps about by decimetres (accelerations of
     // hundreds of m/s^2): with --motion-prior 0 the fit is as exact as three key-frames make it; the default prior
     // (5 m/s^2) pulls the roots towards a steadier motion and moves the joints off by metres. So the option reaches the solver, and the default is the
-    // prior. The upright prior, which biases exact marks too, is off throughout.
+    // prior. The upright prior, which biases exact marks too, is off throughout. The trunks turn about as much as
+    // the roots jump, so the trunk's motion prior (--trunk-motion-prior) pulls them too: off for the root's
+    // checks, and checked the same way.
     std::mt19937 rng(62);
     const SyntheticScene s = makeScene(rng, {{0, 1, 2}});
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
@@ -439,10 +441,16 @@ TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
             worst = std::max(worst, maxError(rec.players[0].frames[k].joints, posingFeatures(s.bodies[0], s.poses[0][k])));
         return worst;
     };
-    const double with_default = worstJoint({}), with_5 = worstJoint({"--motion-prior", "5"});
-    EXPECT_LT(worstJoint({"--motion-prior", "0"}), 0.05);  // 12 mm: three key-frames leave a shallow valley in depth
+    const std::string no_trunk[] = {"--trunk-motion-prior", "0"};
+    const double with_default = worstJoint({no_trunk[0], no_trunk[1]});
+    const double with_5 = worstJoint({no_trunk[0], no_trunk[1], "--motion-prior", "5"});
+    // 12 mm: three key-frames leave a shallow valley in depth
+    EXPECT_LT(worstJoint({no_trunk[0], no_trunk[1], "--motion-prior", "0"}), 0.05);
     EXPECT_GT(with_default, 0.3);  // 3.2 m when measured
     EXPECT_EQ(with_default, with_5);
+    const double trunk_default = worstJoint({"--motion-prior", "0"});
+    EXPECT_GT(trunk_default, 0.1);  // 1.0 m when measured
+    EXPECT_EQ(trunk_default, worstJoint({"--motion-prior", "0", "--trunk-motion-prior", "2"}));
 }
 
 TEST(Sportpose_CliFit, helpDescribesTheCommand)
