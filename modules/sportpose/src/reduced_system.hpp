@@ -31,8 +31,6 @@ public:
     }
 
     int size() const { return nb_ + m_ * K_; }
-    //! The count of each key-frame's unknowns.
-    int keyframeSize() const { return m_; }
     //! The row of key-frame @p k's first shared unknown.
     int at(int k) const { return nb_ + m_ * k; }
 
@@ -41,13 +39,14 @@ public:
     Eigen::MatrixXd& bodyKeyframe(int k) { return body_kf_[k]; }
     //! The diagonal block of key-frame @p k.
     Eigen::MatrixXd& keyframe(int k) { return keyframeBlock(k, k); }
-    //! Adds @p X to S(a, b), and so its transpose to S(b, a) (once for a pair of key-frames: S is symmetric).
+    /** Adds @p X to the top-left corner of S(a, b) (all of it when @p X is m x m), and so its transpose to S(b, a)
+    (once for a pair of key-frames: S is symmetric). */
     void addKeyframes(int a, int b, const Eigen::MatrixXd& X)
     {
         if (a <= b)
-            keyframeBlock(a, b) += X;
+            keyframeBlock(a, b).topLeftCorner(X.rows(), X.cols()) += X;
         else
-            keyframeBlock(b, a) += X.transpose();
+            keyframeBlock(b, a).topLeftCorner(X.cols(), X.rows()) += X.transpose();
     }
     Eigen::VectorXd& gradient() { return g_; }
 
@@ -84,6 +83,13 @@ public:
         return llt.info() == Eigen::Success && x.allFinite();
     }
 
+    //! Levenberg's damping of one matrix: every diagonal entry d grows by lambda * max(d, 1e-6).
+    static void dampDiagonal(Eigen::MatrixXd& A, double lambda)
+    {
+        for (int i = 0; i < A.rows(); ++i)
+            A(i, i) += lambda * std::max(A(i, i), 1e-6);
+    }
+
 private:
     Eigen::MatrixXd& keyframeBlock(int a, int b)  // a <= b
     {
@@ -93,11 +99,6 @@ private:
         return it->second;
     }
 
-    static void dampDiagonal(Eigen::MatrixXd& A, double lambda)
-    {
-        for (int i = 0; i < A.rows(); ++i)
-            A(i, i) += lambda * std::max(A(i, i), 1e-6);
-    }
     static void addDense(std::vector<Eigen::Triplet<double> >& entries, int row, int col, const Eigen::MatrixXd& A)
     {
         for (int j = 0; j < A.cols(); ++j)

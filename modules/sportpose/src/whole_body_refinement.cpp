@@ -376,7 +376,6 @@ public:
     // Adds J^T J and J^T r to the reduced system, whose key-frames' shared unknowns begin with the root position.
     void addNormalEquations(const State& s, ReducedSystem& S) const
     {
-        const int shared = S.keyframeSize();
         for (const AccelerationTerm& t : terms_)
         {
             const Eigen::Vector3d r = residual(s, t);
@@ -384,11 +383,7 @@ public:
             {
                 S.gradient().segment(S.at(t.k[a]), 3) += t.c[a] * r;
                 for (int b = a; b < 3; ++b)  // S(b, a) is S(a, b)'s transpose
-                {
-                    Eigen::MatrixXd X = Eigen::MatrixXd::Zero(shared, shared);
-                    X.topLeftCorner(3, 3).diagonal().setConstant(t.c[a] * t.c[b]);
-                    S.addKeyframes(t.k[a], t.k[b], X);
-                }
+                    S.addKeyframes(t.k[a], t.k[b], t.c[a] * t.c[b] * Eigen::MatrixXd::Identity(3, 3));
             }
         }
     }
@@ -644,8 +639,7 @@ public:
         {
             const int n = (int)L.B[k].rows() - m;
             Eigen::MatrixXd B = L.B[k].bottomRightCorner(n, n);
-            for (int i = 0; i < n; ++i)
-                B(i, i) += lambda * std::max(B(i, i), 1e-6);
+            ReducedSystem::dampDiagonal(B, lambda);
             B_inv[k].compute(B);
             if (B_inv[k].info() != Eigen::Success)
                 return false;
