@@ -67,7 +67,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     // Scores are consistent with one another: PA aligns more freely than the root alone, absolute not at all.
     EXPECT_LE(j["pa_mpjpe_mm"].get<double>(), j["rr_mpjpe_mm"].get<double>() + 1e-9);
     EXPECT_GE(j["mpjpe_mm"].get<double>(), 0.5 * j["root_error_mm"].get<double>());
-    EXPECT_EQ(j["setup"]["upright_prior_deg"].get<double>(), 25.0);  // the solver's default, as `sportpose fit`
+    EXPECT_EQ(j["setup"]["upright_prior_deg"].get<double>(), 18.0);  // the solver's default, as `sportpose fit`
     EXPECT_EQ(j["setup"]["motion_prior_ms2"].get<double>(), 5.0);
 
     // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.

@@ -388,7 +388,7 @@ TEST(Sportpose_CliFit, nothingSolvableExitsThreeAndLeavesTheOutputAlone)
 
 TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
 {
-    // The default prior (25 degrees) on exact marks of tilted trunks: the marks are still explained, the trunks
+    // The default prior (18 degrees) on exact marks of tilted trunks: the marks are still explained, the trunks
     // are pulled a little towards upright; with --upright-prior 0 the fit is exact. So the option reaches the
     // solver, and the default is the prior.
     std::mt19937 rng(61);
@@ -412,10 +412,10 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
         return worst;
     };
     EXPECT_LT(worstJoint({"--upright-prior", "0"}), 1e-3);
-    const double with_default = worstJoint({}), with_25 = worstJoint({"--upright-prior", "25"});
+    const double with_default = worstJoint({}), with_18 = worstJoint({"--upright-prior", "18"});
     EXPECT_GT(with_default, 2e-3);
     EXPECT_LT(with_default, 0.1);
-    EXPECT_EQ(with_default, with_25);
+    EXPECT_EQ(with_default, with_18);
 }
 
 TEST(Sportpose_CliFit, motionPriorReachesTheSolver)

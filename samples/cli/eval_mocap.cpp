@@ -59,7 +59,7 @@ const char* kUsage =
     "  --unit M              metres per BVH unit (default: detected from the skeleton)\n"
     "  --seed S              seed of the noise (default 1)\n"
     "  --write-scene FILE    also write the scene (JSON, CONTRACT 4), e.g. for `sportpose fit`\n"
-    "  --upright-prior DEG   the solver's prior that a trunk is near upright, degrees (default 25; 0: off;\n"
+    "  --upright-prior DEG   the solver's prior that a trunk is near upright, degrees (default 18; 0: off;\n"
     "                        as `sportpose fit --upright-prior`)\n"
     "  --motion-prior M/S2   the solver's prior on the root's acceleration between key-frames, m/s^2 (default\n"
     "                        5; 0: off; as `sportpose fit --motion-prior`)\n"

@@ -34,7 +34,7 @@ const char* kUsage =
     "  --bvh DIR           also write DIR/<player id>.bvh for every player with a solved key-frame: the\n"
     "                      kinematic model's hierarchy, Y up, centimetres (BVH = 100 * world (x, z, -y)),\n"
     "                      one motion line per frame of the range, Frame Time 1/fps (Blender imports it)\n"
-    "  --upright-prior DEG the scale of the prior that a trunk is near upright, degrees (default 25; 0 turns\n"
+    "  --upright-prior DEG the scale of the prior that a trunk is near upright, degrees (default 18; 0 turns\n"
     "                      it off, for marks known to be exact, which a prior biases; PlayerFitter::Params::\n"
     "                      upright_sigma_deg)\n"
     "  --motion-prior M/S2 the spread of the prior on a player's root (pelvis) acceleration between key-frames,\n"

@@ -122,10 +122,11 @@ public:
         lean the marks show. Under a telephoto lens a near-upright trunk's lean
         towards or away from the camera is hardly seen (its image shortens by the cosine of the lean), and players'
         trunks are mostly near upright: 25 took 2.5 mm off the motion-capture evaluation's rr-MPJPE (mean of three
-        seeds; doc/accuracy.md, session 6). 0 turns it off: as any prior it biases marks that are exact
+        seeds; doc/accuracy.md, session 6), and 18, once the trunk's motion prior held the key-frames together,
+        another 1.0 mm (session 15; 40 cost 0.9 mm). 0 turns it off: as any prior it biases marks that are exact
         (noise-free synthetic scenes of tilted trunks come out up to 35 mm off instead of exact), and a player
         who leans all along (a golfer's address) is pulled a little towards upright. */
-        CV_PROP_RW double upright_sigma_deg = 25.0;
+        CV_PROP_RW double upright_sigma_deg = 18.0;
         /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
         m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
         the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
