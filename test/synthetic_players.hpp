@@ -144,11 +144,14 @@ inline void markSameDepth(cv::sportpose::ScenePlayerKeyframe& k)
         k.same_depth[f] = depthHintParent(f) >= 0 && k.marked[f] && k.depth_hints[f] == 0;
 }
 
-//! The fitter's options for marks that are exact: the upright prior, which biases them, off.
+//! The fitter's options for marks that are exact: the priors on the pose that bias them (the trunk upright, the
+//! hips' and shoulders' rotation near neutral) off.
 inline cv::sportpose::PlayerFitter::Params exactMarksParams()
 {
     cv::sportpose::PlayerFitter::Params p;
     p.upright_sigma_deg = 0;
+    p.hip_rotation_sigma_deg = 0;
+    p.shoulder_rotation_sigma_deg = 0;
     return p;
 }
 

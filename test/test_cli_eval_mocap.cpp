@@ -69,6 +69,8 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_GE(j["mpjpe_mm"].get<double>(), 0.5 * j["root_error_mm"].get<double>());
     EXPECT_EQ(j["setup"]["upright_prior_deg"].get<double>(), 18.0);  // the solver's default, as `sportpose fit`
     EXPECT_EQ(j["setup"]["motion_prior_ms2"].get<double>(), 5.0);
+    EXPECT_EQ(j["setup"]["hip_rotation_prior_deg"].get<double>(), 17.0);
+    EXPECT_EQ(j["setup"]["shoulder_rotation_prior_deg"].get<double>(), 23.0);
 
     // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.
     const cv::sportpose::Scene scene = cv::sportpose::readScene(scene_path);
@@ -139,6 +141,8 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--player-height-px", "3000"}, "player too large for the picture"},
         {{"eval-mocap", kClip, kClip}, "two clips"},
         {{"eval-mocap", kClip, "--upright-prior", "90"}, "upright prior of 90 degrees"},
+        {{"eval-mocap", kClip, "--hip-rotation-prior", "-3"}, "negative hip rotation prior"},
+        {{"eval-mocap", kClip, "--shoulder-rotation-prior", "x"}, "shoulder rotation prior not a number"},
         {{"eval-mocap", kClip, "--motion-prior", "-5"}, "negative motion prior"},
         {{"eval-mocap", kClip, "--trunk-spike", "180"}, "trunk spike of 180 degrees"},
         {{"eval-mocap", kClip, "--trunk-motion-prior", "nan"}, "NaN trunk motion prior"},
@@ -157,6 +161,8 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_NE(help.out.find("--keyframe-step"), std::string::npos);
     EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
+    EXPECT_NE(help.out.find("--hip-rotation-prior"), std::string::npos);
+    EXPECT_NE(help.out.find("--shoulder-rotation-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-spike"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-motion-prior"), std::string::npos);

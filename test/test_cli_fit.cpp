@@ -32,6 +32,16 @@ using nlohmann::json;
 
 namespace {
 
+// The options for exact marks: the priors on the pose, which bias them, off (their own tests below).
+const std::vector<std::string> kNoPosePriors = {"--upright-prior", "0", "--hip-rotation-prior", "0",
+                                                "--shoulder-rotation-prior", "0"};
+
+std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b)
+{
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+}
+
 std::vector<std::string> lines(const std::string& text)
 {
     std::vector<std::string> out;
@@ -152,8 +162,8 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
     const SyntheticScene s = makeScene(rng, {{0}, {5}});
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump(2));
-    // Exact marks: the upright prior, which biases them, off (uprightPriorReachesTheSolver below).
-    const CliRun r = runCli({"fit", scene, "-o", recon, "--json", "--upright-prior", "0"});
+    // Exact marks: the priors on the pose, which bias them, off (uprightPriorReachesTheSolver below).
+    const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", recon, "--json"} + kNoPosePriors);
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_TRUE(r.err.empty()) << r.err;
     // One JSON object and nothing else: the whole of stdout parses as one value.
@@ -303,6 +313,12 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"upright prior of 90 degrees", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "90"}, "[0, 90)"},
         {"negative upright prior", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "-1"}, "--upright-prior"},
         {"upright prior not a number", s.file.dump(), {"SCENE", "-o", recon, "--upright-prior", "x"}, "upright"},
+        {"hip rotation prior of 90 degrees", s.file.dump(), {"SCENE", "-o", recon, "--hip-rotation-prior", "90"},
+         "[0, 90)"},
+        {"negative shoulder rotation prior", s.file.dump(),
+         {"SCENE", "-o", recon, "--shoulder-rotation-prior", "-1"}, "--shoulder-rotation-prior"},
+        {"hip rotation prior missing", s.file.dump(), {"SCENE", "-o", recon, "--hip-rotation-prior"},
+         "--hip-rotation-prior"},
         {"negative motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "-1"}, "--motion-prior"},
         {"infinite motion prior", s.file.dump(), {"SCENE", "-o", recon, "--motion-prior", "inf"}, "--motion-prior"},
         {"negative trunk spike", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "-1"}, "--trunk-spike"},
@@ -390,15 +406,15 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
 {
     // The default prior (18 degrees) on exact marks of tilted trunks: the marks are still explained, the trunks
     // are pulled a little towards upright; with --upright-prior 0 the fit is exact. So the option reaches the
-    // solver, and the default is the prior.
+    // solver, and the default is the prior. The rotation priors, which bias exact marks too, are off.
     std::mt19937 rng(61);
     const SyntheticScene s = makeScene(rng, {{0}, {5}});
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
     writeFile(scene, s.file.dump(2));
     auto worstJoint = [&](const std::vector<std::string>& extra) {
-        std::vector<std::string> args = {"fit", scene, "-o", dir + "/recon.json", "--json"};
-        args.insert(args.end(), extra.begin(), extra.end());
-        const CliRun r = runCli(args);
+        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", dir + "/recon.json", "--json",
+                                                         "--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0"} +
+                                extra);
         EXPECT_EQ(r.exit_code, 0) << r.err;
         const json summary = json::parse(r.out);
         double worst = 0;
@@ -418,12 +434,47 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
     EXPECT_EQ(with_default, with_18);
 }
 
+TEST(Sportpose_CliFit, rotationPriorsReachTheSolver)
+{
+    // Exact marks of limbs turned about their bones as far as a third of their range: with every prior on the pose
+    // off the fit is exact; each rotation prior alone at its default pulls the hips' or the shoulders' rotation
+    // towards neutral and moves the joints off. So each option reaches the solver, and the default is the prior.
+    std::mt19937 rng(61);
+    const SyntheticScene s = makeScene(rng, {{0}, {5}});
+    const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
+    writeFile(scene, s.file.dump(2));
+    auto worstJoint = [&](const std::vector<std::string>& extra) {
+        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", dir + "/recon.json"} + kNoPosePriors + extra);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        double worst = 0;
+        const Reconstruction rec = readReconstruction(dir + "/recon.json");
+        for (int p = 0; p < 2; ++p)
+            worst = std::max(worst, maxError(rec.players[p].frames[0].joints, posingFeatures(s.bodies[p], s.poses[p][0])));
+        return worst;
+    };
+    EXPECT_LT(worstJoint({}), 1e-3);
+    // The last occurrence of an option counts: kNoPosePriors first, then the default written out or nothing.
+    const double hips = worstJoint({"--hip-rotation-prior", "17"});
+    const double shoulders = worstJoint({"--shoulder-rotation-prior", "23"});
+    EXPECT_GT(hips, 5e-3);
+    EXPECT_GT(shoulders, 5e-3);
+    std::cout << "[ priors  ] exact marks off by " << 1000 * hips << " mm with the hips' rotation prior, "
+              << 1000 * shoulders << " mm with the shoulders'" << std::endl;
+    // The defaults are those values: the run without the options off equals the one with them given.
+    const CliRun a = runCli({"fit", scene, "-o", dir + "/a.json", "--upright-prior", "0"});
+    const CliRun b = runCli({"fit", scene, "-o", dir + "/b.json", "--upright-prior", "0", "--hip-rotation-prior", "17",
+                             "--shoulder-rotation-prior", "23"});
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    EXPECT_EQ(readFile(dir + "/a.json"), readFile(dir + "/b.json"));
+}
+
 TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
 {
     // Three exact key-frames of one player 1/25 s apart whose root jumps about by decimetres (accelerations of
     // hundreds of m/s^2): with --motion-prior 0 the fit is as exact as three key-frames make it; the default prior
     // (5 m/s^2) pulls the roots towards a steadier motion and moves the joints off by metres. So the option reaches the solver, and the default is the
-    // prior. The upright prior, which biases exact marks too, is off throughout. The trunks turn about as much as
+    // prior. The priors on the pose, which bias exact marks too, are off throughout. The trunks turn about as much as
     // the roots jump, so the trunk's motion prior (--trunk-motion-prior) pulls them too: off for the root's
     // checks, and checked the same way.
     std::mt19937 rng(62);
@@ -431,9 +482,7 @@ TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
     writeFile(scene, s.file.dump(2));
     auto worstJoint = [&](const std::vector<std::string>& extra) {
-        std::vector<std::string> args = {"fit", scene, "-o", dir + "/recon.json", "--upright-prior", "0"};
-        args.insert(args.end(), extra.begin(), extra.end());
-        const CliRun r = runCli(args);
+        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", dir + "/recon.json"} + kNoPosePriors + extra);
         EXPECT_EQ(r.exit_code, 0) << r.err;
         double worst = 0;
         const Reconstruction rec = readReconstruction(dir + "/recon.json");
@@ -460,7 +509,7 @@ TEST(Sportpose_CliFit, helpDescribesTheCommand)
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
                              "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "--trunk-spike",
-                             "--trunk-motion-prior", "exit codes"})
+                             "--trunk-motion-prior", "--hip-rotation-prior", "--shoulder-rotation-prior", "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);

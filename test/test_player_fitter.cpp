@@ -434,6 +434,10 @@ TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
             // neighbours towards it, and the repair then finds a second spike beside the first (trial 0: key-frame
             // 3, 45 degrees off, repaired to 82).
             params.trunk_acceleration_sigma = 0;
+            // And without the rotation priors: these limbs are drawn across their whole range, the hips and
+            // shoulders turned up to their limits, far from the neutral the priors pull towards (with them, trial 0's
+            // neighbours took 97 and 88 degrees off, and the repair found a second spike beside the first).
+            params.hip_rotation_sigma_deg = params.shoulder_rotation_sigma_deg = 0;
             const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
             for (size_t k = 0; k < fit.keyframes.size(); ++k)
             {
@@ -642,13 +646,15 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     {
         EXPECT_NE(std::string(e.what()).find("given_stature_trunk_sigma"), std::string::npos) << e.what();
     }
-    // The angles, 0 turning each off: the upright prior's scale a right angle or more is no spread of a tilt, the
-    // trunk spike's half a turn no turn away; neither may be negative.
+    // The angles, 0 turning each off: the upright and rotation priors' spreads a right angle or more are no spread, the
+    // trunk spike's half a turn no turn away; none may be negative.
     const struct
     {
         double PlayerFitter::Params::*deg;
         std::vector<double> bad;
     } angles[] = {{&PlayerFitter::Params::upright_sigma_deg, {-1.0, 90.0, 120.0}},
+                  {&PlayerFitter::Params::hip_rotation_sigma_deg, {-1.0, 90.0}},
+                  {&PlayerFitter::Params::shoulder_rotation_sigma_deg, {-0.5, 90.0, 400.0}},
                   {&PlayerFitter::Params::trunk_spike_deg, {-1.0, 180.0}}};
     for (const auto& angle : angles)
     {

@@ -216,7 +216,8 @@ TEST(Sportpose_SceneSolver, playersAreSolvedIndependently)
     removeTrunk(both.players[1].keyframes[0]);
     Scene alone = both;
     alone.players.pop_back();
-    const Reconstruction a = reconstructScene(alone), b = reconstructScene(both);
+    // Noise-free marks: the priors on the pose, which bias them, off.
+    const Reconstruction a = reconstructScene(alone, exactMarksParams()), b = reconstructScene(both, exactMarksParams());
     ASSERT_EQ(a.players.size(), 1u);
     ASSERT_EQ(b.players.size(), 2u);
     ASSERT_EQ(a.players[0].frames.size(), 21u);
@@ -325,7 +326,7 @@ TEST(Sportpose_SceneSolver, keyframesOutsideTheFrameRangeAreUsedButNotListed)
     Scene scene = makeScene(rng, {{0, 10}}, truth, {0, 20});
     removeTrunk(scene.players[0].keyframes[0]);  // its failure is outside the range too
     scene.frame_range = Vec2i(5, 15);
-    const Reconstruction r = reconstructScene(scene);
+    const Reconstruction r = reconstructScene(scene, exactMarksParams());  // noise-free marks
     // Both floor key-frames lie outside: the cameras in the range are interpolated between them.
     ASSERT_EQ(r.cameras.size(), 11u);
     for (size_t i = 0; i < r.cameras.size(); ++i)

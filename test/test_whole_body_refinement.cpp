@@ -101,7 +101,7 @@ TEST(Sportpose_PlayerFitter, uprightPriorOnlyStraightensWhatTheMarksHardlySee)
     // prior's bias, where the marks hardly see the lean), not further from it (within half a degree: the whole
     // body moves with the trunk), and the marks stay explained.
     std::mt19937 rng(46);
-    PlayerFitter::Params p;
+    PlayerFitter::Params p = exactMarksParams();  // the upright prior alone
     p.upright_sigma_deg = 25;
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(p);
     auto tilt = [](const BodyDimensions& body, const BodyPose& pose) {

@@ -62,6 +62,11 @@ double uprightPriorDeg(Args& args, const std::string& option)
     return degreesBelow(args, option, 90, "the upright prior's scale");
 }
 
+double rotationPriorDeg(Args& args, const std::string& option)
+{
+    return degreesBelow(args, option, 90, "the rotation prior's spread");
+}
+
 double trunkSpikeDeg(Args& args, const std::string& option)
 {
     return degreesBelow(args, option, 180, "the trunk spike's angle");

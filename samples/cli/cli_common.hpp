@@ -49,6 +49,10 @@ double parseNumber(const std::string& text, const std::string& what);
 //! The value of `--upright-prior DEG` (PlayerFitter::Params::upright_sigma_deg), checked to lie in [0, 90).
 double uprightPriorDeg(Args& args, const std::string& option);
 
+/** The value of `--hip-rotation-prior DEG` or `--shoulder-rotation-prior DEG` (PlayerFitter::Params::
+hip_rotation_sigma_deg, shoulder_rotation_sigma_deg), checked to lie in [0, 90). */
+double rotationPriorDeg(Args& args, const std::string& option);
+
 //! The value of `--trunk-spike DEG` (PlayerFitter::Params::trunk_spike_deg), checked to lie in [0, 180).
 double trunkSpikeDeg(Args& args, const std::string& option);
 

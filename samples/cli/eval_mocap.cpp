@@ -25,7 +25,8 @@ const char* kUsage =
     "                            [--json] [--azimuth DEG] [--frames A B] [--fps F] [--image-size W H]\n"
     "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
     "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n"
-    "                            [--trunk-motion-prior M/S2]\n\n"
+    "                            [--trunk-motion-prior M/S2] [--hip-rotation-prior DEG]\n"
+    "                            [--shoulder-rotation-prior DEG]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -67,6 +68,9 @@ const char* kUsage =
     "                        (default 40; 0: off; as `sportpose fit --trunk-spike`)\n"
     "  --trunk-motion-prior M/S2 the solver's prior on the acceleration of the shoulders and hips relative to\n"
     "                        the pelvis between key-frames (default 2; 0: off; as `sportpose fit`)\n"
+    "  --hip-rotation-prior DEG the solver's prior that each hip's rotation is near neutral, degrees\n"
+    "                        (default 17; 0: off; as `sportpose fit --hip-rotation-prior`)\n"
+    "  --shoulder-rotation-prior DEG the same for each shoulder's rotation (default 23; 0: off)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -171,6 +175,10 @@ Options parse(Args& args)
             o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
         else if (a == "--trunk-motion-prior")
             o.params.trunk_acceleration_sigma = motionPriorSigma(args, a);
+        else if (a == "--hip-rotation-prior")
+            o.params.hip_rotation_sigma_deg = rotationPriorDeg(args, a);
+        else if (a == "--shoulder-rotation-prior")
+            o.params.shoulder_rotation_sigma_deg = rotationPriorDeg(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -277,6 +285,8 @@ int runEvalMocap(Args& args)
                   {"motion_prior_ms2", o.params.root_acceleration_sigma},
                   {"trunk_spike_deg", o.params.trunk_spike_deg},
                   {"trunk_motion_prior_ms2", o.params.trunk_acceleration_sigma},
+                  {"hip_rotation_prior_deg", o.params.hip_rotation_sigma_deg},
+                  {"shoulder_rotation_prior_deg", o.params.shoulder_rotation_sigma_deg},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

@@ -22,7 +22,8 @@ namespace {
 
 const char* kUsage =
     "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json] [--upright-prior DEG] [--motion-prior M/S2]\n"
-    "                     [--trunk-spike DEG] [--trunk-motion-prior M/S2]\n\n"
+    "                     [--trunk-spike DEG] [--trunk-motion-prior M/S2]\n"
+    "                     [--hip-rotation-prior DEG] [--shoulder-rotation-prior DEG]\n\n"
     "Reads a scene (what a user marked: floor rectangles or cameras, player key-points, balls; JSON, or YAML\n"
     "when the name ends in .yml/.yaml), solves the camera of every camera key-frame, fits every player and\n"
     "places every ball, and writes the reconstruction RECON (JSON): one entry per frame of the frame range for\n"
@@ -47,6 +48,11 @@ const char* kUsage =
     "                      relative to the pelvis between key-frames, m/s^2 (default 2; 0 turns it off;\n"
     "                      PlayerFitter::Params::trunk_acceleration_sigma): a trunk turn that the marks hardly\n"
     "                      see follows its neighbours'\n"
+    "  --hip-rotation-prior DEG the spread of the prior that each hip's rotation (internal/external) is near\n"
+    "                      neutral, degrees (default 17; 0 turns it off; PlayerFitter::Params::\n"
+    "                      hip_rotation_sigma_deg): a bent knee points about where its pelvis faces\n"
+    "  --shoulder-rotation-prior DEG the same for each shoulder's rotation (default 23; 0 turns it off;\n"
+    "                      PlayerFitter::Params::shoulder_rotation_sigma_deg)\n"
     "  --json              print one JSON object on stdout:\n"
     "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"
     "                       \"keyframes\": distinct frame numbers that are a key-frame of any track (floor,\n"
@@ -88,6 +94,10 @@ FitOptions parse(Args& args)
             o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
         else if (a == "--trunk-motion-prior")
             o.params.trunk_acceleration_sigma = motionPriorSigma(args, a);
+        else if (a == "--hip-rotation-prior")
+            o.params.hip_rotation_sigma_deg = rotationPriorDeg(args, a);
+        else if (a == "--shoulder-rotation-prior")
+            o.params.shoulder_rotation_sigma_deg = rotationPriorDeg(args, a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
         else if (o.scene.empty())

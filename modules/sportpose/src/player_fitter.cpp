@@ -225,6 +225,10 @@ public:
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
+        CV_CheckGE(p.hip_rotation_sigma_deg, 0.0, "PlayerFitter: hip_rotation_sigma_deg must be in [0, 90)");
+        CV_CheckLT(p.hip_rotation_sigma_deg, 90.0, "PlayerFitter: hip_rotation_sigma_deg must be in [0, 90)");
+        CV_CheckGE(p.shoulder_rotation_sigma_deg, 0.0, "PlayerFitter: shoulder_rotation_sigma_deg must be in [0, 90)");
+        CV_CheckLT(p.shoulder_rotation_sigma_deg, 90.0, "PlayerFitter: shoulder_rotation_sigma_deg must be in [0, 90)");
         CV_CheckGE(p.root_acceleration_sigma, 0.0, "PlayerFitter: root_acceleration_sigma must be non-negative");
         CV_CheckGE(p.trunk_acceleration_sigma, 0.0, "PlayerFitter: trunk_acceleration_sigma must be non-negative");
         CV_CheckGE(p.trunk_spike_deg, 0.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
@@ -696,6 +700,8 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     o.hint_margin = params_.hint_margin;
     o.same_depth_tolerance = params_.same_depth_tolerance;
     o.upright_sigma = params_.upright_sigma_deg * CV_PI / 180;
+    o.hip_twist_sigma = params_.hip_rotation_sigma_deg * CV_PI / 180;
+    o.shoulder_twist_sigma = params_.shoulder_rotation_sigma_deg * CV_PI / 180;
     o.root_acceleration_sigma = params_.root_acceleration_sigma;
     o.trunk_acceleration_sigma = params_.trunk_acceleration_sigma;
     o.fps = fps;
@@ -956,6 +962,12 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
     // switches won by 10-18, the right ones by up to 300; doc/accuracy.md, session 10).
     const int iterations = 60;
     const double margin = 30;
+    // Without the hips' and shoulders' rotation priors: each branch is the sequential fit's pose refined alone for
+    // a few dozen iterations, its limbs' rotations still about where that fit left them, so the priors charged a
+    // branch for its start (motion capture, Bandai dataset-2 run, seed 3, the hips' prior: a wrong branch chosen,
+    // rr-MPJPE 61 -> 133 mm; 58 mm without it here).
+    detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, iterations);
+    alone_options.hip_twist_sigma = alone_options.shoulder_twist_sigma = 0;
     for (size_t k = 0; k < fits.size(); ++k)
     {
         if (!fits[k].ok)
@@ -986,7 +998,7 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
             try
             {
                 BodyPose refined = f.pose;
-                cost = refinedAlone(kf, cameras[k], body, wholeBodyOptions(prior, false, 0, iterations), refined);
+                cost = refinedAlone(kf, cameras[k], body, alone_options, refined);
             }
             catch (const cv::Exception&)
             {

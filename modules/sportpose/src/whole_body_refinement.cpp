@@ -70,10 +70,10 @@ struct Block
 class KeyframeModel
 {
 public:
-    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, double hint_margin,
-                  double same_depth_tolerance, double upright_sigma)
-        : kf_(kf), limits_(limits), hint_margin_(hint_margin), same_depth_tolerance_(same_depth_tolerance),
-          sin_upright_sigma_(upright_sigma > 0 ? std::sin(upright_sigma) : 0.0)
+    KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, const WholeBodyOptions& o)
+        : kf_(kf), limits_(limits), hint_margin_(o.hint_margin), same_depth_tolerance_(o.same_depth_tolerance),
+          sin_upright_sigma_(o.upright_sigma > 0 ? std::sin(o.upright_sigma) : 0.0),
+          hip_twist_sigma_(o.hip_twist_sigma), shoulder_twist_sigma_(o.shoulder_twist_sigma)
     {
         int offset = 6;
         for (int j : kPosedJoints)
@@ -254,6 +254,11 @@ public:
             const double prior = spine ? kSpinePriorSigma : neck ? kNeckPriorSigma : kLimbPriorSigma;
             if (b.type == JointLimit::BALL)
             {
+                // A hip's or shoulder's twist (internal/external rotation) about neutral rather than the start:
+                // see WholeBodyOptions::hip_twist_sigma.
+                const bool hip = b.joint == JOINT_L_HIP || b.joint == JOINT_R_HIP;
+                const bool shoulder = b.joint == JOINT_L_SHOULDER || b.joint == JOINT_R_SHOULDER;
+                const double twist_sigma = hip ? hip_twist_sigma_ : shoulder ? shoulder_twist_sigma_ : 0.0;
                 const double s1 = x[b.offset], s2 = x[b.offset + 1], twist = x[b.offset + 2];
                 const double a1 = std::max(s1 >= 0 ? l.swing1[1] : -l.swing1[0], 1e-3);
                 const double a2 = std::max(s2 >= 0 ? l.swing2[1] : -l.swing2[0], 1e-3);
@@ -261,7 +266,7 @@ public:
                 r[row++] = (hinge(twist - l.twist[1]) + hinge(l.twist[0] - twist)) / kLimitSlack;
                 r[row++] = (s1 - prior_centre_[b.offset]) / prior;
                 r[row++] = (s2 - prior_centre_[b.offset + 1]) / prior;
-                r[row++] = (twist - prior_centre_[b.offset + 2]) / prior;
+                r[row++] = twist_sigma > 0 ? twist / twist_sigma : (twist - prior_centre_[b.offset + 2]) / prior;
             }
             else
             {
@@ -281,6 +286,8 @@ private:
     double hint_margin_;
     double same_depth_tolerance_;
     double sin_upright_sigma_;  // 0: no upright prior
+    double hip_twist_sigma_;       // 0: the hips' twist held towards the start as the other limbs' coordinates
+    double shoulder_twist_sigma_;  // the same for the shoulders'
     Vec3d eye_;
     Matx33d camera_R_world_;
     Vec3d rays_[FEATURE_COUNT];
@@ -409,7 +416,7 @@ public:
           trunk_terms_(accelerationTerms(kfs, o.fps, o.trunk_acceleration_sigma))
     {
         for (const WholeBodyKeyframe& kf : kfs)
-            models_.emplace_back(kf, limits, o.hint_margin, o.same_depth_tolerance, o.upright_sigma);
+            models_.emplace_back(kf, limits, o);
         // The unknowns each key-frame shares in the reduced system: the root position (the root's motion prior
         // couples neighbouring key-frames'), and with the trunk's motion prior every coordinate that moves the trunk.
         stride_ = trunk_terms_.empty() ? 3 : models_[0].trunkParameterCount();

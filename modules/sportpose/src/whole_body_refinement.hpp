@@ -40,6 +40,13 @@ struct WholeBodyOptions
     double root_acceleration_sigma = 0;  //!< m/s^2, the root's acceleration between key-frames (0: no prior)
     //! m/s^2, the acceleration of the trunk's points (head, shoulders, hips) relative to the pelvis (0: no prior)
     double trunk_acceleration_sigma = 0;
+    /** radians, the spread of each hip's twist (internal/external rotation) about neutral, the knee's flexion axis
+    along the pelvis's (0: held towards the start, as every other limb coordinate). Under a telephoto lens the
+    pelvis's turn about the vertical is told by two marks 20-30 px apart; a bent knee hinted in depth shows where
+    it points, and a knee points about where its pelvis faces (PlayerFitter::Params::hip_rotation_sigma_deg). */
+    double hip_twist_sigma = 0;
+    //! radians, the same for each shoulder's twist, the elbow's flexion axis along the shoulders' line
+    double shoulder_twist_sigma = 0;
     double fps = 25;                 //!< frames per second of the key-frames' frame numbers
     /** Before the LM, put the marked floor contacts on the floor: each key-frame moved along the lines of sight
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
@@ -66,9 +73,10 @@ trunk's motion prior the trunk's coordinates). Residuals: the
 reprojection of every mark (in units of the point noise); each depth hint as a one-sided bound, `hint_margin` on its
 side of the point of its ray closest to the parent; each joint marked at its parent's depth as a bound on the
 difference, `same_depth_tolerance`; the trunk's tilt from the vertical (pelvis to neck) under a
-Cauchy prior of scale `upright_sigma`; a floor contact as the joint's height at most 3 cm above its contact height;
-the floor as a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is projected
-onto them at the end); a weak prior towards the start for each coordinate (the spine's split between its joints, and
+Cauchy prior of scale `upright_sigma`; each hip's and shoulder's twist about neutral (`hip_twist_sigma`,
+`shoulder_twist_sigma`); a floor contact as the joint's height at most 3 cm above its contact height; the floor as
+a lower bound for every joint; the joint limits as stiff one-sided penalties (the result is projected onto them at
+the end); a weak prior towards the start for each other coordinate (the spine's split between its joints, and
 the twist of a straight limb, are not seen; exact marks keep an exact start); the root's acceleration at every
 key-frame between two others (`root_acceleration_sigma`; times from the marks' frames and `fps`); the acceleration
 of the shoulders and hips relative to the pelvis at the same key-frames (`trunk_acceleration_sigma`); and the body

@@ -127,6 +127,23 @@ public:
         (noise-free synthetic scenes of tilted trunks come out up to 35 mm off instead of exact), and a player
         who leans all along (a golfer's address) is pulled a little towards upright. */
         CV_PROP_RW double upright_sigma_deg = 18.0;
+        /** The whole-body refinement's prior on each hip's rotation (internal/external: the twist of its joint
+        limit), in degrees: the spread about neutral, where the knee's flexion axis lies along the pelvis's
+        left-right line. Under a telephoto lens the pelvis's turn about the vertical is told by two hip marks 20-30
+        px apart (with 2 px of noise, to some 20 degrees), while a bent knee, hinted in depth, shows where it
+        points, and a knee points about where its pelvis faces (motion capture, knees bent over 20 degrees: within
+        8 degrees at the median, 20 at the 90th percentile). With `shoulder_rotation_sigma_deg` it took 5.2 mm
+        off the evaluation's rr-MPJPE and 5.0 mm off its key-frames' (means of three seeds: 53.5 -> 48.3 and
+        49.1 -> 44.1 mm; the trunk's median rotation error 10.0 -> 7.5 degrees; doc/accuracy.md, session 15).
+        Not used where each key-frame's trunk branch is chosen, before the key-frames are refined together. 0
+        turns it off: a hip's rotation is then held towards the sequential fit's, as the other limb coordinates
+        are; as any prior it biases exact marks, and a player who turns the hips far against the legs (a golf
+        swing) is pulled a little towards neutral. */
+        CV_PROP_RW double hip_rotation_sigma_deg = 17.0;
+        /** The same for each shoulder's rotation, in degrees: neutral has the elbow's flexion axis along the
+        shoulders' line, so a bent elbow tells the thorax's turn. A throw's external rotation is far from it, and
+        seen: an elbow bent and hinted puts the forearm where the marks are. 0 turns it off. */
+        CV_PROP_RW double shoulder_rotation_sigma_deg = 23.0;
         /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
         m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
         the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
