@@ -154,6 +154,23 @@ double maxError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
     return e;
 }
 
+// `sportpose fit` of the scene `s` (written at `scene`) with `extra` options and --json: the worst joint error,
+// metres, over every player's first frame; `summary`, if given, receives the JSON summary. The run must succeed.
+double worstFirstFrameJoint(const SyntheticScene& s, const std::string& scene, const std::vector<std::string>& extra,
+                            json* summary = nullptr)
+{
+    const std::string recon = scene + ".recon.json";
+    const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", recon, "--json"} + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    if (summary)
+        *summary = json::parse(r.out);
+    double worst = 0;
+    const Reconstruction rec = readReconstruction(recon);
+    for (size_t p = 0; p < s.bodies.size(); ++p)
+        worst = std::max(worst, maxError(rec.players[p].frames[0].joints, posingFeatures(s.bodies[p], s.poses[p][0])));
+    return worst;
+}
+
 }  // namespace
 
 TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
@@ -412,19 +429,12 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
     writeFile(scene, s.file.dump(2));
     auto worstJoint = [&](const std::vector<std::string>& extra) {
-        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", dir + "/recon.json", "--json",
-                                                         "--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0"} +
-                                extra);
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        const json summary = json::parse(r.out);
-        double worst = 0;
-        const Reconstruction rec = readReconstruction(dir + "/recon.json");
+        json summary;
+        const double worst = worstFirstFrameJoint(
+            s, scene, std::vector<std::string>{"--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0"} + extra,
+            &summary);
         for (int p = 0; p < 2; ++p)
-        {
             EXPECT_LT(summary["players"][p]["reprojection_px_max"].get<double>(), 0.05);
-            const std::vector<Vec3d> truth = posingFeatures(s.bodies[p], s.poses[p][0]);
-            worst = std::max(worst, maxError(rec.players[p].frames[0].joints, truth));
-        }
         return worst;
     };
     EXPECT_LT(worstJoint({"--upright-prior", "0"}), 1e-3);
@@ -444,13 +454,7 @@ TEST(Sportpose_CliFit, rotationPriorsReachTheSolver)
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
     writeFile(scene, s.file.dump(2));
     auto worstJoint = [&](const std::vector<std::string>& extra) {
-        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", dir + "/recon.json"} + kNoPosePriors + extra);
-        EXPECT_EQ(r.exit_code, 0) << r.err;
-        double worst = 0;
-        const Reconstruction rec = readReconstruction(dir + "/recon.json");
-        for (int p = 0; p < 2; ++p)
-            worst = std::max(worst, maxError(rec.players[p].frames[0].joints, posingFeatures(s.bodies[p], s.poses[p][0])));
-        return worst;
+        return worstFirstFrameJoint(s, scene, kNoPosePriors + extra);
     };
     EXPECT_LT(worstJoint({}), 1e-3);
     // The last occurrence of an option counts: kNoPosePriors first, then the default written out or nothing.
