@@ -55,29 +55,34 @@ double degreesBelow(Args& args, const std::string& option, int upper, const std:
     return deg;
 }
 
-}  // namespace
-
-double uprightPriorDeg(Args& args, const std::string& option)
-{
-    return degreesBelow(args, option, 90, "the upright prior's scale");
-}
-
-double rotationPriorDeg(Args& args, const std::string& option)
-{
-    return degreesBelow(args, option, 90, "the rotation prior's spread");
-}
-
-double trunkSpikeDeg(Args& args, const std::string& option)
-{
-    return degreesBelow(args, option, 180, "the trunk spike's angle");
-}
-
+// A spread in m/s^2, >= 0, 0 turning its prior off.
 double motionPriorSigma(Args& args, const std::string& option)
 {
     const double sigma = args.numbers(option, 1)[0];
     if (!(sigma >= 0))  // numbers() has refused what is not finite
         throw CliError(option + ": the prior's spread must be >= 0 m/s^2 (0 turns it off)");
     return sigma;
+}
+
+}  // namespace
+
+bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params)
+{
+    if (option == "--upright-prior")
+        params.upright_sigma_deg = degreesBelow(args, option, 90, "the upright prior's scale");
+    else if (option == "--hip-rotation-prior")
+        params.hip_rotation_sigma_deg = degreesBelow(args, option, 90, "the rotation prior's spread");
+    else if (option == "--shoulder-rotation-prior")
+        params.shoulder_rotation_sigma_deg = degreesBelow(args, option, 90, "the rotation prior's spread");
+    else if (option == "--trunk-spike")
+        params.trunk_spike_deg = degreesBelow(args, option, 180, "the trunk spike's angle");
+    else if (option == "--motion-prior")
+        params.root_acceleration_sigma = motionPriorSigma(args, option);
+    else if (option == "--trunk-motion-prior")
+        params.trunk_acceleration_sigma = motionPriorSigma(args, option);
+    else
+        return false;
+    return true;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text)

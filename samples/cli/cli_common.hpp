@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <opencv2/sportpose/player_fitter.hpp>
+
 namespace sportpose_cli {
 
 //! Exit codes of CONTRACT section 3.
@@ -46,19 +48,11 @@ private:
 //! Parses a finite number or throws CliError naming `what`.
 double parseNumber(const std::string& text, const std::string& what);
 
-//! The value of `--upright-prior DEG` (PlayerFitter::Params::upright_sigma_deg), checked to lie in [0, 90).
-double uprightPriorDeg(Args& args, const std::string& option);
-
-/** The value of `--hip-rotation-prior DEG` or `--shoulder-rotation-prior DEG` (PlayerFitter::Params::
-hip_rotation_sigma_deg, shoulder_rotation_sigma_deg), checked to lie in [0, 90). */
-double rotationPriorDeg(Args& args, const std::string& option);
-
-//! The value of `--trunk-spike DEG` (PlayerFitter::Params::trunk_spike_deg), checked to lie in [0, 180).
-double trunkSpikeDeg(Args& args, const std::string& option);
-
-/** The value of `--motion-prior M/S2` (PlayerFitter::Params::root_acceleration_sigma) or `--trunk-motion-prior
-M/S2` (trunk_acceleration_sigma), checked to be >= 0. */
-double motionPriorSigma(Args& args, const std::string& option);
+/** The solver's options that `fit` and `eval-mocap` share (PlayerFitter::Params): if `option` is one of
+`--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)),
+`--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
+into `params` and returns true (a bad value throws CliError naming the option); otherwise returns false. */
+bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params);
 
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
 void writeFileAtomically(const std::string& path, const std::string& text);

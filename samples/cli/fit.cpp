@@ -86,18 +86,8 @@ FitOptions parse(Args& args)
             o.bvh_dir = args.value(a);
         else if (a == "--json")
             o.json = true;
-        else if (a == "--upright-prior")
-            o.params.upright_sigma_deg = uprightPriorDeg(args, a);
-        else if (a == "--motion-prior")
-            o.params.root_acceleration_sigma = motionPriorSigma(args, a);
-        else if (a == "--trunk-spike")
-            o.params.trunk_spike_deg = trunkSpikeDeg(args, a);
-        else if (a == "--trunk-motion-prior")
-            o.params.trunk_acceleration_sigma = motionPriorSigma(args, a);
-        else if (a == "--hip-rotation-prior")
-            o.params.hip_rotation_sigma_deg = rotationPriorDeg(args, a);
-        else if (a == "--shoulder-rotation-prior")
-            o.params.shoulder_rotation_sigma_deg = rotationPriorDeg(args, a);
+        else if (parseSolverOption(args, a, o.params))
+            continue;
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
         else if (o.scene.empty())
