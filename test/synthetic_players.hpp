@@ -145,13 +145,15 @@ inline void markSameDepth(cv::sportpose::ScenePlayerKeyframe& k)
 }
 
 //! The fitter's options for marks that are exact: the priors on the pose that bias them (the trunk upright, the
-//! hips' and shoulders' rotation near neutral) off.
+//! hips' and shoulders' rotation near neutral) off, and no floor contacts guessed for a player marked without any
+//! (the synthetic players stand on their lowest point, toe or heel, not on their soles).
 inline cv::sportpose::PlayerFitter::Params exactMarksParams()
 {
     cv::sportpose::PlayerFitter::Params p;
     p.upright_sigma_deg = 0;
     p.hip_rotation_sigma_deg = 0;
     p.shoulder_rotation_sigma_deg = 0;
+    p.infer_contacts = false;
     return p;
 }
 

@@ -71,6 +71,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
     EXPECT_EQ(j["setup"]["motion_prior_ms2"].get<double>(), 5.0);
     EXPECT_EQ(j["setup"]["hip_rotation_prior_deg"].get<double>(), 17.0);
     EXPECT_EQ(j["setup"]["shoulder_rotation_prior_deg"].get<double>(), 23.0);
+    EXPECT_FALSE(j["setup"]["inferred_contacts"].get<bool>());  // the contacts are marked
 
     // The scene the solver saw is a scene file `sportpose fit` reads: what a user marks, and nothing else.
     const cv::sportpose::Scene scene = cv::sportpose::readScene(scene_path);
@@ -92,6 +93,30 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
             {
                 EXPECT_NE(k.depth_hints[f] != 0, k.isSameDepth(f)) << cv::sportpose::posingFeatureName(f);
             }
+}
+
+/* Automatic mode on the same excerpt (no hints, no contacts): the solver takes each key-frame's lower ankle as
+on the floor (PlayerFitter::Params::infer_contacts), which pins the player's depth. Measured (session 16): pelvis
+154 mm off, rr-MPJPE 153.9 mm, PA 124.3 mm; without the guess (--no-inferred-contacts) 539, 197.8 and 129.1 mm.
+Release suite only: two fits of 5-8 s. */
+TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_depth)
+{
+    if (!longTests())
+        GTEST_SKIP() << "two automatic-mode fits; set SPORTPOSE_LONG_TESTS=1 to run them";
+    const std::vector<std::string> run = {"eval-mocap", kClip, "--frames", "0", "4", "--keyframe-step", "4",
+                                          "--noise", "1", "--seed", "1", "--json"};
+    const CliRun with = runCli(run);
+    std::vector<std::string> off = run;
+    off.push_back("--no-inferred-contacts");
+    const CliRun without = runCli(off);
+    ASSERT_EQ(with.exit_code, 0) << with.err;
+    ASSERT_EQ(without.exit_code, 0) << without.err;
+    const json a = json::parse(with.out), b = json::parse(without.out);
+    EXPECT_TRUE(a["setup"]["inferred_contacts"].get<bool>());
+    EXPECT_FALSE(b["setup"]["inferred_contacts"].get<bool>());
+    EXPECT_LT(a["root_error_mm"].get<double>(), 250.0);
+    EXPECT_LT(a["root_error_mm"].get<double>(), 0.5 * b["root_error_mm"].get<double>());
+    EXPECT_LT(a["rr_mpjpe_mm"].get<double>(), b["rr_mpjpe_mm"].get<double>());
 }
 
 /* The same run with the capture's standing height given (--stature): a stature the user knows must not make the
@@ -163,6 +188,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_NE(help.out.find("--upright-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--hip-rotation-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--shoulder-rotation-prior"), std::string::npos);
+    EXPECT_NE(help.out.find("--no-inferred-contacts"), std::string::npos);
     EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-spike"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-motion-prior"), std::string::npos);

@@ -32,9 +32,10 @@ using nlohmann::json;
 
 namespace {
 
-// The options for exact marks: the priors on the pose, which bias them, off (their own tests below).
+// The options for exact marks: the priors on the pose, which bias them, off, and no floor contacts guessed for
+// the players marked without any (their own tests below).
 const std::vector<std::string> kNoPosePriors = {"--upright-prior", "0", "--hip-rotation-prior", "0",
-                                                "--shoulder-rotation-prior", "0"};
+                                                "--shoulder-rotation-prior", "0", "--no-inferred-contacts"};
 
 std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b)
 {
@@ -262,7 +263,8 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump());
 
-    const CliRun r = runCli({"fit", scene, "-o", recon});
+    // No contacts are marked: none guessed either, the scene's player stands on a toe or a heel, not on its sole.
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--no-inferred-contacts"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::vector<std::string> warnings = lines(r.err);
     ASSERT_EQ(warnings.size(), 1u) << r.err;
@@ -431,7 +433,9 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
     auto worstJoint = [&](const std::vector<std::string>& extra) {
         json summary;
         const double worst = worstFirstFrameJoint(
-            s, scene, std::vector<std::string>{"--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0"} + extra,
+            s, scene,
+            std::vector<std::string>{"--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0",
+                                     "--no-inferred-contacts"} + extra,
             &summary);
         for (int p = 0; p < 2; ++p)
             EXPECT_LT(summary["players"][p]["reprojection_px_max"].get<double>(), 0.05);
@@ -513,7 +517,8 @@ TEST(Sportpose_CliFit, helpDescribesTheCommand)
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
                              "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "--trunk-spike",
-                             "--trunk-motion-prior", "--hip-rotation-prior", "--shoulder-rotation-prior", "exit codes"})
+                             "--trunk-motion-prior", "--hip-rotation-prior", "--shoulder-rotation-prior", "--no-inferred-contacts",
+                             "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});
     EXPECT_EQ(top.exit_code, 0);

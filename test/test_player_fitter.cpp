@@ -63,6 +63,7 @@ PlayerFitter::Params sequenceOnly()
 {
     PlayerFitter::Params p;
     p.refine_whole_body = false;
+    p.infer_contacts = false;  // the marks' contacts only: a guess would bend exact marks
     return p;
 }
 
@@ -668,6 +669,12 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
         p.*angle.deg = 0;
         EXPECT_NO_THROW(PlayerFitter::create(p));
     }
+    // The inferred contacts' band: 0 takes the lower ankle alone, a negative band is bad input.
+    p = PlayerFitter::Params();
+    p.inferred_contact_band = -0.01;
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.inferred_contact_band = 0;
+    EXPECT_NO_THROW(PlayerFitter::create(p));
     // The motion priors' spreads: 0 turns each off, a negative one is bad input.
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::root_acceleration_sigma, &PlayerFitter::Params::trunk_acceleration_sigma})

@@ -80,6 +80,8 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
         params.root_acceleration_sigma = motionPriorSigma(args, option);
     else if (option == "--trunk-motion-prior")
         params.trunk_acceleration_sigma = motionPriorSigma(args, option);
+    else if (option == "--no-inferred-contacts")
+        params.infer_contacts = false;
     else
         return false;
     return true;

@@ -97,6 +97,34 @@ bool hasFloorContact(const ScenePlayer& player)
     return false;
 }
 
+/* @p player with floor contacts guessed from a fit of it (Params::infer_contacts): at each solved key-frame the
+lower of the marked ankles, and the other where it is within @p band of that height. The fit's depth is what the
+guess is for, so its heights are off, but mostly by a common shift along the line of sight: which ankle is the
+lower is seen far better than how high it is. */
+ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit, double band)
+{
+    ScenePlayer out = player;
+    for (ScenePlayerKeyframe& kf : out.keyframes)
+    {
+        const auto f = std::find_if(fit.keyframes.begin(), fit.keyframes.end(),
+                                    [&](const PlayerKeyframeFit& x) { return x.frame == kf.frame && x.ok; });
+        if (f == fit.keyframes.end() || f->features.size() != (size_t)FEATURE_COUNT)
+            continue;
+        const int ankles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+        double lowest = std::numeric_limits<double>::infinity();
+        for (int a : ankles)
+            if (kf.marked[a])
+                lowest = std::min(lowest, f->features[a][2]);
+        if (!std::isfinite(lowest))
+            continue;
+        kf.contacts.resize(FEATURE_COUNT, 0);
+        for (int a : ankles)
+            if (kf.marked[a] && f->features[a][2] <= lowest + band)
+                kf.contacts[a] = 1;
+    }
+    return out;
+}
+
 // Which ray-sphere root each limb joint took (0 nearer, 1 farther), and the trunk's branch: fixed while the body
 // dimensions are fitted, so that the residual is a smooth function of them.
 struct KeyframeChoices
@@ -234,6 +262,7 @@ public:
         CV_CheckGE(p.trunk_spike_deg, 0.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
         CV_CheckLT(p.trunk_spike_deg, 180.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
         CV_CheckGT(p.trunk_spike_sigma, 0.0, "PlayerFitter: trunk_spike_sigma must be positive");
+        CV_CheckGE(p.inferred_contact_band, 0.0, "PlayerFitter: inferred_contact_band must be non-negative");
         params_ = p;
     }
 
@@ -259,6 +288,8 @@ public:
     }
 
     PlayerFit fit(const ScenePlayer& player, const KeyframeCameras& cameras) const CV_OVERRIDE;
+    // fit() of the player as marked, without inferring contacts.
+    PlayerFit fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras) const;
     // fit() with Params::adjust_on_rays.
     PlayerFit fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const;
 
@@ -1180,6 +1211,31 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
 }
 
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
+{
+    if (!params_.infer_contacts || hasFloorContact(player))
+        return fitAsMarked(player, cameras);
+    PlayerFit first = fitAsMarked(player, cameras);
+    const ScenePlayer grounded = withInferredContacts(player, first, params_.inferred_contact_band);
+    if (!hasFloorContact(grounded))
+        return first;
+    PlayerFit second;
+    try
+    {
+        second = fitAsMarked(grounded, cameras);
+    }
+    catch (const cv::Exception& e)
+    {
+        if (e.code != ERROR_UNSOLVABLE_GEOMETRY)
+            throw;
+        return first;  // the guess made it unsolvable: the fit as marked stands
+    }
+    // A guess that loses key-frames the marks alone could solve is not kept. It is kept however much worse it
+    // explains the marks: a player 0.3 m in the air, marked exactly, fits 0.17 px off without contacts and
+    // 1.2 px with them on the floor, but the depth without them is 19-35 m off and with them about a metre.
+    return second.failed_keyframes.size() <= first.failed_keyframes.size() ? second : first;
+}
+
+PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     CV_Assert(!cameras.cameras.empty());
     // Without a floor contact nothing pins the scale of the adjustment but the priors, and it can run away

@@ -144,6 +144,16 @@ public:
         shoulders' line, so a bent elbow tells the thorax's turn. A throw's external rotation is far from it, and
         seen: an elbow bent and hinted puts the forearm where the marks are. 0 turns it off. */
         CV_PROP_RW double shoulder_rotation_sigma_deg = 23.0;
+        /** A player with no floor contact marked on any key-frame (a user who marks none, the evaluation's
+        automatic mode) is taken to stand on the floor: after a first fit, each key-frame's lower marked ankle,
+        and the other where it is within `inferred_contact_band` of its height, become contacts, and the player is
+        fitted again with them. Without a contact nothing pins the player's depth under a telephoto lens but its
+        apparent size (the absolute pelvis error of the evaluation's automatic mode was 2.9 m). A key-frame in the
+        air is then put on the floor: the depth it gets is off by the foot's height over the tangent of the
+        camera's elevation. Off: the marks as they are. A player with any contact marked is fitted as marked. */
+        CV_PROP_RW bool infer_contacts = true;
+        //! metres: how far above the lower ankle the other ankle may be to be taken as a contact too
+        CV_PROP_RW double inferred_contact_band = 0.05;
         /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
         m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
         the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
