@@ -109,9 +109,12 @@ TEST(Sportpose_PlayerFitter, trunkMotionPriorHoldsANoisyTurnInLine)
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(72);
     const JointLimits limits;
-    PlayerFitter::Params with = PlayerFitter::Params(), without = with;
-    without.trunk_acceleration_sigma = 0;
+    PlayerFitter::Params with = PlayerFitter::Params();
     ASSERT_GT(with.trunk_acceleration_sigma, 0);  // on by default
+    // The clip marks no contacts; guessing them (30.5 against 39.8 mm) doubles the time and is not what is tested.
+    with.infer_contacts = false;
+    PlayerFitter::Params without = with;
+    without.trunk_acceleration_sigma = 0;
     const Ptr<PlayerFitter> fit_with = PlayerFitter::create(with), fit_without = PlayerFitter::create(without);
     double error_with = 0, error_without = 0;
     const int n = 4;
@@ -127,6 +130,7 @@ TEST(Sportpose_PlayerFitter, trunkMotionPriorHoldsANoisyTurnInLine)
     }
     std::cout << "[ turn    ] shoulders and hips relative to the pelvis off by " << 1000 * error_with
               << " mm (without the prior " << 1000 * error_without << ")" << std::endl;
-    // Measured: 50.2 mm against 57.1 (per trial 62/65, 30/47, 46/60, 63/55: a prior, not a cure).
+    // Measured: 46.6 mm against 52.9 (session 16; 50.2 against 57.1 in session 14, before the rotation priors: a
+    // prior, not a cure, and the trials differ a lot).
     EXPECT_LT(error_with, 0.92 * error_without);
 }
