@@ -58,9 +58,13 @@ PlayerFitter::Params params(bool refine, double root_acceleration_sigma = Player
     return p;
 }
 
-void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params, bool same_depth = false)
+void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params, bool same_depth = false,
+               bool no_contacts = false)
 {
-    const Player p = makePlayer(6, 0.03, same_depth);
+    Player p = makePlayer(6, 0.03, same_depth);
+    if (no_contacts)
+        for (ScenePlayerKeyframe& k : p.marks.keyframes)
+            k.contacts.assign(FEATURE_COUNT, 0);
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
     for (auto _ : state)
     {
@@ -115,6 +119,18 @@ void BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice(benchmark::State& state)
 }
 // The same marks with every unhinted limb joint also marked at its parent's depth (the scene's same_depth).
 void BM_PlayerFitter_Fit_6Keyframes_SameDepth(benchmark::State& state) { fitPlayer(state, params(true), true); }
+// The same marks without their contacts: the fitter guesses them (Params::infer_contacts) and fits again, or
+// fits as marked.
+void BM_PlayerFitter_Fit_6Keyframes_NoContacts(benchmark::State& state)
+{
+    fitPlayer(state, params(true), false, true);
+}
+void BM_PlayerFitter_Fit_6Keyframes_NoContacts_NotInferred(benchmark::State& state)
+{
+    PlayerFitter::Params p = params(true);
+    p.infer_contacts = false;
+    fitPlayer(state, p, false, true);
+}
 void BM_PlayerFitter_FitKeyframe_Warm(benchmark::State& state) { fitKeyframeWarm(state, true); }
 void BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly(benchmark::State& state) { fitKeyframeWarm(state, false); }
 void BM_PlayerFitter_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitKeyframeCold(state, true); }
@@ -128,6 +144,8 @@ BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkMotionPrior)->Unit(benchmark::kM
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SequenceOnly)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_SameDepth)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoContacts)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PlayerFitter_Fit_6Keyframes_NoContacts_NotInferred)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Warm_SequenceOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlayerFitter_FitKeyframe_Cold_NoHints)->Unit(benchmark::kMillisecond);
