@@ -150,7 +150,11 @@ public:
         fitted again with them. Without a contact nothing pins the player's depth under a telephoto lens but its
         apparent size (the absolute pelvis error of the evaluation's automatic mode was 2.9 m). A key-frame in the
         air is then put on the floor: the depth it gets is off by the foot's height over the tangent of the
-        camera's elevation. Off: the marks as they are. A player with any contact marked is fitted as marked. */
+        camera's elevation. On the evaluation's automatic mode (19 clips, doc/accuracy.md, session 16) it took
+        rr-MPJPE from 120.4 to 101.9 mm, PA-MPJPE from 105.2 to 90.9 and the pelvis from 2948 to 203 mm (seed 1;
+        seed 2: 129.0 -> 104.5, 109.0 -> 94.4, 1930 -> 210), and the fit takes about twice as long. Off: the
+        marks as they are (exact marks of a player standing on a toe or a heel are bent by centimetres). A player
+        with any contact marked is fitted as marked: a key-frame without one is then in the air. */
         CV_PROP_RW bool infer_contacts = true;
         //! metres: how far above the lower ankle the other ankle may be to be taken as a contact too
         CV_PROP_RW double inferred_contact_band = 0.05;
