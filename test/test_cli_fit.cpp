@@ -285,7 +285,7 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 0.05);
     EXPECT_LT(maxError(rec.players[0].frames[12].joints, rec.players[0].frames[0].joints), 1e-12);
 
-    const CliRun j = runCli({"fit", scene, "-o", recon, "--json"});
+    const CliRun j = runCli({"fit", scene, "-o", recon, "--json", "--no-inferred-contacts"});
     ASSERT_EQ(j.exit_code, 0) << j.err;
     EXPECT_EQ(lines(j.err), warnings);
     const json summary = json::parse(j.out);

@@ -374,6 +374,7 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
             PlayerFitter::Params params;
             params.choose_trunk_by_body = on != 0;
             params.fit_body = false;  // the true body: the branch is what is tested
+            params.infer_contacts = false;  // the contacts as marked (some trials mark none)
             const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
             for (size_t k = 0; k < fit.keyframes.size(); ++k)
             {
@@ -431,6 +432,7 @@ TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
             PlayerFitter::Params params;
             params.trunk_spike_deg = on ? 40 : 0;
             params.fit_body = false;  // the true body: the trunk's branch is what is tested
+            params.infer_contacts = false;  // the contacts as marked
             // The repair alone: with the trunk's motion prior the refinement draws a flipped key-frame's
             // neighbours towards it, and the repair then finds a second spike beside the first (trial 0: key-frame
             // 3, 45 degrees off, repaired to 82).

@@ -50,8 +50,8 @@ TEST(Sportpose_PlayerFitter, rotationPriorsTurnThePelvisWithItsKnees)
     const JointLimits limits;
     PlayerFitter::Params with;
     with.root_acceleration_sigma = with.trunk_acceleration_sigma = 0;
-    // Some trials mark no contact: guessing them (8.0 against 10.3 degrees, 64.1 against 73.4 mm) triples the
-    // time and is not what is tested.
+    // Some trials mark no contact: guessing them (8.0 against 10.3 degrees, 64.1 against 73.4 mm) costs 2-3 times
+    // the time and is not what is tested.
     with.infer_contacts = false;
     ASSERT_GT(with.hip_rotation_sigma_deg, 0);  // on by default
     ASSERT_GT(with.shoulder_rotation_sigma_deg, 0);

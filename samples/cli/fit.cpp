@@ -55,7 +55,7 @@ const char* kUsage =
     "  --shoulder-rotation-prior DEG the same for each shoulder's rotation (default 23; 0 turns it off;\n"
     "                      PlayerFitter::Params::shoulder_rotation_sigma_deg)\n"
     "  --no-inferred-contacts fit a player who has no floor contact marked as marked: by default each\n"
-    "                      key-frame's lower ankle (and the other within 5 cm of it) is then taken to touch the\n"
+    "                      key-frame's lower ankle (and the other within 10 cm of it) is then taken to touch the\n"
     "                      floor, which pins the player's depth (PlayerFitter::Params::infer_contacts)\n"
     "  --json              print one JSON object on stdout:\n"
     "                      {\"frames\": frames of the scene's frame range (last - first + 1),\n"

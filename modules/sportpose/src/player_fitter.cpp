@@ -97,29 +97,35 @@ bool hasFloorContact(const ScenePlayer& player)
     return false;
 }
 
-/* @p player with floor contacts guessed from a fit of it (Params::infer_contacts): at each solved key-frame the
-lower of the marked ankles, and the other where it is within @p band of that height. The fit's depth is what the
-guess is for, so its heights are off, but mostly by a common shift along the line of sight: which ankle is the
-lower is seen far better than how high it is. */
+/* @p player with floor contacts guessed from @p fit, a fit of it (Params::infer_contacts; its key-frames in the
+player's order): at each solved key-frame the lower of the marked ankles, and the other where it is within @p band
+of that height. The fit's depth is what the guess is for, so its heights are off, but mostly by a common shift
+along the line of sight: which ankle is the lower is seen far better than how high it is. A key-frame whose
+unmarked ankle is the lower by more than @p band gets none: the foot on the floor is hidden, and the one seen may
+be lifted. */
 ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit, double band)
 {
+    CV_Assert(fit.keyframes.size() == player.keyframes.size());
     ScenePlayer out = player;
-    for (ScenePlayerKeyframe& kf : out.keyframes)
+    const int ankles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+    for (size_t k = 0; k < out.keyframes.size(); ++k)
     {
-        const auto f = std::find_if(fit.keyframes.begin(), fit.keyframes.end(),
-                                    [&](const PlayerKeyframeFit& x) { return x.frame == kf.frame && x.ok; });
-        if (f == fit.keyframes.end() || f->features.size() != (size_t)FEATURE_COUNT)
+        ScenePlayerKeyframe& kf = out.keyframes[k];
+        const PlayerKeyframeFit& f = fit.keyframes[k];
+        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT)
             continue;
-        const int ankles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
-        double lowest = std::numeric_limits<double>::infinity();
+        double lowest_marked = std::numeric_limits<double>::infinity(), lowest = lowest_marked;
         for (int a : ankles)
+        {
+            lowest = std::min(lowest, f.features[a][2]);
             if (kf.marked[a])
-                lowest = std::min(lowest, f->features[a][2]);
-        if (!std::isfinite(lowest))
+                lowest_marked = std::min(lowest_marked, f.features[a][2]);
+        }
+        if (!std::isfinite(lowest_marked) || lowest_marked > lowest + band)
             continue;
         kf.contacts.resize(FEATURE_COUNT, 0);
         for (int a : ankles)
-            if (kf.marked[a] && f->features[a][2] <= lowest + band)
+            if (kf.marked[a] && f.features[a][2] <= lowest_marked + band)
                 kf.contacts[a] = 1;
     }
     return out;
@@ -1223,16 +1229,19 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     {
         second = fitAsMarked(grounded, cameras);
     }
-    catch (const cv::Exception& e)
+    catch (const cv::Exception&)
     {
-        if (e.code != ERROR_UNSOLVABLE_GEOMETRY)
-            throw;
-        return first;  // the guess made it unsolvable: the fit as marked stands
+        return first;  // contacts the user never marked must not fail a scene that solves without them
     }
-    // A guess that loses key-frames the marks alone could solve is not kept. It is kept however much worse it
+    // A guess that fails a key-frame the marks alone solved is not kept. It is kept however much worse it
     // explains the marks: a player 0.3 m in the air, marked exactly, fits 0.17 px off without contacts and
     // 1.2 px with them on the floor, but the depth without them is 19-35 m off and with them about a metre.
-    return second.failed_keyframes.size() <= first.failed_keyframes.size() ? second : first;
+    std::vector<int> failed_first = first.failed_keyframes, failed_second = second.failed_keyframes;
+    std::sort(failed_first.begin(), failed_first.end());
+    std::sort(failed_second.begin(), failed_second.end());
+    return std::includes(failed_first.begin(), failed_first.end(), failed_second.begin(), failed_second.end())
+               ? second
+               : first;
 }
 
 PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras) const

@@ -151,13 +151,16 @@ public:
         apparent size (the absolute pelvis error of the evaluation's automatic mode was 2.9 m). A key-frame in the
         air is then put on the floor: the depth it gets is off by the foot's height over the tangent of the
         camera's elevation. On the evaluation's automatic mode (19 clips, doc/accuracy.md, session 16) it took
-        rr-MPJPE from 120.4 to 101.9 mm, PA-MPJPE from 105.2 to 90.9 and the pelvis from 2948 to 203 mm (seed 1;
-        seed 2: 129.0 -> 104.5, 109.0 -> 94.4, 1930 -> 210), and the fit takes about twice as long. Off: the
-        marks as they are (exact marks of a player standing on a toe or a heel are bent by centimetres). A player
-        with any contact marked is fitted as marked: a key-frame without one is then in the air. */
+        rr-MPJPE from 120.4 to 98.9 mm, PA-MPJPE from 105.2 to 89.6 and the pelvis from 2948 to 200 mm (seed 1;
+        seed 2: 129.0 -> 100.9, 109.0 -> 89.1, 1930 -> 213); the fit takes 2-3 times as long
+        (doc/performance.md). Off: the marks as they are (exact marks of a player standing on a toe or a heel are
+        bent by centimetres). A player with any contact marked is fitted as marked: a key-frame without one is
+        then in the air. */
         CV_PROP_RW bool infer_contacts = true;
-        //! metres: how far above the lower ankle the other ankle may be to be taken as a contact too
-        CV_PROP_RW double inferred_contact_band = 0.05;
+        /** metres: how far above the lower ankle the other ankle may be to be taken as a contact too. On the
+        evaluation's automatic mode 0.10 gave rr-MPJPE 98.9 / 100.9 mm and PA-MPJPE 89.6 / 89.1 at seeds 1 / 2, 0.05
+        101.9 / 104.5 and 90.9 / 94.4 (doc/accuracy.md, session 16). */
+        CV_PROP_RW double inferred_contact_band = 0.10;
         /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
         m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
         the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
