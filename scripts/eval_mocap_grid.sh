@@ -15,6 +15,9 @@
 # since the solver takes a few seconds per key-frame. Environment: SPORTPOSE (the tool, default build/bin/sportpose),
 # WINDOW, SEED (default 1), EXTRA (more eval-mocap options), CLIPS (clip names without .bvh, space-separated:
 # only those). A run that fails is recorded with its exit code.
+# PRIOR=heldout gives the solver a pose prior (`--pose-prior`) for each clip trained on the clips of DATA of every
+# other subject (`sportpose train-pose-prior`; subjects: CMU 13, CMU 131, CMU martial arts, CMU golf, Bandai
+# dataset 1, Bandai dataset 2), written to OUT.jsonl.priors/: the clip's own subject never trains its prior.
 #
 #   scripts/eval_mocap_grid.sh --table OUT.jsonl   prints the Markdown tables of doc/accuracy.md (needs jq)
 set -u
@@ -73,7 +76,10 @@ run() {  # run CLIP LABEL OPTIONS...
     if [ "$n" -gt "$window" ]; then first=$(( (n - window) / 2 )); last=$(( first + window - 1 ));
     else first=0; last=$(( n - 1 )); fi
     # shellcheck disable=SC2086
-    result=$("$tool" eval-mocap "$clip" --frames "$first" "$last" --seed "$seed" "$@" $extra --json 2>/tmp/eval_mocap_grid.err.$$)
+    prior_option=""
+    [ "${PRIOR:-}" = heldout ] && prior_option="--pose-prior $out.priors/$(subject "$clip").yml.gz"
+    result=$("$tool" eval-mocap "$clip" --frames "$first" "$last" --seed "$seed" "$@" $prior_option $extra --json \
+             2>/tmp/eval_mocap_grid.err.$$)
     code=$?
     if [ $code -ne 0 ] || [ -z "$result" ]; then
         msg=$(tr '"\\' "''" < /tmp/eval_mocap_grid.err.$$ | grep '^error' | head -n 1)
@@ -84,8 +90,28 @@ run() {  # run CLIP LABEL OPTIONS...
     echo "$(basename "$clip" .bvh) $label $* -> exit $code" >&2
 }
 
+subject() {  # the capture subject of a clip, by its name
+    case $(basename "$1" .bvh) in
+        13_*) echo cmu13 ;; 131_*) echo cmu131 ;; martial_*) echo martial ;; cmuGolf) echo golf ;;
+        dataset-1_*) echo bandai1 ;; dataset-2_*) echo bandai2 ;; *) basename "$1" .bvh ;;
+    esac
+}
+
 # scaled_131_01 is 131_01 in metres: the same motion, left out.
 clips=$(ls "$data"/cmu/*.bvh "$data"/bandai/*.bvh 2>/dev/null | grep -v scaled_)
+if [ "${PRIOR:-}" = heldout ]; then
+    mkdir -p "$out.priors" || exit 2
+    for c in $clips; do
+        name=$(subject "$c")
+        [ -f "$out.priors/$name.yml.gz" ] && continue
+        others=""
+        for o in $clips; do [ "$(subject "$o")" != "$name" ] && others="$others $o"; done
+        # shellcheck disable=SC2086
+        "$tool" train-pose-prior --every 0.04 -o "$out.priors/$name.yml.gz" $others >&2 || exit 2
+    done
+elif [ -n "${PRIOR:-}" ]; then
+    echo "error: PRIOR: only 'heldout' is known" >&2; exit 2
+fi
 if [ -n "${CLIPS:-}" ]; then
     keep=""
     for c in $clips; do

@@ -27,7 +27,7 @@ double pathCost(const std::vector<std::vector<LimbPlacement> >& kfs, const std::
     for (size_t k = 0; k < kfs.size(); ++k)
     {
         const LimbPlacement& p = kfs[k][pick[k]];
-        c += p.limit_cost;
+        c += p.limit_cost + p.prior_cost;
         if (k > 0)
         {
             const LimbPlacement& q = kfs[k - 1][pick[k - 1]];
@@ -50,7 +50,10 @@ TEST(Sportpose_LimbPlacementPath, isTheLeastCostPathOfAllChoices)
         std::vector<std::vector<LimbPlacement> > kfs(6);
         for (auto& kf : kfs)
             for (int i = count(rng); i > 0; --i)
+            {
                 kf.push_back(placement(Vec3d(u(rng), u(rng), u(rng)), Vec3d(u(rng), u(rng), u(rng)), cost(rng)));
+                kf.back().prior_cost = trial % 3 ? cost(rng) : 0.0;  // the pose prior's cost counts as the limits'
+            }
         const double smoothness = trial % 2 ? 1.0 : 0.3;
         const std::vector<int> pick = smoothestLimbPlacements(kfs, smoothness);
         ASSERT_EQ(pick.size(), kfs.size());
@@ -103,4 +106,21 @@ TEST(Sportpose_LimbPlacementPath, aKeyframeWithoutPlacementsSplitsThePath)
     EXPECT_EQ(pick, (std::vector<int>{1, -1, 0}));
     EXPECT_TRUE(smoothestLimbPlacements({}, 1.0).empty());
     EXPECT_THROW(smoothestLimbPlacements(kfs, -1.0), cv::Exception);
+}
+
+TEST(Sportpose_LimbPlacementPath, thePosePriorsCostDecidesWhereTheLimitsAndTravelTie)
+{
+    // Two mirror images equally far from the previous and next key-frames' placement and both within the limits:
+    // only the prior's cost tells them apart.
+    std::vector<std::vector<LimbPlacement> > kfs(3);
+    kfs[0] = {placement(Vec3d(0, 0, -0.3), Vec3d(0, 0, -0.6), 0.0)};
+    kfs[1] = {placement(Vec3d(0.1, 0, -0.3), Vec3d(0.2, 0, -0.6), 0.0, 0),
+              placement(Vec3d(-0.1, 0, -0.3), Vec3d(-0.2, 0, -0.6), 0.0, 1)};
+    kfs[2] = {placement(Vec3d(0, 0, -0.3), Vec3d(0, 0, -0.6), 0.0)};
+    for (int unlikely = 0; unlikely < 2; ++unlikely)
+    {
+        kfs[1][0].prior_cost = unlikely == 0 ? 0.05 : 0.0;
+        kfs[1][1].prior_cost = unlikely == 1 ? 0.05 : 0.0;
+        EXPECT_EQ(smoothestLimbPlacements(kfs, 1.0)[1], 1 - unlikely);
+    }
 }

@@ -677,6 +677,15 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
     p.inferred_contact_band = 0;
     EXPECT_NO_THROW(PlayerFitter::create(p));
+    // The pose prior: an untrained one is bad input, as is a negative weight; 0 weighs it not at all.
+    p = PlayerFitter::Params();
+    p.pose_prior = PosePrior::create();
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p = PlayerFitter::Params();
+    p.pose_prior_weight = -0.1;
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.pose_prior_weight = 0;
+    EXPECT_NO_THROW(PlayerFitter::create(p));
     // The motion priors' spreads: 0 turns each off, a negative one is bad input.
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::root_acceleration_sigma, &PlayerFitter::Params::trunk_acceleration_sigma})

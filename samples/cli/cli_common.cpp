@@ -64,6 +64,25 @@ double motionPriorSigma(Args& args, const std::string& option)
     return sigma;
 }
 
+// A PosePrior file (sportpose train-pose-prior), or a CliError naming it.
+cv::Ptr<cv::sportpose::PosePrior> readPosePrior(const std::string& path)
+{
+    if (!std::ifstream(path))
+        throw CliError("--pose-prior: " + path + ": cannot open");
+    cv::Ptr<cv::sportpose::PosePrior> prior;
+    try
+    {
+        prior = cv::Algorithm::load<cv::sportpose::PosePrior>(path);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw CliError("--pose-prior: " + path + ": not a pose prior: " + e.err);
+    }
+    if (prior.empty())
+        throw CliError("--pose-prior: " + path + ": not a pose prior (sportpose train-pose-prior writes one)");
+    return prior;
+}
+
 }  // namespace
 
 bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params)
@@ -82,6 +101,14 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
         params.trunk_acceleration_sigma = motionPriorSigma(args, option);
     else if (option == "--no-inferred-contacts")
         params.infer_contacts = false;
+    else if (option == "--pose-prior")
+        params.pose_prior = readPosePrior(args.value(option));
+    else if (option == "--pose-prior-weight")
+    {
+        params.pose_prior_weight = args.numbers(option, 1)[0];
+        if (!(params.pose_prior_weight >= 0))
+            throw CliError(option + ": the weight must be >= 0 metres per nat");
+    }
     else
         return false;
     return true;

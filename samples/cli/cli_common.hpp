@@ -51,8 +51,9 @@ double parseNumber(const std::string& text, const std::string& what);
 /** The solver's options that `fit` and `eval-mocap` share (PlayerFitter::Params): if `option` is one of
 `--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)),
 `--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
-into `params` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off) and returns true (a
-bad value throws CliError naming the option); otherwise returns false. */
+into `params` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--pose-prior FILE`
+reads Params::pose_prior, `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws
+CliError naming the option); otherwise returns false. */
 bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params);
 
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
@@ -74,6 +75,7 @@ nlohmann::json jsonArray(const T& values, int n)
 int runCalibrate(Args& args);
 int runFit(Args& args);
 int runEvalMocap(Args& args);
+int runTrainPosePrior(Args& args);
 
 }  // namespace sportpose_cli
 

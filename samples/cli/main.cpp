@@ -23,6 +23,7 @@ const std::map<std::string, Command>& commands()
         {"calibrate", {runCalibrate, "camera from one image of a floor rectangle"}},
         {"fit", {runFit, "scene in, reconstruction of cameras, players and balls out"}},
         {"eval-mocap", {runEvalMocap, "motion capture filmed by a synthetic camera, solved, scored"}},
+        {"train-pose-prior", {runTrainPosePrior, "the limbs' pose prior learned from motion capture"}},
     };
     return table;
 }
@@ -43,7 +44,7 @@ void printUsage(std::ostream& out)
     out << "usage: sportpose <command> [options]\n\n"
            "3D motion of sports players from uncalibrated single-camera footage.\n\ncommands:\n";
     for (const auto& c : commands())
-        out << "  " << c.first << std::string(12 - c.first.size(), ' ') << c.second.summary << "\n";
+        out << "  " << c.first << std::string(18 - c.first.size(), ' ') << c.second.summary << "\n";
     out << "\n'sportpose <command> --help' describes a command.\n"
            "exit codes: 0 success, 2 bad usage or input, 3 unsolvable geometry\n";
 }
@@ -78,7 +79,7 @@ int main(int argc, char** argv)
     }
     catch (const CliError& e)
     {
-        std::cerr << "error: " << e.what() << "\n";
+        std::cerr << "error: " << oneLine(e.what()) << "\n";  // it may quote a cv::Exception
         return e.code;
     }
     catch (const cv::Exception& e)

@@ -44,12 +44,13 @@ std::vector<int> smoothestLimbPlacements(const std::vector<std::vector<LimbPlace
         {
             if (!chained)
             {
-                best[k][i] = here[i].limit_cost;
+                best[k][i] = here[i].limit_cost + here[i].prior_cost;
                 continue;
             }
             for (size_t j = 0; j < keyframes[k - 1].size(); ++j)
             {
-                const double c = best[k - 1][j] + smoothness * travel(keyframes[k - 1][j], here[i]) + here[i].limit_cost;
+                const double c = best[k - 1][j] + smoothness * travel(keyframes[k - 1][j], here[i]) +
+                                 here[i].limit_cost + here[i].prior_cost;
                 if (c < best[k][i])
                 {
                     best[k][i] = c;

@@ -131,6 +131,86 @@ ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit
     return out;
 }
 
+/* @p player with depth hints guessed by @p prior from @p fit, a fit of it (Params::pose_prior_hints; key-frames in
+the player's order, @p cameras theirs). An arm joint without a hint or a same-depth mark, on a solved key-frame, is
+put on either side of its parent's point of its ray (each limb's middle joint first, its end from the middle's
+side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
+joint's hint. The sides are probed where the bone reaches the ray, or at 0.3 of its length from that point where
+it does not: there a fit's bone is a little short (the body is estimated) and its roots meet at the point, so the
+choice of roots sees no sides; the whole-body refinement then slides the joint to whichever side it starts nearer,
+where a hint holds it on its side. A contact's joint stays where the fit has it. */
+ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, const std::vector<PinholeCamera>& cameras,
+                           const PosePrior& prior, double margin)
+{
+    CV_Assert(fit.keyframes.size() == player.keyframes.size() && cameras.size() == player.keyframes.size());
+    ScenePlayer out = player;
+    for (size_t k = 0; k < out.keyframes.size(); ++k)
+    {
+        ScenePlayerKeyframe& kf = out.keyframes[k];
+        const PlayerKeyframeFit& f = fit.keyframes[k];
+        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT)
+            continue;
+        const Vec3d eye = cameras[k].position();
+        auto free = [&](int feature) {
+            return kf.marked[feature] && kf.depth_hints[feature] == 0 && !kf.isSameDepth(feature) &&
+                   !(feature < (int)kf.contacts.size() && kf.contacts[feature]);
+        };
+        // The point of `feature`'s ray on `side` (-1 nearer, +1 farther) of the ray point nearest `parent`.
+        auto probe = [&](int feature, const Vec3d& parent, double length, int side) {
+            const Vec3d d = cameras[k].rayDirection(kf.keypoints[feature]);
+            const double along = d.dot(parent - eye);
+            const double off_ray = std::max(norm(parent - eye) * norm(parent - eye) - along * along, 0.0);
+            const double reach = std::sqrt(std::max(length * length - off_ray, 0.0));
+            return Vec3d(eye + (along + side * std::max(reach, 0.3 * length)) * d);
+        };
+        for (const LimbSpec& limb : kLimbs)
+        {
+            // The arms only: the legs' hints cost more than they gave (automatic mode, 19 clips, seed 1: rr-MPJPE
+            // 78.8 mm with the arms' alone, 81.7 with the legs' too; pelvis 191 against 242 mm). Contacts and the
+            // knees' limits hold the legs; a wrong hint on a knee moves the depth of the whole player.
+            if (limb.leg)
+                continue;
+            const bool decide_mid = free(limb.mid), decide_end = free(limb.end) && kf.marked[limb.mid];
+            if (!decide_mid && !decide_end)
+                continue;
+            const double upper = fit.body.*limb.upper, lower = fit.body.*limb.lower;
+            // The middle joint's sides: its own hint where it has one, else both.
+            std::vector<int> mid_sides = {-1, 1};
+            if (!decide_mid)
+                mid_sides = {kf.depth_hints[limb.mid] > 0 ? -1 : kf.depth_hints[limb.mid] < 0 ? 1 : 0};
+            double best[2][2];  // [mid side][end side]: the prior's cost
+            for (int ms : mid_sides)
+                for (int es = 0; es < 2; ++es)
+                {
+                    std::vector<Vec3d> placed = f.features;
+                    if (ms != 0)
+                        placed[limb.mid] = probe(limb.mid, f.features[limb.root], upper, ms);
+                    if (decide_end)
+                        placed[limb.end] = probe(limb.end, placed[limb.mid], lower, es ? 1 : -1);
+                    best[ms > 0][es] = prior.limbCost(limb.end, placed);
+                }
+            int mid_side = mid_sides.size() == 1 ? mid_sides[0] : 0;
+            if (decide_mid)
+            {
+                const double nearer = std::min(best[0][0], best[0][1]), farther = std::min(best[1][0], best[1][1]);
+                if (std::abs(nearer - farther) > margin)
+                {
+                    mid_side = nearer < farther ? -1 : 1;
+                    kf.depth_hints[limb.mid] = mid_side < 0 ? 1 : -1;
+                }
+            }
+            // The end is judged from the middle joint's side: the one decided, or the one the fit has.
+            if (decide_end && (!decide_mid || mid_side != 0))
+            {
+                const double* c = best[mid_side > 0];
+                if (std::abs(c[0] - c[1]) > margin)
+                    kf.depth_hints[limb.end] = c[0] < c[1] ? 1 : -1;
+            }
+        }
+    }
+    return out;
+}
+
 // Which ray-sphere root each limb joint took (0 nearer, 1 farther), and the trunk's branch: fixed while the body
 // dimensions are fitted, so that the residual is a smooth function of them.
 struct KeyframeChoices
@@ -257,6 +337,10 @@ public:
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         CV_CheckGE(p.same_depth_tolerance, 0.0, "PlayerFitter: same_depth_tolerance must be non-negative");
         CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
+        CV_CheckGE(p.pose_prior_weight, 0.0, "PlayerFitter: pose_prior_weight must be non-negative");
+        CV_CheckGE(p.pose_prior_hint_margin, 0.0, "PlayerFitter: pose_prior_hint_margin must be non-negative");
+        if (!p.pose_prior.empty() && !p.pose_prior->isTrained())
+            CV_Error(Error::StsBadArg, "PlayerFitter: pose_prior is not trained");
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckLT(p.upright_sigma_deg, 90.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
         CV_CheckGE(p.hip_rotation_sigma_deg, 0.0, "PlayerFitter: hip_rotation_sigma_deg must be in [0, 90)");
@@ -524,11 +608,12 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             double best_cost = std::numeric_limits<double>::infinity();
             int best_mid = mid_options[0], best_end = end_options[0];
             auto record = [&](int m, int e, const Vec3d& mid, const Vec3d& end, bool has_mid, bool has_end,
-                              double cost) {
+                              double cost, double prior_cost) {
                 if (!chosen)
                     return;
                 detail::LimbPlacement placement;
                 placement.mid_root = m, placement.end_root = e, placement.limit_cost = cost;
+                placement.prior_cost = prior_cost;
                 placement.has_mid = has_mid, placement.has_end = has_end;
                 placement.mid = mid - targets[limb.root], placement.end = end - targets[limb.root];
                 chosen->placements[limb_index].push_back(placement);
@@ -565,10 +650,14 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                             cost += norm(achieved[limb.mid] - mid);
                         if (has_end)
                             cost += norm(achieved[limb.end] - end);
-                        record(m, e, mid, end, has_mid, has_end, cost);
-                        if (cost < best_cost - 1e-9)
+                        // The pose prior judges the whole limb: only where both of its joints are placed.
+                        double prior_cost = 0;
+                        if (!params_.pose_prior.empty() && has_mid && has_end)
+                            prior_cost = params_.pose_prior_weight * params_.pose_prior->limbCost(limb.end, t);
+                        record(m, e, mid, end, has_mid, has_end, cost, prior_cost);
+                        if (cost + prior_cost < best_cost - 1e-9)
                         {
-                            best_cost = cost;
+                            best_cost = cost + prior_cost;
                             best_mid = m;
                             best_end = e;
                         }
@@ -578,7 +667,7 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
             bool has_mid, has_end;
             place(best_mid, best_end, mid, end, has_mid, has_end);
             if (mid_options.size() * end_options.size() == 1)
-                record(best_mid, best_end, mid, end, has_mid, has_end, 0.0);
+                record(best_mid, best_end, mid, end, has_mid, has_end, 0.0, 0.0);
             if (has_mid)
                 targets[limb.mid] = mid, present[limb.mid] = 1;
             if (has_end)
@@ -1218,20 +1307,36 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
 
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
-    if (!params_.infer_contacts || hasFloorContact(player))
+    const bool guess_contacts = params_.infer_contacts && !hasFloorContact(player);
+    const bool guess_hints = !params_.pose_prior.empty() && params_.pose_prior_hints;
+    if (!guess_contacts && !guess_hints)
         return fitAsMarked(player, cameras);
     PlayerFit first = fitAsMarked(player, cameras);
-    const ScenePlayer grounded = withInferredContacts(player, first, params_.inferred_contact_band);
-    if (!hasFloorContact(grounded))
+    ScenePlayer guessed = player;
+    if (guess_contacts)
+        guessed = withInferredContacts(guessed, first, params_.inferred_contact_band);
+    if (guess_hints)
+    {
+        CV_Assert(!cameras.cameras.empty());
+        std::vector<PinholeCamera> kf_cameras;
+        for (const ScenePlayerKeyframe& kf : player.keyframes)
+            kf_cameras.push_back(cameras.nearest(kf.frame));
+        guessed = withPriorHints(guessed, first, kf_cameras, *params_.pose_prior, params_.pose_prior_hint_margin);
+    }
+    bool changed = false;
+    for (size_t k = 0; k < player.keyframes.size() && !changed; ++k)
+        changed = guessed.keyframes[k].contacts != player.keyframes[k].contacts ||
+                  guessed.keyframes[k].depth_hints != player.keyframes[k].depth_hints;
+    if (!changed)
         return first;
     PlayerFit second;
     try
     {
-        second = fitAsMarked(grounded, cameras);
+        second = fitAsMarked(guessed, cameras);
     }
     catch (const cv::Exception&)
     {
-        return first;  // contacts the user never marked must not fail a scene that solves without them
+        return first;  // marks the user never made must not fail a scene that solves without them
     }
     // A guess that fails a key-frame the marks alone solved is not kept. It is kept however much worse it
     // explains the marks: a player 0.3 m in the air, marked exactly, fits 0.17 px off without contacts and

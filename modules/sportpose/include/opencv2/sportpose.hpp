@@ -15,6 +15,7 @@
 #include "opencv2/sportpose/keyframe_cameras.hpp"
 #include "opencv2/sportpose/ball.hpp"
 #include "opencv2/sportpose/trunk_fitter.hpp"
+#include "opencv2/sportpose/pose_prior.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
 #include "opencv2/sportpose/reconstruction.hpp"
 #include "opencv2/sportpose/reconstruction_io.hpp"

@@ -9,6 +9,7 @@
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/joint_limits.hpp"
 #include "opencv2/sportpose/keyframe_cameras.hpp"
+#include "opencv2/sportpose/pose_prior.hpp"
 #include "opencv2/sportpose/scene.hpp"
 
 namespace cv {
@@ -112,6 +113,28 @@ public:
         pose must stay from the targets) plus this weight times the distance the limb's joints travel, relative to
         their root, between neighbouring key-frames. 0 chooses each key-frame alone, by its limits. */
         CV_PROP_RW double root_smoothness = 1.0;
+        /** A learned prior on the limbs' poses (PosePrior, trained; empty: none). Where no depth hint decides, each
+        choice of a limb's roots then also costs pose_prior_weight times PosePrior::limbCost() of the limb so
+        placed, on the trunk solved once, in the key-frame's own choice and in the choice over the key-frames
+        (root_smoothness); and with pose_prior_hints it marks the arms' depth hints for a second fit. Automatic
+        mode of the evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, session 17):
+        rr-MPJPE 98.9 -> 75.4 mm, PA-MPJPE 89.6 -> 66.9 mm at seed 1. */
+        Ptr<PosePrior> pose_prior;
+        /** metres per nat: the weight of pose_prior against the joint-limit and travel costs (metres). The choice of
+        roots alone (no hints), seed 1: 0.02 gave rr-MPJPE 98.8 mm, 0.1 93.2, 0.3 94.8. */
+        CV_PROP_RW double pose_prior_weight = 0.1;
+        /** With pose_prior: a player is fitted, then each elbow and wrist without a depth hint or a same-depth
+        mark gets the hint of the side of its parent's depth the prior prefers (by more than
+        pose_prior_hint_margin), and the player is fitted again with them (kept unless that fails a key-frame the
+        first fit solved). The choice of roots cannot weigh a side where the fit's bone is too short to reach the
+        joint's ray (its two roots meet), and the whole-body refinement holds a joint on its side only by a hint.
+        The legs get none: contacts and the knees' limits hold them, and their hints cost more than they gave
+        (doc/accuracy.md, session 17). */
+        CV_PROP_RW bool pose_prior_hints = true;
+        /** nats: how much likelier one side must be for pose_prior_hints to mark it. On the evaluation's automatic
+        mode (seed 1) 0 gave rr-MPJPE 75.4 mm and PA-MPJPE 66.9, 1 76.7 / 68.7 and 3 78.8 / 69.3: a guess on a
+        joint the prior hardly tells is still better than leaving it to where the refinement starts. */
+        CV_PROP_RW double pose_prior_hint_margin = 0.0;
         /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
         key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
         refined alone (the whole-body refinement's cost: every mark, the hints, contacts and joint limits), with

@@ -1,0 +1,110 @@
+// This file is part of sportpose. End-to-end tests of `sportpose train-pose-prior` and of the `--pose-prior` option
+// of `fit` and `eval-mocap`: a prior trained on the trimmed CMU clips of test/data/bvh, and bad input.
+#include <gtest/gtest.h>
+
+#ifdef SPORTPOSE_HAVE_CLI
+
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/sportpose/pose_prior.hpp>
+
+#include "cli_runner.hpp"
+#include "test_files.hpp"
+
+using namespace sportpose_test;
+using nlohmann::json;
+
+namespace {
+
+const std::string kWalk = sportpose_test::testDataDir() + "/bvh/13_32_first100.bvh";
+const std::string kGolf = sportpose_test::testDataDir() + "/bvh/cmuGolf_first40.bvh";
+
+void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
+{
+    EXPECT_EQ(r.exit_code, code) << context << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
+    std::istringstream in(r.err);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    ASSERT_EQ(lines.size(), 1u) << context << ": stderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << context << ": " << lines[0];
+}
+
+}  // namespace
+
+TEST(Sportpose_CliTrainPosePrior, writes_a_prior_that_fit_and_eval_mocap_read)
+{
+    const std::string dir = tempDir("train_pose_prior");
+    const std::string prior = dir + "/prior.yml.gz";
+    // 13_32 is at 120 fps: every frame (100) and the golf swing's 40 at 0.01 s.
+    const CliRun train =
+        runCli({"train-pose-prior", "-o", prior, "--components", "4", "--every", "0.008", kWalk, kGolf});
+    ASSERT_EQ(train.exit_code, 0) << train.err;
+    EXPECT_NE(train.out.find("trained on 140 poses from 2 clip(s)"), std::string::npos) << train.out;
+    const cv::Ptr<cv::sportpose::PosePrior> read = cv::Algorithm::load<cv::sportpose::PosePrior>(prior);
+    ASSERT_FALSE(read.empty());
+    EXPECT_EQ(read->getComponents(), 4);
+    EXPECT_EQ(read->getTrainingPoses(), 140);
+    EXPECT_FALSE(exists(dir + "/.tmp"));
+
+    // eval-mocap solves with it (5 frames, 2 key-frames: a run of seconds) and says so.
+    const CliRun eval = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--noise", "1", "--pose-prior", prior,
+                                "--pose-prior-weight", "0.05", "--json"});
+    ASSERT_EQ(eval.exit_code, 0) << eval.err;
+    const json j = json::parse(eval.out);
+    EXPECT_EQ(j["setup"]["pose_prior_poses"].get<int>(), 140);
+    EXPECT_DOUBLE_EQ(j["setup"]["pose_prior_weight"].get<double>(), 0.05);
+    EXPECT_TRUE(std::isfinite(j["rr_mpjpe_mm"].get<double>()));
+    const CliRun none = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--json"});
+    ASSERT_EQ(none.exit_code, 0) << none.err;
+    EXPECT_EQ(json::parse(none.out)["setup"]["pose_prior_poses"].get<int>(), 0);
+}
+
+TEST(Sportpose_CliTrainPosePrior, bad_input_exits_2_with_one_error_line)
+{
+    const std::string dir = tempDir("train_pose_prior_bad");
+    writeFile(dir + "/not.bvh", "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n");
+    writeFile(dir + "/not_a_prior.yml", "%YAML:1.0\n---\nsportpose_PosePrior:\n   components: 3\n");
+    const std::string out = dir + "/prior.yml";
+    struct Case
+    {
+        std::vector<std::string> args;
+        const char* what;
+    } cases[] = {
+        {{"train-pose-prior", kWalk}, "no -o"},
+        {{"train-pose-prior", "-o", out}, "no clip"},
+        {{"train-pose-prior", "-o", out, dir + "/missing.bvh"}, "missing clip"},
+        {{"train-pose-prior", "-o", out, dir + "/not.bvh"}, "malformed clip"},
+        {{"train-pose-prior", "-o", out, "--components", "0", kWalk}, "no components"},
+        {{"train-pose-prior", "-o", out, "--components", "2.5", kWalk}, "fractional components"},
+        {{"train-pose-prior", "-o", out, "--every", "-1", kWalk}, "negative step"},
+        {{"train-pose-prior", "-o", out, "--bogus", kWalk}, "unknown option"},
+        {{"train-pose-prior", "-o", out, kGolf}, "too few poses (the golf clip alone, 0.1 s apart)"},
+        {{"eval-mocap", kWalk, "--pose-prior", dir + "/missing.yml"}, "missing prior"},
+        {{"eval-mocap", kWalk, "--pose-prior", dir + "/not_a_prior.yml"}, "a file that is no prior"},
+        {{"eval-mocap", kWalk, "--pose-prior", kWalk}, "a BVH clip as the prior"},
+        {{"eval-mocap", kWalk, "--pose-prior-weight", "-1"}, "negative prior weight"},
+        {{"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior", dir + "/missing.yml"},
+         "fit, missing prior"},
+    };
+    for (const Case& c : cases)
+        expectOneErrorLine(runCli(c.args), 2, c.what);
+    EXPECT_FALSE(exists(out));
+}
+
+TEST(Sportpose_CliTrainPosePrior, help_exits_0_and_is_listed)
+{
+    const CliRun help = runCli({"train-pose-prior", "--help"});
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_NE(help.out.find("--components"), std::string::npos);
+    EXPECT_NE(runCli({"--help"}).out.find("train-pose-prior"), std::string::npos);
+    EXPECT_NE(runCli({"fit", "--help"}).out.find("--pose-prior"), std::string::npos);
+    EXPECT_NE(runCli({"eval-mocap", "--help"}).out.find("--pose-prior-weight"), std::string::npos);
+}
+
+#endif

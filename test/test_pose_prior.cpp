@@ -1,0 +1,325 @@
+// This file is part of sportpose. Tests of the limbs' pose prior (PosePrior) on the trimmed CMU clips of
+// test/data/bvh: trained on one subject, judged on another.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <string>
+#include <unistd.h>
+
+#include <opencv2/sportpose/bvh.hpp>
+#include <opencv2/sportpose/player_fitter.hpp>
+#include <opencv2/sportpose/pose_prior.hpp>
+
+#include "synthetic_players.hpp"
+#include "test_budget.hpp"
+#include "test_paths.hpp"
+
+using namespace cv;
+using namespace cv::sportpose;
+using namespace sportpose_test;
+
+namespace {
+
+const int kEnds[4] = {FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+const int kMids[4] = {FEATURE_L_ELBOW, FEATURE_R_ELBOW, FEATURE_L_KNEE, FEATURE_R_KNEE};
+const int kRoots[4] = {FEATURE_L_SHOULDER, FEATURE_R_SHOULDER, FEATURE_L_HIP, FEATURE_R_HIP};
+
+std::vector<std::vector<Vec3d> > clipPoses(const std::string& name)
+{
+    return bvhClipFeatures(readBvh(testDataDir() + "/bvh/" + name));
+}
+
+// CMU 13_32 (subject 13), every frame: 100 poses.
+Ptr<PosePrior> trainedOnSubject13(int components = 4)
+{
+    static const std::vector<std::vector<Vec3d> > poses = clipPoses("13_32_first100.bvh");
+    Ptr<PosePrior> prior = PosePrior::create(components);
+    prior->train(poses);
+    return prior;
+}
+
+// The other point of the ray from `eye` through `joint` at the same distance from `parent`: the mirror image a
+// single view cannot tell from the joint.
+Vec3d mirrorImage(const Vec3d& eye, const Vec3d& joint, const Vec3d& parent)
+{
+    const Vec3d d = normalize(joint - eye);
+    return eye + (2 * d.dot(parent - eye) - d.dot(joint - eye)) * d;
+}
+
+}  // namespace
+
+TEST(Sportpose_PosePrior, realLimbsCostLessThanTheirMirrorImagesOnAnotherSubject)
+{
+    // Trained on subject 13 (13_32), judged on the golf swing (another subject, another motion), seen from eight
+    // directions 30 m off: each limb against its mirror images (the elbow or knee flipped, with the wrist or ankle
+    // on either root from it; the end alone flipped), where they are more than 15 cm from the truth.
+    const Ptr<PosePrior> prior = trainedOnSubject13();
+    const std::vector<std::vector<Vec3d> > golf = clipPoses("cmuGolf_first40.bvh");
+    int pairs = 0, truth_cheaper = 0;
+    for (const std::vector<Vec3d>& f : golf)
+        for (int azimuth = 0; azimuth < 360; azimuth += 45)
+        {
+            const double a = azimuth * CV_PI / 180;
+            const Vec3d eye = f[FEATURE_PELVIS] + Vec3d(30 * std::cos(a), 30 * std::sin(a), 8);
+            for (int l = 0; l < 4; ++l)
+            {
+                const double truth_cost = prior->limbCost(kEnds[l], f);
+                EXPECT_GE(truth_cost, 0.0);
+                std::vector<std::vector<Vec3d> > mirrors(2, f);
+                mirrors[0][kEnds[l]] = mirrorImage(eye, f[kEnds[l]], f[kMids[l]]);
+                mirrors[1][kMids[l]] = mirrorImage(eye, f[kMids[l]], f[kRoots[l]]);
+                // The end at the lower's length from the flipped middle joint, on its own ray (the nearer root).
+                const Vec3d d = normalize(f[kEnds[l]] - eye), m = mirrors[1][kMids[l]];
+                const double lower = norm(f[kEnds[l]] - f[kMids[l]]), b = d.dot(m - eye);
+                const double disc = std::max(b * b - (norm(m - eye) * norm(m - eye) - lower * lower), 0.0);
+                mirrors.push_back(mirrors[1]);
+                mirrors[1][kEnds[l]] = eye + (b - std::sqrt(disc)) * d;
+                mirrors[2][kEnds[l]] = eye + (b + std::sqrt(disc)) * d;
+                for (const std::vector<Vec3d>& m2 : mirrors)
+                {
+                    if (norm(m2[kMids[l]] - f[kMids[l]]) + norm(m2[kEnds[l]] - f[kEnds[l]]) < 0.15)
+                        continue;
+                    ++pairs;
+                    truth_cheaper += truth_cost < prior->limbCost(kEnds[l], m2);
+                }
+            }
+        }
+    ASSERT_GT(pairs, 500);
+    const double share = double(truth_cheaper) / pairs;
+    std::cout << "truth cheaper than its mirror image in " << truth_cheaper << " of " << pairs << " pairs\n";
+    // Measured 0.82 (2387 of 2921), from 100 frames of one motion; a prior that knew nothing would give about half.
+    EXPECT_GT(share, 0.72);
+}
+
+TEST(Sportpose_PosePrior, savedAndReadItGivesTheSameCosts)
+{
+    const Ptr<PosePrior> prior = trainedOnSubject13();
+    const std::string path = "/tmp/sportpose_pose_prior_" + std::to_string(::getpid()) + ".yml.gz";
+    prior->save(path);
+    const Ptr<PosePrior> read = Algorithm::load<PosePrior>(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(read.empty());
+    EXPECT_TRUE(read->isTrained());
+    EXPECT_EQ(read->getComponents(), 4);
+    EXPECT_EQ(read->getTrainingPoses(), 100);
+    for (const std::vector<Vec3d>& f : clipPoses("cmuGolf_first40.bvh"))
+        for (int end : kEnds)
+            EXPECT_NEAR(read->limbCost(end, f), prior->limbCost(end, f), 1e-9);
+}
+
+TEST(Sportpose_PosePrior, trainingIsDeterministicAndLeavesTheGlobalGeneratorAlone)
+{
+    const uint64 state = theRNG().state;
+    const Ptr<PosePrior> a = trainedOnSubject13(), b = trainedOnSubject13();
+    EXPECT_EQ(theRNG().state, state);
+    for (const std::vector<Vec3d>& f : clipPoses("cmuGolf_first40.bvh"))
+        for (int end : kEnds)
+            EXPECT_EQ(a->limbCost(end, f), b->limbCost(end, f));
+}
+
+TEST(Sportpose_PosePrior, costsAreBoundedForAnyLimb)
+{
+    // Limbs no body takes (random directions, a wrist behind the head) cost at most the cap, never NaN.
+    const Ptr<PosePrior> prior = trainedOnSubject13();
+    const std::vector<std::vector<Vec3d> > poses = clipPoses("13_32_first100.bvh");
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> u(-1, 1);
+    double largest = 0;
+    for (int trial = 0; trial < 200; ++trial)
+    {
+        std::vector<Vec3d> f = poses[trial % poses.size()];
+        const int l = trial % 4;
+        f[kMids[l]] = f[kRoots[l]] + 0.3 * Vec3d(u(rng), u(rng), u(rng));
+        f[kEnds[l]] = f[kMids[l]] + 0.3 * Vec3d(u(rng), u(rng), u(rng));
+        const double c = prior->limbCost(kEnds[l], f);
+        ASSERT_TRUE(c >= 0 && std::isfinite(c)) << c;
+        largest = std::max(largest, c);
+    }
+    std::vector<Vec3d> f = poses[0];
+    f[FEATURE_R_ELBOW] = f[FEATURE_R_SHOULDER];  // a segment of no length: nothing to judge
+    EXPECT_EQ(prior->limbCost(FEATURE_R_WRIST, f), 0.0);
+    f[FEATURE_R_WRIST] = Vec3d(std::nan(""), 0, 0);
+    EXPECT_EQ(prior->limbCost(FEATURE_R_WRIST, f), 0.0);
+    // The cap is reached by far-off limbs: the costs are not all squeezed to zero.
+    EXPECT_GT(largest, 1.0);
+}
+
+TEST(Sportpose_PosePrior, badInputIsRefusedWithAnError)
+{
+    EXPECT_THROW(PosePrior::create(0), cv::Exception);
+    EXPECT_THROW(PosePrior::create(65), cv::Exception);
+    const std::vector<std::vector<Vec3d> > poses = clipPoses("13_32_first100.bvh");
+    Ptr<PosePrior> prior = PosePrior::create(8);
+    EXPECT_THROW(prior->train(poses), cv::Exception);  // 100 poses for 8 components: fewer than 20 per component
+    EXPECT_FALSE(prior->isTrained());
+    EXPECT_THROW(prior->limbCost(FEATURE_R_WRIST, poses[0]), cv::Exception);  // untrained
+    prior = PosePrior::create(2);
+    std::vector<std::vector<Vec3d> > bad = poses;
+    bad[7].pop_back();
+    EXPECT_THROW(prior->train(bad), cv::Exception);
+    bad = poses;
+    bad[7][FEATURE_L_KNEE][2] = std::nan("");
+    EXPECT_THROW(prior->train(bad), cv::Exception);
+    bad = poses;
+    bad[7][FEATURE_L_KNEE] = bad[7][FEATURE_L_HIP];
+    EXPECT_THROW(prior->train(bad), cv::Exception);
+    EXPECT_FALSE(prior->isTrained());
+    prior->train(poses);
+    EXPECT_THROW(prior->limbCost(FEATURE_HEAD, poses[0]), cv::Exception);
+    EXPECT_THROW(prior->limbCost(FEATURE_R_WRIST, std::vector<Vec3d>(3)), cv::Exception);
+    // A file that is not a prior reads as none.
+    const std::string path = "/tmp/sportpose_not_a_prior_" + std::to_string(::getpid()) + ".yml";
+    {
+        FileStorage fs(path, FileStorage::WRITE);
+        fs << "sportpose_PosePrior" << "{" << "components" << 3 << "}";
+    }
+    EXPECT_THROW(Algorithm::load<PosePrior>(path), cv::Exception);
+    std::remove(path.c_str());
+}
+
+namespace {
+
+// The limbs' error of a fit, root-relative (each limb's middle and end joints from its root), mean over the limbs.
+double limbError(const std::vector<Vec3d>& fitted, const std::vector<Vec3d>& truth)
+{
+    double sum = 0;
+    for (int l = 0; l < 4; ++l)
+        for (int j : {kMids[l], kEnds[l]})
+            sum += norm((fitted[j] - fitted[kRoots[l]]) - (truth[j] - truth[kRoots[l]]));
+    return sum / 8;
+}
+
+// `poses` with each limb's joints swapped for their mirror images seen from `eye`: the middle joint about its
+// root's point of its ray, the end on its ray at the lower segment's length from there, the root away from the truth.
+std::vector<Vec3d> mirrored(const std::vector<Vec3d>& f, const Vec3d& eye)
+{
+    std::vector<Vec3d> m = f;
+    for (int l = 0; l < 4; ++l)
+    {
+        m[kMids[l]] = mirrorImage(eye, f[kMids[l]], f[kRoots[l]]);
+        const Vec3d d = normalize(f[kEnds[l]] - eye);
+        const double lower = norm(f[kEnds[l]] - f[kMids[l]]), b = d.dot(m[kMids[l]] - eye);
+        const double disc = std::max(b * b - (norm(m[kMids[l]] - eye) * norm(m[kMids[l]] - eye) - lower * lower), 0.0);
+        const Vec3d near = eye + (b - std::sqrt(disc)) * d, far = eye + (b + std::sqrt(disc)) * d;
+        m[kEnds[l]] = norm(near - f[kEnds[l]]) > norm(far - f[kEnds[l]]) ? near : far;
+    }
+    return m;
+}
+
+}  // namespace
+
+TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
+{
+    // Key-frames without hints or contacts, each solved alone with the body known: the fitter picks each limb's
+    // roots by the joint limits and, given one, the prior. A prior that knows the true poses (trained on them,
+    // jittered by 2 cm) must bring the limbs nearer the truth than one trained on their mirror images does.
+    std::mt19937 rng(21);
+    const BodyDimensions body(1.78);
+    const JointLimits limits;
+    std::vector<BodyPose> poses;
+    for (int k = 0; k < 8; ++k)
+        poses.push_back(rigidTrunkPose(body, limits, rng, 0.6, 8 * CV_PI / 180));
+    const PinholeCamera camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
+    std::normal_distribution<double> jitter(0, 0.02);
+    std::vector<std::vector<Vec3d> > as_they_are, as_mirrored;
+    for (const BodyPose& pose : poses)
+        for (int copy = 0; copy < 30; ++copy)
+        {
+            std::vector<Vec3d> f = posingFeatures(body, pose);
+            for (Vec3d& x : f)
+                x += Vec3d(jitter(rng), jitter(rng), jitter(rng));
+            as_they_are.push_back(f);
+            as_mirrored.push_back(mirrored(f, camera.position()));
+        }
+    Ptr<PosePrior> knows = PosePrior::create(8), misleads = PosePrior::create(8);
+    knows->train(as_they_are);
+    misleads->train(as_mirrored);
+    double error[3] = {0, 0, 0};  // no prior, the true poses' prior, the mirror images'
+    for (int variant = 0; variant < 3; ++variant)
+    {
+        PlayerFitter::Params params = exactMarksParams();
+        params.pose_prior = variant == 1 ? knows : variant == 2 ? misleads : Ptr<PosePrior>();
+        const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+        for (const BodyPose& pose : poses)
+        {
+            const ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.5, 1e9, -1.0, rng);
+            const PlayerKeyframeFit fit = fitter->fitKeyframe(marks, camera, body, BodyPose());
+            ASSERT_TRUE(fit.ok) << fit.failure;
+            error[variant] += limbError(fit.features, posingFeatures(body, pose)) / poses.size();
+        }
+    }
+    std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
+              << ", the mirror images' " << 1000 * error[2] << "\n";
+    // Measured: 127 mm without a prior, 20 with the true poses', 285 with the mirror images'.
+    EXPECT_LT(error[1], 0.5 * error[0]);
+    EXPECT_LT(error[1], 0.25 * error[2]);
+}
+
+TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
+{
+    // fit() over six key-frames of a player gliding, marked without hints: the prior's hints (pose_prior_hints)
+    // hold each limb on the side the prior prefers through the whole-body refinement. A prior of the true poses
+    // must not move the limbs off, and one of their mirror images must take them there. The Release suite only.
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
+    std::mt19937 rng(33);
+    const BodyDimensions body(1.8);
+    const JointLimits limits;
+    ScenePlayer player;
+    player.id = "p";
+    player.stature = body.stature();  // the limbs' sides are what is tested, not the body's scale
+    std::vector<BodyPose> poses;
+    PinholeCamera camera;
+    for (int k = 0; k < 6; ++k)
+    {
+        // One pose gliding over the floor: the fitter's priors on motion between key-frames hold (random poses
+        // 0.2 s apart would fight them), and what differs between the variants is the limbs' sides alone.
+        poses.push_back(k == 0 ? rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180) : poses[0]);
+        poses[k].root_position = poses[0].root_position + Vec3d(0.3 * k, 0, 0);
+        standOnFloor(body, poses[k]);
+        if (k == 0)
+            camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
+        player.keyframes.push_back(markPlayer(body, poses[k], camera, 5 * k, 0.5, 1e9, 0.03, rng));
+    }
+    KeyframeCameras cameras;
+    KeyframeCamera kc;
+    kc.camera = camera;
+    cameras.cameras.push_back(kc);
+    std::normal_distribution<double> jitter(0, 0.02);
+    std::vector<std::vector<Vec3d> > as_they_are, as_mirrored;
+    for (const BodyPose& pose : poses)
+        for (int copy = 0; copy < 30; ++copy)
+        {
+            std::vector<Vec3d> f = posingFeatures(body, pose);
+            for (Vec3d& x : f)
+                x += Vec3d(jitter(rng), jitter(rng), jitter(rng));
+            as_they_are.push_back(f);
+            as_mirrored.push_back(mirrored(f, camera.position()));
+        }
+    Ptr<PosePrior> knows = PosePrior::create(6), misleads = PosePrior::create(6);
+    knows->train(as_they_are);
+    misleads->train(as_mirrored);
+    double error[4] = {0, 0, 0, 0};  // no prior; the true poses' prior, with and without its hints; the mirrors'
+    for (int variant = 0; variant < 4; ++variant)
+    {
+        PlayerFitter::Params params;
+        params.infer_contacts = false;
+        params.pose_prior = variant == 0 ? Ptr<PosePrior>() : variant == 3 ? misleads : knows;
+        params.pose_prior_hints = variant != 2;
+        const PlayerFit fit = PlayerFitter::create(params)->fit(player, cameras);
+        for (size_t k = 0; k < poses.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, poses[k])) / poses.size();
+        }
+    }
+    std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
+              << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
+    // Measured: 34 mm without a prior and with the true poses' (with or without its hints: the limits and the
+    // smoothness already choose well here), 513 with the mirror images': the prior decides where it disagrees.
+    EXPECT_LT(error[1], error[0] + 0.005);
+    EXPECT_LT(error[2], error[0] + 0.005);
+    EXPECT_GT(error[3], 5 * error[1]);
+}
