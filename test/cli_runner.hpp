@@ -6,8 +6,11 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 #include "test_files.hpp"
 #include "test_paths.hpp"
@@ -54,6 +57,19 @@ inline CliRun runCli(const std::vector<std::string>& args)
     for (const std::string& a : args)
         command += " " + shellQuote(a);
     return runCommand(command);
+}
+
+//! A run that failed as a tool must on bad input: exit `code`, nothing on stdout, one `error: ...` line on stderr.
+inline void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
+{
+    EXPECT_EQ(r.exit_code, code) << context << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
+    std::istringstream in(r.err);
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);)
+        lines.push_back(line);
+    ASSERT_EQ(lines.size(), 1u) << context << ": stderr: " << r.err;
+    EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << context << ": " << lines[0];
 }
 #endif
 

@@ -22,18 +22,6 @@ namespace {
 
 const std::string kClip = sportpose_test::testDataDir() + "/bvh/13_32_first100.bvh";
 
-void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
-{
-    EXPECT_EQ(r.exit_code, code) << context << ": " << r.err;
-    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
-    std::istringstream in(r.err);
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);)
-        lines.push_back(line);
-    ASSERT_EQ(lines.size(), 1u) << context << ": stderr: " << r.err;
-    EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << context << ": " << lines[0];
-}
-
 /* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
 broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release, with the whole-body
 refinement, its 2 cm hint margin and the roots chosen over time): rr-MPJPE 140.9 mm, key-frames 111.6 mm,

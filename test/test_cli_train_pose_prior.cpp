@@ -15,6 +15,21 @@
 #include "cli_runner.hpp"
 #include "test_files.hpp"
 
+namespace {
+
+// The paths of the files in `dir` (cv::glob).
+std::vector<cv::String> listFiles(const std::string& dir)
+{
+    std::vector<cv::String> files;
+    cv::glob(dir + "/*", files, false);
+    std::vector<cv::String> hidden;
+    cv::glob(dir + "/.*", hidden, false);
+    files.insert(files.end(), hidden.begin(), hidden.end());
+    return files;
+}
+
+}  // namespace
+
 using namespace sportpose_test;
 using nlohmann::json;
 
@@ -22,18 +37,6 @@ namespace {
 
 const std::string kWalk = sportpose_test::testDataDir() + "/bvh/13_32_first100.bvh";
 const std::string kGolf = sportpose_test::testDataDir() + "/bvh/cmuGolf_first40.bvh";
-
-void expectOneErrorLine(const CliRun& r, int code, const std::string& context)
-{
-    EXPECT_EQ(r.exit_code, code) << context << ": " << r.err;
-    EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
-    std::istringstream in(r.err);
-    std::vector<std::string> lines;
-    for (std::string line; std::getline(in, line);)
-        lines.push_back(line);
-    ASSERT_EQ(lines.size(), 1u) << context << ": stderr: " << r.err;
-    EXPECT_EQ(lines[0].rfind("error: ", 0), 0u) << context << ": " << lines[0];
-}
 
 }  // namespace
 
@@ -50,7 +53,9 @@ TEST(Sportpose_CliTrainPosePrior, writes_a_prior_that_fit_and_eval_mocap_read)
     ASSERT_FALSE(read.empty());
     EXPECT_EQ(read->getComponents(), 4);
     EXPECT_EQ(read->getTrainingPoses(), 140);
-    EXPECT_FALSE(exists(dir + "/.tmp"));
+    // Nothing but the prior is left in its folder (the temporary it was written to is renamed).
+    for (const cv::String& left : listFiles(dir))
+        EXPECT_EQ(left, prior) << "left behind";
 
     // eval-mocap solves with it (5 frames, 2 key-frames: a run of seconds) and says so.
     const CliRun eval = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--noise", "1", "--pose-prior", prior,
@@ -89,6 +94,8 @@ TEST(Sportpose_CliTrainPosePrior, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kWalk, "--pose-prior", dir + "/not_a_prior.yml"}, "a file that is no prior"},
         {{"eval-mocap", kWalk, "--pose-prior", kWalk}, "a BVH clip as the prior"},
         {{"eval-mocap", kWalk, "--pose-prior-weight", "-1"}, "negative prior weight"},
+        {{"eval-mocap", kWalk, "--pose-prior-weight", "inf"}, "infinite prior weight"},
+        {{"train-pose-prior", "-o", dir + "/no/such/dir/p.yml", "--every", "0.008", kWalk}, "unwritable output"},
         {{"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior", dir + "/missing.yml"},
          "fit, missing prior"},
     };

@@ -1,6 +1,7 @@
 // This file is part of sportpose. Tests of the joint choice of limb roots over key-frames (limb_placement_path).
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "limb_placement_path.hpp"
@@ -123,4 +124,22 @@ TEST(Sportpose_LimbPlacementPath, thePosePriorsCostDecidesWhereTheLimitsAndTrave
         kfs[1][1].prior_cost = unlikely == 1 ? 0.05 : 0.0;
         EXPECT_EQ(smoothestLimbPlacements(kfs, 1.0)[1], 1 - unlikely);
     }
+}
+
+TEST(Sportpose_LimbPlacementPath, costsThatOverflowStillGiveAChoice)
+{
+    // Every path infinitely costly (a prior's weight times its cap overflowing): each key-frame still gets one of
+    // its placements, never an index outside them.
+    std::vector<std::vector<LimbPlacement> > kfs(4);
+    for (auto& kf : kfs)
+        for (int i = 0; i < 2; ++i)
+        {
+            kf.push_back(placement(Vec3d(0.1 * i, 0, -0.3), Vec3d(0.2 * i, 0, -0.6), 0.0, i));
+            kf.back().prior_cost = std::numeric_limits<double>::infinity();
+        }
+    const std::vector<int> pick = smoothestLimbPlacements(kfs, 1.0);
+    ASSERT_EQ(pick.size(), kfs.size());
+    for (int p : pick)
+        EXPECT_TRUE(p == 0 || p == 1) << p;
+    EXPECT_THROW(smoothestLimbPlacements(kfs, std::numeric_limits<double>::infinity()), cv::Exception);
 }

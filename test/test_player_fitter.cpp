@@ -684,6 +684,8 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     p = PlayerFitter::Params();
     p.pose_prior_weight = -0.1;
     EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.pose_prior_weight = std::numeric_limits<double>::infinity();  // would overflow the choice's costs
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
     p.pose_prior_weight = 0;
     EXPECT_NO_THROW(PlayerFitter::create(p));
     // The motion priors' spreads: 0 turns each off, a negative one is bad input.

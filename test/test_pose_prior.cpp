@@ -134,16 +134,18 @@ TEST(Sportpose_PosePrior, costsAreBoundedForAnyLimb)
         f[kMids[l]] = f[kRoots[l]] + 0.3 * Vec3d(u(rng), u(rng), u(rng));
         f[kEnds[l]] = f[kMids[l]] + 0.3 * Vec3d(u(rng), u(rng), u(rng));
         const double c = prior->limbCost(kEnds[l], f);
-        ASSERT_TRUE(c >= 0 && std::isfinite(c)) << c;
+        // This narrow training set's own tail is short of 30 nats: the cap is 30.
+        ASSERT_TRUE(c >= 0 && c <= 30 + 1e-9) << c;
         largest = std::max(largest, c);
     }
     std::vector<Vec3d> f = poses[0];
     f[FEATURE_R_ELBOW] = f[FEATURE_R_SHOULDER];  // a segment of no length: nothing to judge
     EXPECT_EQ(prior->limbCost(FEATURE_R_WRIST, f), 0.0);
+    f = poses[0];
     f[FEATURE_R_WRIST] = Vec3d(std::nan(""), 0, 0);
     EXPECT_EQ(prior->limbCost(FEATURE_R_WRIST, f), 0.0);
-    // The cap is reached by far-off limbs: the costs are not all squeezed to zero.
-    EXPECT_GT(largest, 1.0);
+    // The cap is reached by far-off limbs.
+    EXPECT_NEAR(largest, 30.0, 1e-9);
 }
 
 TEST(Sportpose_PosePrior, badInputIsRefusedWithAnError)
@@ -208,6 +210,28 @@ std::vector<Vec3d> mirrored(const std::vector<Vec3d>& f, const Vec3d& eye)
     return m;
 }
 
+// Two priors, each trained on `poses` jittered by 2 cm (30 copies each): one on the poses as they are, one on their
+// limbs' mirror images seen from `eye`.
+void trainPriors(const std::vector<BodyPose>& poses, const BodyDimensions& body, const Vec3d& eye, int components,
+                 std::mt19937& rng, Ptr<PosePrior>& knows, Ptr<PosePrior>& misleads)
+{
+    std::normal_distribution<double> jitter(0, 0.02);
+    std::vector<std::vector<Vec3d> > as_they_are, as_mirrored;
+    for (const BodyPose& pose : poses)
+        for (int copy = 0; copy < 30; ++copy)
+        {
+            std::vector<Vec3d> f = posingFeatures(body, pose);
+            for (Vec3d& x : f)
+                x += Vec3d(jitter(rng), jitter(rng), jitter(rng));
+            as_they_are.push_back(f);
+            as_mirrored.push_back(mirrored(f, eye));
+        }
+    knows = PosePrior::create(components);
+    misleads = PosePrior::create(components);
+    knows->train(as_they_are);
+    misleads->train(as_mirrored);
+}
+
 }  // namespace
 
 TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
@@ -222,20 +246,8 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     for (int k = 0; k < 8; ++k)
         poses.push_back(rigidTrunkPose(body, limits, rng, 0.6, 8 * CV_PI / 180));
     const PinholeCamera camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
-    std::normal_distribution<double> jitter(0, 0.02);
-    std::vector<std::vector<Vec3d> > as_they_are, as_mirrored;
-    for (const BodyPose& pose : poses)
-        for (int copy = 0; copy < 30; ++copy)
-        {
-            std::vector<Vec3d> f = posingFeatures(body, pose);
-            for (Vec3d& x : f)
-                x += Vec3d(jitter(rng), jitter(rng), jitter(rng));
-            as_they_are.push_back(f);
-            as_mirrored.push_back(mirrored(f, camera.position()));
-        }
-    Ptr<PosePrior> knows = PosePrior::create(8), misleads = PosePrior::create(8);
-    knows->train(as_they_are);
-    misleads->train(as_mirrored);
+    Ptr<PosePrior> knows, misleads;
+    trainPriors(poses, body, camera.position(), 8, rng, knows, misleads);
     double error[3] = {0, 0, 0};  // no prior, the true poses' prior, the mirror images'
     for (int variant = 0; variant < 3; ++variant)
     {
@@ -287,20 +299,8 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     KeyframeCamera kc;
     kc.camera = camera;
     cameras.cameras.push_back(kc);
-    std::normal_distribution<double> jitter(0, 0.02);
-    std::vector<std::vector<Vec3d> > as_they_are, as_mirrored;
-    for (const BodyPose& pose : poses)
-        for (int copy = 0; copy < 30; ++copy)
-        {
-            std::vector<Vec3d> f = posingFeatures(body, pose);
-            for (Vec3d& x : f)
-                x += Vec3d(jitter(rng), jitter(rng), jitter(rng));
-            as_they_are.push_back(f);
-            as_mirrored.push_back(mirrored(f, camera.position()));
-        }
-    Ptr<PosePrior> knows = PosePrior::create(6), misleads = PosePrior::create(6);
-    knows->train(as_they_are);
-    misleads->train(as_mirrored);
+    Ptr<PosePrior> knows, misleads;
+    trainPriors(poses, body, camera.position(), 6, rng, knows, misleads);
     double error[4] = {0, 0, 0, 0};  // no prior; the true poses' prior, with and without its hints; the mirrors'
     for (int variant = 0; variant < 4; ++variant)
     {
@@ -318,7 +318,7 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
     // Measured: 34 mm without a prior and with the true poses' (with or without its hints: the limits and the
-    // smoothness already choose well here), 513 with the mirror images': the prior decides where it disagrees.
+    // smoothness already choose well here), about 500 with the mirror images': the prior decides where it disagrees.
     EXPECT_LT(error[1], error[0] + 0.005);
     EXPECT_LT(error[2], error[0] + 0.005);
     EXPECT_GT(error[3], 5 * error[1]);

@@ -106,8 +106,8 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
     else if (option == "--pose-prior-weight")
     {
         params.pose_prior_weight = args.numbers(option, 1)[0];
-        if (!(params.pose_prior_weight >= 0))
-            throw CliError(option + ": the weight must be >= 0 metres per nat");
+        if (!(params.pose_prior_weight >= 0 && params.pose_prior_weight <= 1e6))
+            throw CliError(option + ": the weight must be in [0, 1e6] metres per nat");
     }
     else
         return false;

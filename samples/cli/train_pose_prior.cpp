@@ -84,8 +84,10 @@ int runTrainPosePrior(Args& args)
         {
             throw CliError(path + ": " + e.err);
         }
-        const int stride = std::max(1, static_cast<int>(std::lround(every / clip.frame_time)));
-        for (size_t f = 0; f < features.size(); f += static_cast<size_t>(stride))
+        // In double: a huge --every is one frame per clip, not an overflow.
+        const double frames = std::max(1.0, std::min(std::round(every / clip.frame_time), 1e9));
+        const size_t stride = static_cast<size_t>(frames);
+        for (size_t f = 0; f < features.size(); f += stride)
             poses.push_back(features[f]);
     }
     if (poses.size() < 20 * static_cast<size_t>(components))
@@ -105,14 +107,30 @@ int runTrainPosePrior(Args& args)
     const std::string::size_type slash = out.find_last_of('/');
     const std::string dir = slash == std::string::npos ? "" : out.substr(0, slash + 1);
     const std::string tmp = dir + ".tmp." + std::to_string(::getpid()) + "." + out.substr(dir.size());
+    // Algorithm::save() neither checks that the file opened nor that it was written: written here, then read
+    // back, so that a full disk or an unwritable folder never leaves a bad prior in place.
+    bool written = false;
     try
     {
-        prior->save(tmp);
+        cv::FileStorage fs(tmp, cv::FileStorage::WRITE);
+        if (fs.isOpened())
+        {
+            fs << prior->getDefaultName() << "{";
+            prior->write(fs);
+            fs << "}";
+            fs.release();
+            const cv::Ptr<cv::sportpose::PosePrior> back = cv::Algorithm::load<cv::sportpose::PosePrior>(tmp);
+            written = !back.empty() && back->getComponents() == components;
+        }
     }
-    catch (const cv::Exception& e)
+    catch (const cv::Exception&)
+    {
+        written = false;
+    }
+    if (!written)
     {
         std::remove(tmp.c_str());
-        throw CliError(out + ": cannot write: " + e.err);
+        throw CliError(out + ": cannot write the prior there");
     }
     if (std::rename(tmp.c_str(), out.c_str()) != 0)
     {

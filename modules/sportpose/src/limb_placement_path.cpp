@@ -3,6 +3,7 @@
 #include "limb_placement_path.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace cv {
@@ -27,6 +28,7 @@ double travel(const LimbPlacement& a, const LimbPlacement& b)
 std::vector<int> smoothestLimbPlacements(const std::vector<std::vector<LimbPlacement> >& keyframes, double smoothness)
 {
     CV_CheckGE(smoothness, 0.0, "smoothestLimbPlacements: the smoothness weight must be non-negative");
+    CV_Check(smoothness, std::isfinite(smoothness), "smoothestLimbPlacements: the smoothness weight must be finite");
     const double inf = std::numeric_limits<double>::infinity();
     const size_t n = keyframes.size();
     std::vector<int> chosen(n, -1);
@@ -68,6 +70,8 @@ std::vector<int> smoothestLimbPlacements(const std::vector<std::vector<LimbPlace
         const bool chain_end = k + 1 == n || keyframes[k + 1].empty();
         chosen[k] = chain_end ? (int)(std::min_element(best[k].begin(), best[k].end()) - best[k].begin())
                               : from[k + 1][chosen[k + 1]];
+        if (chosen[k] < 0)
+            chosen[k] = 0;  // every path here cost infinity (weights that overflow): any placement is as good
     }
     return chosen;
 }

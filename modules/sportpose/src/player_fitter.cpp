@@ -135,10 +135,11 @@ ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit
 the player's order, @p cameras theirs). An arm joint without a hint or a same-depth mark, on a solved key-frame, is
 put on either side of its parent's point of its ray (each limb's middle joint first, its end from the middle's
 side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
-joint's hint. The sides are probed where the bone reaches the ray, or at 0.3 of its length from that point where
-it does not: there a fit's bone is a little short (the body is estimated) and its roots meet at the point, so the
-choice of roots sees no sides; the whole-body refinement then slides the joint to whichever side it starts nearer,
-where a hint holds it on its side. A contact's joint stays where the fit has it. */
+joint's hint. The sides are probed where the bone reaches the ray, but at least 0.3 of its length from the ray's
+point nearest the parent: where the bone does not reach (a fit's bone is a little short, the body being
+estimated), its two roots meet at that point, so the choice of roots sees no sides, and the whole-body refinement
+slides the joint to whichever side it starts nearer; a hint holds it on its side. A contact's joint stays where
+the fit has it. */
 ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, const std::vector<PinholeCamera>& cameras,
                            const PosePrior& prior, double margin)
 {
@@ -187,6 +188,8 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
                         placed[limb.mid] = probe(limb.mid, f.features[limb.root], upper, ms);
                     if (decide_end)
                         placed[limb.end] = probe(limb.end, placed[limb.mid], lower, es ? 1 : -1);
+                    else  // an end that is not judged keeps its place relative to the middle joint
+                        placed[limb.end] = placed[limb.mid] + (f.features[limb.end] - f.features[limb.mid]);
                     best[ms > 0][es] = prior.limbCost(limb.end, placed);
                 }
             int mid_side = mid_sides.size() == 1 ? mid_sides[0] : 0;
@@ -199,7 +202,8 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
                     kf.depth_hints[limb.mid] = mid_side < 0 ? 1 : -1;
                 }
             }
-            // The end is judged from the middle joint's side: the one decided, or the one the fit has.
+            // The end is judged from the middle joint's side: the one decided, or the fit's where the middle joint
+            // is not the prior's to decide (hinted, same depth, a contact); not where the prior left it open.
             if (decide_end && (!decide_mid || mid_side != 0))
             {
                 const double* c = best[mid_side > 0];
@@ -336,8 +340,10 @@ public:
         CV_CheckGE(p.max_body_iterations, 0, "PlayerFitter: max_body_iterations must be non-negative");
         CV_CheckGE(p.hint_margin, 0.0, "PlayerFitter: hint_margin must be non-negative");
         CV_CheckGE(p.same_depth_tolerance, 0.0, "PlayerFitter: same_depth_tolerance must be non-negative");
-        CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be non-negative");
-        CV_CheckGE(p.pose_prior_weight, 0.0, "PlayerFitter: pose_prior_weight must be non-negative");
+        CV_CheckGE(p.root_smoothness, 0.0, "PlayerFitter: root_smoothness must be in [0, 1e6]");
+        CV_CheckLE(p.root_smoothness, 1e6, "PlayerFitter: root_smoothness must be in [0, 1e6]");
+        CV_CheckGE(p.pose_prior_weight, 0.0, "PlayerFitter: pose_prior_weight must be in [0, 1e6]");
+        CV_CheckLE(p.pose_prior_weight, 1e6, "PlayerFitter: pose_prior_weight must be in [0, 1e6]");
         CV_CheckGE(p.pose_prior_hint_margin, 0.0, "PlayerFitter: pose_prior_hint_margin must be non-negative");
         if (!p.pose_prior.empty() && !p.pose_prior->isTrained())
             CV_Error(Error::StsBadArg, "PlayerFitter: pose_prior is not trained");
@@ -650,9 +656,13 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                             cost += norm(achieved[limb.mid] - mid);
                         if (has_end)
                             cost += norm(achieved[limb.end] - end);
-                        // The pose prior judges the whole limb: only where both of its joints are placed.
+                        // The pose prior judges the whole limb: only where both of its joints are placed, and one
+                        // of them is open (a joint marked at its parent's depth is the user's word: with the
+                        // prior also weighing those, the goal setting went from 46.4 to 51.0 mm rr-MPJPE).
                         double prior_cost = 0;
-                        if (!params_.pose_prior.empty() && has_mid && has_end)
+                        if (!params_.pose_prior.empty() && has_mid && has_end &&
+                            ((kf.depth_hints[limb.mid] == 0 && !kf.isSameDepth(limb.mid)) ||
+                             (kf.depth_hints[limb.end] == 0 && !kf.isSameDepth(limb.end))))
                             prior_cost = params_.pose_prior_weight * params_.pose_prior->limbCost(limb.end, t);
                         record(m, e, mid, end, has_mid, has_end, cost, prior_cost);
                         if (cost + prior_cost < best_cost - 1e-9)

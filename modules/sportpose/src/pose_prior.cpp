@@ -262,12 +262,13 @@ public:
                 c >> cov;
                 covariances.push_back(cov);
             }
-            if (weights.total() != static_cast<size_t>(components) || means.rows != components || means.cols != kDims ||
+            if (weights.total() != static_cast<size_t>(components) || weights.channels() != 1 ||
+                means.rows != components || means.cols != kDims || means.channels() != 1 ||
                 covariances.size() != static_cast<size_t>(components))
                 CV_Error(Error::StsParseError, format("PosePrior: the mixture '%s' is not a %d-component mixture over "
                                                       "%d dimensions", names[m], components, kDims));
             for (const Mat& c : covariances)
-                if (c.rows != kDims || c.cols != kDims)
+                if (c.rows != kDims || c.cols != kDims || c.channels() != 1)
                     CV_Error(Error::StsParseError, format("PosePrior: a covariance of '%s' is not %d x %d", names[m],
                                                           kDims, kDims));
             read_mixtures[m].set(weights.reshape(1, 1), means, covariances, false);

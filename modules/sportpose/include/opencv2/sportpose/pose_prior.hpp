@@ -27,8 +27,11 @@ an arm, hip for a leg; z up along the trunk, from the pelvis to the middle of th
 x; y = z × x), so the same features train it (bvhClipFeatures()) and query it (PlayerFitter).
 
 limbCost() is the negative log-likelihood in nats, shifted so that the most likely 1 % of the training limbs cost
-0 and capped at what the least likely 0.1 % cost: a pose the training never saw costs that much, not an
-unbounded amount. PlayerFitter adds Params::pose_prior_weight times it (metres per nat) to the cost of each choice
+0, and capped at 30 nats or at what the least likely 0.1 % of them cost where that is more: a pose the training
+never saw costs that much, not an unbounded amount (and a narrow training set's own tail does not make every
+mirror image of a new subject's limbs cost the same). Each Gaussian's covariance is widened by 0.15² (about 9° of
+a segment's direction): another subject's limbs a few degrees off the training's are not as unlikely as their
+mirror images. PlayerFitter adds Params::pose_prior_weight times it (metres per nat) to the cost of each choice
 of a limb's roots (Params::pose_prior).
 
 Saved and read with FileStorage (Algorithm::save(), Algorithm::load<PosePrior>()).
