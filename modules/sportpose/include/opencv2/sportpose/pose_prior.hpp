@@ -45,8 +45,9 @@ public:
 
     /** @brief Learns both mixtures from poses.
     @param poses each the FEATURE_COUNT posing features (PosingFeature order) of one pose, world frame, finite;
-           at least 20 · components poses, and no pose with a segment or the trunk's axes of zero length. The
-           training is deterministic (its own random generator, seeded by @p seed). */
+           at least 20 · components poses, and no pose with a segment or the trunk's axes of zero length
+    @param seed the seed of EM's k-means++ start: the training is deterministic, and the thread's cv::theRNG()
+           is left as it was */
     virtual void train(const std::vector<std::vector<Vec3d> >& poses, uint64 seed = 0x5eed) = 0;
 
     //! True once trained or read.
