@@ -59,11 +59,12 @@ TEST(Sportpose_CliTrainPosePrior, writes_a_prior_that_fit_and_eval_mocap_read)
 
     // eval-mocap solves with it (5 frames, 2 key-frames: a run of seconds) and says so.
     const CliRun eval = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--noise", "1", "--pose-prior", prior,
-                                "--pose-prior-weight", "0.05", "--json"});
+                                "--pose-prior-weight", "0.05", "--pose-prior-refinement-weight", "0.25", "--json"});
     ASSERT_EQ(eval.exit_code, 0) << eval.err;
     const json j = json::parse(eval.out);
     EXPECT_EQ(j["setup"]["pose_prior_poses"].get<int>(), 140);
     EXPECT_DOUBLE_EQ(j["setup"]["pose_prior_weight"].get<double>(), 0.05);
+    EXPECT_DOUBLE_EQ(j["setup"]["pose_prior_refinement_weight"].get<double>(), 0.25);
     EXPECT_TRUE(std::isfinite(j["rr_mpjpe_mm"].get<double>()));
     const CliRun none = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--json"});
     ASSERT_EQ(none.exit_code, 0) << none.err;
@@ -95,6 +96,8 @@ TEST(Sportpose_CliTrainPosePrior, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kWalk, "--pose-prior", kWalk}, "a BVH clip as the prior"},
         {{"eval-mocap", kWalk, "--pose-prior-weight", "-1"}, "negative prior weight"},
         {{"eval-mocap", kWalk, "--pose-prior-weight", "inf"}, "infinite prior weight"},
+        {{"eval-mocap", kWalk, "--pose-prior-refinement-weight", "-0.5"}, "negative refinement weight"},
+        {{"eval-mocap", kWalk, "--pose-prior-refinement-weight", "nan"}, "refinement weight not a number"},
         {{"train-pose-prior", "-o", dir + "/no/such/dir/p.yml", "--every", "0.008", kWalk}, "unwritable output"},
         {{"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior", dir + "/missing.yml"},
          "fit, missing prior"},
@@ -112,6 +115,8 @@ TEST(Sportpose_CliTrainPosePrior, help_exits_0_and_is_listed)
     EXPECT_NE(runCli({"--help"}).out.find("train-pose-prior"), std::string::npos);
     EXPECT_NE(runCli({"fit", "--help"}).out.find("--pose-prior"), std::string::npos);
     EXPECT_NE(runCli({"eval-mocap", "--help"}).out.find("--pose-prior-weight"), std::string::npos);
+    EXPECT_NE(runCli({"eval-mocap", "--help"}).out.find("--pose-prior-refinement-weight"), std::string::npos);
+    EXPECT_NE(runCli({"fit", "--help"}).out.find("--pose-prior-refinement-weight"), std::string::npos);
 }
 
 #endif

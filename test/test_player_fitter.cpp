@@ -688,6 +688,12 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
     p.pose_prior_weight = 0;
     EXPECT_NO_THROW(PlayerFitter::create(p));
+    p.pose_prior_refinement_weight = -1;
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.pose_prior_refinement_weight = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.pose_prior_refinement_weight = 0;
+    EXPECT_NO_THROW(PlayerFitter::create(p));
     // The motion priors' spreads: 0 turns each off, a negative one is bad input.
     for (double PlayerFitter::Params::*sigma :
          {&PlayerFitter::Params::root_acceleration_sigma, &PlayerFitter::Params::trunk_acceleration_sigma})

@@ -264,7 +264,8 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << ", the mirror images' " << 1000 * error[2] << "\n";
-    // Measured: 127 mm without a prior, 20 with the true poses', 285 with the mirror images'.
+    // Measured: 127 mm without a prior, 14 with the true poses', 291 with the mirror images' (20 and 285 before the
+    // prior's term in the whole-body refinement, Params::pose_prior_refinement_weight).
     EXPECT_LT(error[1], 0.5 * error[0]);
     EXPECT_LT(error[1], 0.25 * error[2]);
 }
@@ -317,9 +318,64 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
-    // Measured: 34 mm without a prior and with the true poses' (with or without its hints: the limits and the
-    // smoothness already choose well here), about 500 with the mirror images': the prior decides where it disagrees.
+    // Measured: 34 mm without a prior, 15 with the true poses' (with or without its hints: the limits and the
+    // smoothness already choose well here; 34 before the prior's term in the whole-body refinement), about 520 with
+    // the mirror images': the prior decides where it disagrees.
     EXPECT_LT(error[1], error[0] + 0.005);
     EXPECT_LT(error[2], error[0] + 0.005);
     EXPECT_GT(error[3], 5 * error[1]);
+}
+
+TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
+{
+    // fit() of a player whose stature is not given, marked without hints: a fitted bone a little longer than the
+    // subject's lets its far joint off its parent's depth at no cost in the image; the prior's term in the
+    // whole-body refinement (Params::pose_prior_refinement_weight) draws the limb to a pose it knows, and the
+    // body fit explains that by a shorter bone. A prior of the true poses must bring the limbs nearer the truth
+    // with its term than without, and one of their mirror images must not. The Release suite only.
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
+    std::mt19937 rng(47);
+    BodyDimensions body(1.75);
+    body.thigh *= 0.94;  // limbs shorter than the table's for the stature: the fit starts them too long
+    body.upper_arm *= 0.92;
+    const JointLimits limits;
+    ScenePlayer player;
+    player.id = "p";
+    std::vector<BodyPose> poses;
+    PinholeCamera camera;
+    for (int k = 0; k < 6; ++k)
+    {
+        poses.push_back(rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180));
+        if (k > 0)
+            poses[k].root_position = poses[0].root_position + Vec3d(0.3 * k, 0, 0);
+        standOnFloor(body, poses[k]);
+        if (k == 0)
+            camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
+        player.keyframes.push_back(markPlayer(body, poses[k], camera, 5 * k, 0.5, 1e9, 0.03, rng));
+    }
+    KeyframeCameras cameras;
+    KeyframeCamera kc;
+    kc.camera = camera;
+    cameras.cameras.push_back(kc);
+    Ptr<PosePrior> knows, misleads;
+    trainPriors(poses, body, camera.position(), 6, rng, knows, misleads);
+    double error[3] = {0, 0, 0};  // the true poses' prior without its term, with it; the mirror images' with it
+    for (int variant = 0; variant < 3; ++variant)
+    {
+        PlayerFitter::Params params;
+        params.pose_prior = variant == 2 ? misleads : knows;
+        params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
+        const PlayerFit fit = PlayerFitter::create(params)->fit(player, cameras);
+        for (size_t k = 0; k < poses.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, poses[k])) / poses.size();
+        }
+    }
+    std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
+              << ", with it " << 1000 * error[1] << ", the mirror images' prior with it " << 1000 * error[2] << "\n";
+    // Measured: 80 mm without the term, 60 with it, 317 with the mirror images' prior.
+    EXPECT_LT(error[1], 0.9 * error[0]);
+    EXPECT_GT(error[2], 2 * error[1]);
 }

@@ -109,6 +109,12 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
         if (!(params.pose_prior_weight >= 0 && params.pose_prior_weight <= 1e6))
             throw CliError(option + ": the weight must be in [0, 1e6] metres per nat");
     }
+    else if (option == "--pose-prior-refinement-weight")
+    {
+        params.pose_prior_refinement_weight = args.numbers(option, 1)[0];
+        if (!(params.pose_prior_refinement_weight >= 0 && params.pose_prior_refinement_weight <= 1e6))
+            throw CliError(option + ": the weight must be in [0, 1e6]");
+    }
     else
         return false;
     return true;

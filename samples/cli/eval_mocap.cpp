@@ -27,7 +27,8 @@ const char* kUsage =
     "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n"
     "                            [--trunk-motion-prior M/S2] [--hip-rotation-prior DEG]\n"
     "                            [--shoulder-rotation-prior DEG] [--no-inferred-contacts]\n"
-    "                            [--pose-prior PRIOR] [--pose-prior-weight W]\n\n"
+    "                            [--pose-prior PRIOR] [--pose-prior-weight W]\n"
+    "                            [--pose-prior-refinement-weight W]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
     "The clip is resampled to --fps, its lowest ankle put at the model's ankle height, and its floor track\n"
@@ -77,6 +78,7 @@ const char* kUsage =
     "  --pose-prior PRIOR    the solver's pose prior (as `sportpose fit --pose-prior`); train it on other\n"
     "                        subjects than the clip's (`sportpose train-pose-prior`, scripts/eval_mocap_grid.sh)\n"
     "  --pose-prior-weight W its weight, metres per nat (default 0.1; as `sportpose fit`)\n"
+    "  --pose-prior-refinement-weight W its weight in the whole-body refinement (default 0.5; as `sportpose fit`)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -286,6 +288,7 @@ int runEvalMocap(Args& args)
                   {"inferred_contacts", o.params.infer_contacts && !s.hints},
                   {"pose_prior_poses", o.params.pose_prior ? o.params.pose_prior->getTrainingPoses() : 0},
                   {"pose_prior_weight", o.params.pose_prior_weight},
+                  {"pose_prior_refinement_weight", o.params.pose_prior_refinement_weight},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

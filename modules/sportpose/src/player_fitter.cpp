@@ -4,6 +4,7 @@
 #include "precomp.hpp"
 #include "limb_rays.hpp"
 #include "limb_placement_path.hpp"
+#include "player_marks.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
 #include "trunk_spikes.hpp"
@@ -345,6 +346,8 @@ public:
         CV_CheckGE(p.pose_prior_weight, 0.0, "PlayerFitter: pose_prior_weight must be in [0, 1e6]");
         CV_CheckLE(p.pose_prior_weight, 1e6, "PlayerFitter: pose_prior_weight must be in [0, 1e6]");
         CV_CheckGE(p.pose_prior_hint_margin, 0.0, "PlayerFitter: pose_prior_hint_margin must be non-negative");
+        CV_CheckGE(p.pose_prior_refinement_weight, 0.0, "PlayerFitter: pose_prior_refinement_weight must be in [0, 1e6]");
+        CV_CheckLE(p.pose_prior_refinement_weight, 1e6, "PlayerFitter: pose_prior_refinement_weight must be in [0, 1e6]");
         if (!p.pose_prior.empty() && !p.pose_prior->isTrained())
             CV_Error(Error::StsBadArg, "PlayerFitter: pose_prior is not trained");
         CV_CheckGE(p.upright_sigma_deg, 0.0, "PlayerFitter: upright_sigma_deg must be in [0, 90)");
@@ -365,6 +368,7 @@ public:
     PlayerKeyframeFit fitKeyframe(const ScenePlayerKeyframe& keyframe, const PinholeCamera& camera,
                                   const BodyDimensions& body, const BodyPose& initial) const CV_OVERRIDE
     {
+        detail::checkKeyframeMarks(keyframe, "key-frame " + std::to_string(keyframe.frame));
         if (!params_.adjust_on_rays)
         {
             KeyframeChoices choices;
@@ -843,6 +847,8 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
     o.fps = fps;
     o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = max_iterations;
+    o.pose_prior = params_.pose_prior.get();
+    o.pose_prior_weight = params_.pose_prior_refinement_weight;
     return o;
 }
 
@@ -1104,6 +1110,9 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
     // rr-MPJPE 61 -> 133 mm; 58 mm without it here).
     detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, iterations);
     alone_options.hip_twist_sigma = alone_options.shoulder_twist_sigma = 0;
+    // Nor the pose prior: it judges the limbs in the trunk's frame, and a limb it finds unusual would charge the
+    // true branch (the Bandai punches, arms thrown forward: the branch tilted back, the head 26 -> 151 mm off).
+    alone_options.pose_prior = nullptr;
     for (size_t k = 0; k < fits.size(); ++k)
     {
         if (!fits[k].ok)
@@ -1224,6 +1233,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
     // already standing on its contacts.
     detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, 60);
     alone_options.start_on_contacts = false;
+    alone_options.pose_prior = nullptr;  // as in the choice of the trunk's branch: the marks and limits decide
     const BodyDimensions& body = out.body;
     Ptr<ConstrainedIKSkeleton> floor_ik;
     // The worst spike first, and the rest found again after each repair: while a spike stands, a neighbour of it can
@@ -1317,6 +1327,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
 
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
+    detail::checkPlayerMarks(player);
     const bool guess_contacts = params_.infer_contacts && !hasFloorContact(player);
     const bool guess_hints = !params_.pose_prior.empty() && params_.pose_prior_hints;
     if (!guess_contacts && !guess_hints)

@@ -44,6 +44,9 @@ const int kTrunkPointCount = 4;
 
 bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
 
+const int kPriorEnds[4] = {FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE, FEATURE_R_ANKLE};
+const int kPriorMids[4] = {FEATURE_L_ELBOW, FEATURE_R_ELBOW, FEATURE_L_KNEE, FEATURE_R_KNEE};
+
 // Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual. The band and
 // the priors were chosen on six clips of the motion-capture evaluation (doc/accuracy.md, "Whole-body refinement").
 const double kHintSlack = 0.02;        // m along the line of sight
@@ -73,7 +76,8 @@ public:
     KeyframeModel(const WholeBodyKeyframe& kf, const JointLimits& limits, const WholeBodyOptions& o)
         : kf_(kf), limits_(limits), hint_margin_(o.hint_margin), same_depth_tolerance_(o.same_depth_tolerance),
           sin_upright_sigma_(o.upright_sigma > 0 ? std::sin(o.upright_sigma) : 0.0),
-          hip_twist_sigma_(o.hip_twist_sigma), shoulder_twist_sigma_(o.shoulder_twist_sigma)
+          hip_twist_sigma_(o.hip_twist_sigma), shoulder_twist_sigma_(o.shoulder_twist_sigma),
+          pose_prior_(o.pose_prior_weight > 0 ? o.pose_prior : nullptr), pose_prior_weight_(o.pose_prior_weight)
     {
         int offset = 6;
         for (int j : kPosedJoints)
@@ -98,9 +102,14 @@ public:
             if (m.contacts[f])
                 ++n_residuals_;
         }
+        prior_row_ = n_residuals_ + JOINT_COUNT + 1 + (sin_upright_sigma_ > 0 ? 2 : 0);  // see residuals()
         n_residuals_ += JOINT_COUNT + 3 + 4;  // the floor: every joint, the head centre, hand tips, toes and heels
         if (sin_upright_sigma_ > 0)
             n_residuals_ += 2;
+        if (pose_prior_)
+            n_residuals_ += 4;
+        else
+            prior_row_ = -1;
         for (const Block& b : blocks_)
             n_residuals_ += b.type == JointLimit::BALL ? 2 + 3 : 1 + 1;  // limits, then the priors
         eye_ = kf.camera.position();
@@ -110,12 +119,22 @@ public:
         prior_centre_ = parametersOf(kf.pose);
         for (int f = 0; f < FEATURE_COUNT; ++f)
             rays_[f] = m.marked[f] ? kf.camera.rayDirection(m.keypoints[f]) : Vec3d();
+        // The pose prior weighs a limb only where one of its joints is open (no depth hint, no same-depth mark), as
+        // in the choice of roots: where the user told every side, the term only bends the limb off the marks
+        // (goal setting, seed 1: rr-MPJPE 46.4 -> 48.9 mm with it on every limb, unchanged so).
+        for (int l = 0; l < 4; ++l)
+        {
+            auto open = [&](int f) { return m.depth_hints[f] == 0 && !m.isSameDepth(f); };
+            prior_open_[l] = open(kPriorMids[l]) || open(kPriorEnds[l]);
+        }
     }
 
     int parameterCount() const { return n_params_; }
     //! The root's 6 and the trunk joints' coordinates: the parameters that move the trunk's points (the first).
     int trunkParameterCount() const { return n_trunk_params_; }
     int residualCount() const { return n_residuals_; }
+    //! The first of the pose prior's 4 residuals (one per limb), -1 without the prior.
+    int priorRow() const { return prior_row_; }
 
     //! The parameters of a pose: root position, zero increment, limit coordinates.
     Eigen::VectorXd parametersOf(const BodyPose& pose) const
@@ -219,6 +238,12 @@ public:
             uprightResiduals(kin.positions[JOINT_PELVIS], kin.positions[JOINT_NECK], sin_upright_sigma_, r + row);
             row += 2;
         }
+        CV_DbgAssert(!pose_prior_ || row == prior_row_);
+        if (pose_prior_)
+            for (int l = 0; l < 4; ++l)
+                r[row++] = prior_open_[l]
+                               ? std::sqrt(2 * pose_prior_weight_ * (pose_prior_->limbCost(kPriorEnds[l], kin.features) + 1))
+                               : 0.0;
         for (int wrist : {JOINT_L_WRIST, JOINT_R_WRIST})
         {
             Matx33d world_R_hand;
@@ -283,11 +308,15 @@ private:
     const JointLimits& limits_;
     std::vector<Block> blocks_;
     int n_params_ = 0, n_trunk_params_ = 0, n_residuals_ = 0;
+    int prior_row_ = -1;
+    bool prior_open_[4] = {true, true, true, true};
     double hint_margin_;
     double same_depth_tolerance_;
     double sin_upright_sigma_;  // 0: no upright prior
     double hip_twist_sigma_;       // 0: the hips' twist held towards the start as the other limbs' coordinates
     double shoulder_twist_sigma_;  // the same for the shoulders'
+    const PosePrior* pose_prior_;  // null: no prior on the limbs' poses
+    double pose_prior_weight_;
     Vec3d eye_;
     Matx33d camera_R_world_;
     Vec3d rays_[FEATURE_COUNT];
@@ -558,6 +587,11 @@ public:
                 keyframeResiduals(s, k, s.x[k], shifted_bodies[j], r1);
                 Jb.col(j) = (r1 - r0) / h;
             }
+            // The pose prior judges the limbs in the trunk's frame, and would as soon turn the trunk as the limbs
+            // to make a limb likelier (the Bandai punches: the head 26 -> 159 mm off, the trunk tilted under arms
+            // the prior found unusual): it moves no trunk coordinate, the marks alone place the trunk.
+            if (models_[k].priorRow() >= 0)
+                J.block(models_[k].priorRow(), 0, 4, models_[k].trunkParameterCount()).setZero();
             L.B.push_back(J.transpose() * J);
             L.E.push_back(J.transpose() * Jb);
             // The shared unknowns are the body and the first stride_ of the key-frame's own.

@@ -9,6 +9,7 @@
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/camera.hpp"
 #include "opencv2/sportpose/joint_limits.hpp"
+#include "opencv2/sportpose/pose_prior.hpp"
 #include "opencv2/sportpose/scene.hpp"
 
 namespace cv {
@@ -52,6 +53,12 @@ struct WholeBodyOptions
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
     bool start_on_contacts = true;
     bool scale_body = false;         //!< see start_on_contacts (for an unknown stature)
+    /** A prior on the limbs' poses (null: none): each limb's PosePrior::limbCost() times `pose_prior_weight` is
+    added to the cost (a squared residual of 1 costs a half), as the residual sqrt(2 w (cost + 1)): the constant
+    keeps its derivative bounded where the cost reaches 0, and moves no minimum. Only limbs with an open joint (no
+    depth hint, no same-depth mark on the middle joint or the end); it moves no trunk coordinate. */
+    const PosePrior* pose_prior = nullptr;
+    double pose_prior_weight = 0;    //!< see pose_prior; 0: no term
 };
 
 //! What the refinement did.

@@ -116,9 +116,10 @@ public:
         /** A learned prior on the limbs' poses (PosePrior, trained; empty: none). Where no depth hint decides, each
         choice of a limb's roots then also costs pose_prior_weight times PosePrior::limbCost() of the limb so
         placed, on the trunk solved once, in the key-frame's own choice and in the choice over the key-frames
-        (root_smoothness); and with pose_prior_hints it marks the arms' depth hints for a second fit. Automatic
-        mode of the evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, session 17):
-        rr-MPJPE 98.9 -> 75.4 mm, PA-MPJPE 89.6 -> 66.9 mm at seed 1. */
+        (root_smoothness); with pose_prior_hints it marks the arms' depth hints for a second fit; and the
+        whole-body refinement weighs each limb's pose by it (pose_prior_refinement_weight). Automatic mode of the
+        evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, sessions 17 and 18):
+        rr-MPJPE 98.9 -> 71.5 mm, PA-MPJPE 89.6 -> 62.5 mm at seed 1. */
         Ptr<PosePrior> pose_prior;
         /** metres per nat: the weight of pose_prior against the joint-limit and travel costs (metres). The choice of
         roots alone (no hints), seed 1: 0.02 gave rr-MPJPE 98.8 mm, 0.1 93.2, 0.3 94.8. */
@@ -135,6 +136,20 @@ public:
         mode (seed 1) 0 gave rr-MPJPE 75.4 mm and PA-MPJPE 66.9, 1 76.7 / 68.7 and 3 78.8 / 69.3: a guess on a
         joint the prior hardly tells is still better than leaving it to where the refinement starts. */
         CV_PROP_RW double pose_prior_hint_margin = 0.0;
+        /** With pose_prior: the whole-body refinement also weighs each limb's pose, this weight times
+        PosePrior::limbCost() of the limb as posed (nats) added to its cost, where a squared reprojection error of
+        one point noise (point_sigma_px) costs a half. The choice of roots and the hints pick a side of each joint;
+        this term places the joint on it: where a fitted bone is a few per cent longer than the subject's, a limb
+        seen across the line of sight lets its far joint 10-20 cm off its parent's depth on either side at no cost
+        in the image (CMU and Bandai walks: the fitted knees 15-20 cm in front of or behind the hips that the truth
+        has within 5 cm), and the prior pulls it back to a likely pose, which the body fit then explains by a
+        shorter bone. As in the choice of roots, only a limb with an open joint (no depth hint, no same-depth mark)
+        is weighed: in the second fit of pose_prior_hints that is mostly the legs. The term moves no trunk
+        coordinate (it judges the limbs in the trunk's frame, and would as soon turn the trunk), and the choice of
+        the trunk's branch does without it. 0 turns the term off. Automatic mode (doc/accuracy.md, session 18;
+        seed 1): rr-MPJPE 75.4 -> 71.5 mm, PA-MPJPE 66.9 -> 62.5, bone lengths 5.8 -> 5.1 %; the goal setting
+        (every side marked) unchanged. */
+        CV_PROP_RW double pose_prior_refinement_weight = 0.5;
         /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
         key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
         refined alone (the whole-body refinement's cost: every mark, the hints, contacts and joint limits), with
