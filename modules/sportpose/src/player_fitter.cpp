@@ -1110,8 +1110,9 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
     // rr-MPJPE 61 -> 133 mm; 58 mm without it here).
     detail::WholeBodyOptions alone_options = wholeBodyOptions(prior, false, 0, iterations);
     alone_options.hip_twist_sigma = alone_options.shoulder_twist_sigma = 0;
-    // Nor the pose prior: it judges the limbs in the trunk's frame, and a limb it finds unusual would charge the
-    // true branch (the Bandai punches, arms thrown forward: the branch tilted back, the head 26 -> 151 mm off).
+    // Nor the pose prior: it judges the limbs in the trunk's frame, so a limb it finds unusual charges the branch
+    // under it, and the branch is the marks' and the limits' to tell (automatic mode, seed 1: PA-MPJPE 63.3 -> 61.9
+    // mm with the prior left out here; doc/accuracy.md, session 18).
     alone_options.pose_prior = nullptr;
     for (size_t k = 0; k < fits.size(); ++k)
     {
