@@ -232,6 +232,39 @@ void trainPriors(const std::vector<BodyPose>& poses, const BodyDimensions& body,
     misleads->train(as_mirrored);
 }
 
+// Six key-frames 0.2 s apart of a player moving 0.3 m along x between them, marked with 0.5 px of noise and without
+// hints by one camera that sees the player 250 px tall. @p one_pose: the first key-frame's pose glides over the
+// floor (the fitter's priors on motion between key-frames hold, and only the limbs' sides differ between fits);
+// else every key-frame has a pose of its own.
+struct GlidingPlayer
+{
+    ScenePlayer player;
+    std::vector<BodyPose> poses;
+    PinholeCamera camera;
+    KeyframeCameras cameras;
+};
+
+GlidingPlayer glidingPlayer(const BodyDimensions& body, bool one_pose, std::mt19937& rng)
+{
+    const JointLimits limits;
+    GlidingPlayer g;
+    g.player.id = "p";
+    for (int k = 0; k < 6; ++k)
+    {
+        g.poses.push_back(k == 0 || !one_pose ? rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180) : g.poses[0]);
+        if (k > 0)
+            g.poses[k].root_position = g.poses[0].root_position + Vec3d(0.3 * k, 0, 0);
+        standOnFloor(body, g.poses[k]);
+        if (k == 0)
+            g.camera = cameraOnPlayer(g.poses[0].root_position, body.stature(), 250, rng);
+        g.player.keyframes.push_back(markPlayer(body, g.poses[k], g.camera, 5 * k, 0.5, 1e9, 0.03, rng));
+    }
+    KeyframeCamera kc;
+    kc.camera = g.camera;
+    g.cameras.cameras.push_back(kc);
+    return g;
+}
+
 }  // namespace
 
 TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
@@ -279,29 +312,10 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(33);
     const BodyDimensions body(1.8);
-    const JointLimits limits;
-    ScenePlayer player;
-    player.id = "p";
-    player.stature = body.stature();  // the limbs' sides are what is tested, not the body's scale
-    std::vector<BodyPose> poses;
-    PinholeCamera camera;
-    for (int k = 0; k < 6; ++k)
-    {
-        // One pose gliding over the floor: the fitter's priors on motion between key-frames hold (random poses
-        // 0.2 s apart would fight them), and what differs between the variants is the limbs' sides alone.
-        poses.push_back(k == 0 ? rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180) : poses[0]);
-        poses[k].root_position = poses[0].root_position + Vec3d(0.3 * k, 0, 0);
-        standOnFloor(body, poses[k]);
-        if (k == 0)
-            camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
-        player.keyframes.push_back(markPlayer(body, poses[k], camera, 5 * k, 0.5, 1e9, 0.03, rng));
-    }
-    KeyframeCameras cameras;
-    KeyframeCamera kc;
-    kc.camera = camera;
-    cameras.cameras.push_back(kc);
+    GlidingPlayer g = glidingPlayer(body, true, rng);
+    g.player.stature = body.stature();  // the limbs' sides are what is tested, not the body's scale
     Ptr<PosePrior> knows, misleads;
-    trainPriors(poses, body, camera.position(), 6, rng, knows, misleads);
+    trainPriors(g.poses, body, g.camera.position(), 6, rng, knows, misleads);
     double error[4] = {0, 0, 0, 0};  // no prior; the true poses' prior, with and without its hints; the mirrors'
     for (int variant = 0; variant < 4; ++variant)
     {
@@ -309,11 +323,11 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
         params.infer_contacts = false;
         params.pose_prior = variant == 0 ? Ptr<PosePrior>() : variant == 3 ? misleads : knows;
         params.pose_prior_hints = variant != 2;
-        const PlayerFit fit = PlayerFitter::create(params)->fit(player, cameras);
-        for (size_t k = 0; k < poses.size(); ++k)
+        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        for (size_t k = 0; k < g.poses.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
-            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, poses[k])) / poses.size();
+            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, g.poses[k])) / g.poses.size();
         }
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
@@ -339,38 +353,20 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     BodyDimensions body(1.75);
     body.thigh *= 0.94;  // limbs shorter than the table's for the stature: the fit starts them too long
     body.upper_arm *= 0.92;
-    const JointLimits limits;
-    ScenePlayer player;
-    player.id = "p";
-    std::vector<BodyPose> poses;
-    PinholeCamera camera;
-    for (int k = 0; k < 6; ++k)
-    {
-        poses.push_back(rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180));
-        if (k > 0)
-            poses[k].root_position = poses[0].root_position + Vec3d(0.3 * k, 0, 0);
-        standOnFloor(body, poses[k]);
-        if (k == 0)
-            camera = cameraOnPlayer(poses[0].root_position, body.stature(), 250, rng);
-        player.keyframes.push_back(markPlayer(body, poses[k], camera, 5 * k, 0.5, 1e9, 0.03, rng));
-    }
-    KeyframeCameras cameras;
-    KeyframeCamera kc;
-    kc.camera = camera;
-    cameras.cameras.push_back(kc);
+    const GlidingPlayer g = glidingPlayer(body, false, rng);
     Ptr<PosePrior> knows, misleads;
-    trainPriors(poses, body, camera.position(), 6, rng, knows, misleads);
+    trainPriors(g.poses, body, g.camera.position(), 6, rng, knows, misleads);
     double error[3] = {0, 0, 0};  // the true poses' prior without its term, with it; the mirror images' with it
     for (int variant = 0; variant < 3; ++variant)
     {
         PlayerFitter::Params params;
         params.pose_prior = variant == 2 ? misleads : knows;
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
-        const PlayerFit fit = PlayerFitter::create(params)->fit(player, cameras);
-        for (size_t k = 0; k < poses.size(); ++k)
+        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        for (size_t k = 0; k < g.poses.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
-            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, poses[k])) / poses.size();
+            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, g.poses[k])) / g.poses.size();
         }
     }
     std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
