@@ -81,8 +81,12 @@ struct Mixture
 
     Mat weights, means;                  // 1 x K; K x kDims (CV_64F)
     std::vector<Mat> covariances;        // K of kDims x kDims, widened
-    std::vector<Mat> inverses;           // their inverses
     std::vector<double> log_normalisers; // log(weight) - log(det) / 2 of each
+    // The means and the covariances' inverses as fixed-size matrices: negLogLikelihood() runs in every residual
+    // evaluation of the whole-body refinement (PlayerFitter::Params::pose_prior_refinement_weight) and allocates
+    // nothing.
+    std::vector<Vec<double, kDims> > mean_vectors;
+    std::vector<Matx<double, kDims, kDims> > inverse_matrices;
     double reference = 0;                // the negative log-likelihood that costs 0
     double cap = 0;                      // the largest cost
 
@@ -93,7 +97,8 @@ struct Mixture
     {
         w.convertTo(weights, CV_64F);
         m.convertTo(means, CV_64F);
-        covariances.clear(), inverses.clear(), log_normalisers.clear();
+        covariances.clear(), log_normalisers.clear();
+        mean_vectors.clear(), inverse_matrices.clear();
         for (int k = 0; k < means.rows; ++k)
         {
             Mat c;
@@ -105,25 +110,29 @@ struct Mixture
             if (!(det > 0) || invert(c, inverse, DECOMP_CHOLESKY) == 0 || !(weights.at<double>(k) > 0))
                 CV_Error(Error::StsBadArg, "PosePrior: a component of the mixture has no positive-definite covariance");
             covariances.push_back(c);
-            inverses.push_back(inverse);
             log_normalisers.push_back(std::log(weights.at<double>(k)) - 0.5 * std::log(det));
+            mean_vectors.push_back(Vec<double, kDims>(means.ptr<double>(k)));
+            inverse_matrices.push_back(Matx<double, kDims, kDims>(inverse.ptr<double>()));
         }
     }
 
     double negLogLikelihood(const double* sample) const
     {
-        const Mat x(1, kDims, CV_64F, const_cast<double*>(sample));
-        std::vector<double> terms(log_normalisers.size());
-        double largest = -std::numeric_limits<double>::infinity();
-        for (size_t k = 0; k < terms.size(); ++k)
+        // -log sum_k exp(t_k), accumulated in one pass about the largest t_k so far (none overflows)
+        const Vec<double, kDims> x(sample);
+        double largest = -std::numeric_limits<double>::infinity(), sum = 0;
+        for (size_t k = 0; k < mean_vectors.size(); ++k)
         {
-            const Mat d = x - means.row(static_cast<int>(k));
-            terms[k] = log_normalisers[k] - 0.5 * d.dot(d * inverses[k]);
-            largest = std::max(largest, terms[k]);
+            const Vec<double, kDims> d = x - mean_vectors[k];
+            const double t = log_normalisers[k] - 0.5 * d.dot(inverse_matrices[k] * d);
+            if (t > largest)
+            {
+                sum = sum * std::exp(largest - t) + 1;
+                largest = t;
+            }
+            else
+                sum += std::exp(t - largest);
         }
-        double sum = 0;
-        for (double t : terms)
-            sum += std::exp(t - largest);
         return -(largest + std::log(sum));
     }
 };
