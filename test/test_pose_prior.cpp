@@ -297,8 +297,9 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << ", the mirror images' " << 1000 * error[2] << "\n";
-    // Measured: 127 mm without a prior, 14 with the true poses', 291 with the mirror images' (20 and 285 before the
-    // prior's term in the whole-body refinement, Params::pose_prior_refinement_weight).
+    // Measured: 127 mm without a prior, 15 with the true poses', 285 with the mirror images' (20 and 285 before the
+    // prior's term in the whole-body refinement, Params::pose_prior_refinement_weight; 14 and 291 while the term
+    // judged the limbs against the trunk being solved).
     EXPECT_LT(error[1], 0.5 * error[0]);
     EXPECT_LT(error[1], 0.25 * error[2]);
 }
@@ -332,9 +333,10 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
-    // Measured: 34 mm without a prior, 15 with the true poses' (with or without its hints: the limits and the
-    // smoothness already choose well here; 34 before the prior's term in the whole-body refinement), about 520 with
-    // the mirror images': the prior decides where it disagrees.
+    // Measured: 34 mm without a prior, 12 with the true poses' (with or without its hints: the limits and the
+    // smoothness already choose well here; 34 before the prior's term in the whole-body refinement, 15 while it
+    // judged the limbs against the trunk being solved), about 450 with the mirror images': the prior decides where it
+    // disagrees.
     EXPECT_LT(error[1], error[0] + 0.005);
     EXPECT_LT(error[2], error[0] + 0.005);
     EXPECT_GT(error[3], 5 * error[1]);
@@ -371,7 +373,8 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     }
     std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
               << ", with it " << 1000 * error[1] << ", the mirror images' prior with it " << 1000 * error[2] << "\n";
-    // Measured: 80 mm without the term, 60 with it, 317 with the mirror images' prior.
+    // Measured: 80 mm without the term, 61 with it, 340 with the mirror images' prior (60 and 317 while the term
+    // judged the limbs against the trunk being solved and left the arms with the prior's hints unweighed).
     EXPECT_LT(error[1], 0.9 * error[0]);
     EXPECT_GT(error[2], 2 * error[1]);
 }

@@ -379,7 +379,7 @@ public:
                 // One key-frame with a known body is the interactive case (the annotator's live fit, under 100 ms
                 // for the whole round trip): a few LM iterations take most of the gain.
                 refineWholeBody({&keyframe}, {camera}, fits, fixed_body, {body.stature(), 1.0, params_.proportion_sigma, true},
-                                false, 0, 15);
+                                false, 0, nullptr, 15);
             }
             return fits[0];
         }
@@ -388,10 +388,12 @@ public:
     }
 
     PlayerFit fit(const ScenePlayer& player, const KeyframeCameras& cameras) const CV_OVERRIDE;
-    // fit() of the player as marked, without inferring contacts.
-    PlayerFit fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras) const;
+    // fit() of the player as marked, without inferring contacts. @p told: the player as the user marked it, where
+    // @p player carries guesses (WholeBodyKeyframe::told; null: @p player is as marked).
+    PlayerFit fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras,
+                          const ScenePlayer* told = nullptr) const;
     // fit() with Params::adjust_on_rays.
-    PlayerFit fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const;
+    PlayerFit fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras, const ScenePlayer* told) const;
 
     // One key-frame. With `fixed`, the trunk is refined from its stored pose and the roots are those stored;
     // otherwise everything is chosen afresh and written to `chosen`, the trunk refined from `trunk_branch` if given
@@ -414,10 +416,10 @@ public:
 
     // The whole-body refinement (Params::refine_whole_body) of the solved key-frames of @p fits, with the body
     // when `fit_body`. Where it fails (a joint behind the camera, a foot through the floor), the sequential fit is
-    // kept.
+    // kept. @p told: the player as the user marked it, or null (fitAsMarked()).
     void refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs, const std::vector<PinholeCamera>& cameras,
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
-                         bool fit_body, double fps, int max_iterations = 200) const;
+                         bool fit_body, double fps, const ScenePlayer* told, int max_iterations = 200) const;
 
     // Key-frame @p kf refined alone by the whole-body refinement with @p body held (@p options: fit_body off), from
     // and into @p pose; returns the refinement's final cost. Throws as detail::refineWholeBody() does.
@@ -898,7 +900,7 @@ bool PlayerFitterImpl::finishRefinedPose(const ScenePlayerKeyframe& kf, const Pi
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
                                        const std::vector<PinholeCamera>& cameras, std::vector<PlayerKeyframeFit>& fits,
                                        BodyDimensions& body, const StaturePrior& prior, bool fit_body,
-                                       double fps, int max_iterations) const
+                                       double fps, const ScenePlayer* told, int max_iterations) const
 {
     std::vector<detail::WholeBodyKeyframe> refined;
     std::vector<size_t> index;
@@ -908,6 +910,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
             continue;
         detail::WholeBodyKeyframe w;
         w.marks = kfs[k];
+        w.told = told ? &told->keyframes[k] : nullptr;
         w.camera = cameras[k];
         w.pose = fits[k].pose;
         refined.push_back(w);
@@ -938,7 +941,8 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
     body = new_body;
 }
 
-PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras) const
+PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeCameras& cameras,
+                                      const ScenePlayer* told) const
 {
     PlayerFit out;
     out.id = player.id;
@@ -955,7 +959,7 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
         fitTogether(kfs, kf_cameras, out.body, prior.stature, prior.sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
     if (params_.refine_whole_body)
-        refineWholeBody(kfs, kf_cameras, fits, out.body, prior, params_.fit_body, cameras.fps);
+        refineWholeBody(kfs, kf_cameras, fits, out.body, prior, params_.fit_body, cameras.fps, told);
     bool any = false;
     for (const PlayerKeyframeFit& f : fits)
         any = any || f.ok;
@@ -1354,7 +1358,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     PlayerFit second;
     try
     {
-        second = fitAsMarked(guessed, cameras);
+        second = fitAsMarked(guessed, cameras, &player);
     }
     catch (const cv::Exception&)
     {
@@ -1371,13 +1375,14 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
                : first;
 }
 
-PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras) const
+PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras,
+                                        const ScenePlayer* told) const
 {
     CV_Assert(!cameras.cameras.empty());
     // Without a floor contact nothing pins the scale of the adjustment but the priors, and it can run away
     // (eval-mocap automatic mode: a 12 m body): the adjustment is only used with contacts.
     if (params_.adjust_on_rays && hasFloorContact(player))
-        return fitOnRays(player, cameras);
+        return fitOnRays(player, cameras, told);
     PlayerFit out;
     out.id = player.id;
     const StaturePrior prior = staturePrior(player);
@@ -1472,7 +1477,7 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
         std::vector<const ScenePlayerKeyframe*> kfs;
         for (const ScenePlayerKeyframe& kf : player.keyframes)
             kfs.push_back(&kf);
-        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body, cameras.fps);
+        refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body, cameras.fps, told);
         repairTrunkSpikes(player, kf_cameras, out, prior);
     }
     return out;

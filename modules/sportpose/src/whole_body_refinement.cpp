@@ -46,6 +46,7 @@ bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEAT
 
 const int kPriorEnds[4] = {FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE, FEATURE_R_ANKLE};
 const int kPriorMids[4] = {FEATURE_L_ELBOW, FEATURE_R_ELBOW, FEATURE_L_KNEE, FEATURE_R_KNEE};
+const int kPriorRoots[4] = {FEATURE_L_SHOULDER, FEATURE_R_SHOULDER, FEATURE_L_HIP, FEATURE_R_HIP};
 
 // Scales of the penalties: how far a one-sided bound may be overstepped for one unit of residual. The band and
 // the priors were chosen on six clips of the motion-capture evaluation (doc/accuracy.md, "Whole-body refinement").
@@ -122,9 +123,12 @@ public:
         // The pose prior weighs a limb only where one of its joints is open (no depth hint, no same-depth mark), as
         // in the choice of roots: where the user told every side, the term only bends the limb off the marks
         // (goal setting, seed 1: rr-MPJPE 46.4 -> 48.9 mm with it on every limb, unchanged so).
+        // A hint the pose prior guessed (PlayerFitter::Params::pose_prior_hints) leaves its joint open: the term
+        // judges the limb again as it moves (WholeBodyKeyframe::told).
+        const ScenePlayerKeyframe& told = kf.told ? *kf.told : m;
         for (int l = 0; l < 4; ++l)
         {
-            auto open = [&](int f) { return m.depth_hints[f] == 0 && !m.isSameDepth(f); };
+            auto open = [&](int f) { return told.depth_hints[f] == 0 && !told.isSameDepth(f); };
             prior_open_[l] = open(kPriorMids[l]) || open(kPriorEnds[l]);
         }
     }
@@ -133,8 +137,6 @@ public:
     //! The root's 6 and the trunk joints' coordinates: the parameters that move the trunk's points (the first).
     int trunkParameterCount() const { return n_trunk_params_; }
     int residualCount() const { return n_residuals_; }
-    //! The first of the pose prior's 4 residuals (one per limb), -1 without the prior.
-    int priorRow() const { return prior_row_; }
 
     //! The parameters of a pose: root position, zero increment, limit coordinates.
     Eigen::VectorXd parametersOf(const BodyPose& pose) const
@@ -174,9 +176,11 @@ public:
         return pose;
     }
 
-    //! All residuals of this key-frame for @p pose (its coordinates @p x) and @p body.
+    /** All residuals of this key-frame for @p pose (its coordinates @p x) and @p body. @p prior_trunk: the posing
+    features whose trunk (pelvis, hips, shoulders) the pose prior judges the limbs' directions against (State::
+    prior_trunk); null or empty: the pose's own. */
     void residuals(const Eigen::VectorXd& x, const BodyPose& pose, const BodyDimensions& body, double sigma_px,
-                   double* r) const
+                   double* r, const std::vector<Vec3d>* prior_trunk = nullptr) const
     {
         const ScenePlayerKeyframe& m = *kf_.marks;
         const BodyKinematics kin = forwardKinematics(body, pose);
@@ -240,10 +244,24 @@ public:
         }
         CV_DbgAssert(!pose_prior_ || row == prior_row_);
         if (pose_prior_)
+        {
+            // The limbs' segments as they point now, hung from that trunk.
+            std::vector<Vec3d> judged = kin.features;
+            if (prior_trunk && !prior_trunk->empty())
+            {
+                judged = *prior_trunk;
+                for (int l = 0; l < 4; ++l)
+                {
+                    const int a = kPriorRoots[l], b = kPriorMids[l], c = kPriorEnds[l];
+                    judged[b] = judged[a] + (kin.features[b] - kin.features[a]);
+                    judged[c] = judged[b] + (kin.features[c] - kin.features[b]);
+                }
+            }
             for (int l = 0; l < 4; ++l)
                 r[row++] = prior_open_[l]
-                               ? std::sqrt(2 * pose_prior_weight_ * (pose_prior_->limbCost(kPriorEnds[l], kin.features) + 1))
+                               ? std::sqrt(2 * pose_prior_weight_ * (pose_prior_->limbCost(kPriorEnds[l], judged) + 1))
                                : 0.0;
+        }
         for (int wrist : {JOINT_L_WRIST, JOINT_R_WRIST})
         {
             Matx33d world_R_hand;
@@ -349,6 +367,12 @@ struct State
     std::vector<Eigen::VectorXd> x;
     std::vector<Matx33d> world_R_pelvis;
     Eigen::VectorXd body;
+    /* Per key-frame, with a pose prior: the posing features at the last linearisation. The prior judges where the
+    limbs point against this trunk, not the moving one: judged against the trunk being solved, a limb is made
+    likelier as well by turning the trunk under it and the limb back, which leaves the marks as they were, and
+    the trunk leans where its marks do not see (Bandai punch 1: the head 26 -> 117 mm off; 65 so). Against a trunk
+    held still, turning the trunk turns the limbs with it, as the marks see. */
+    std::vector<std::vector<Vec3d> > prior_trunk;
 };
 
 // The reference spacing of the motion priors: key-frames 0.2 s apart, where a spread is its option's.
@@ -475,6 +499,17 @@ public:
         return options_.fit_body ? prior_.shape.toBody(p.data()) : fixed_body_;
     }
 
+    // State::prior_trunk at @p s (nothing without a pose prior).
+    void holdPriorTrunk(State& s) const
+    {
+        s.prior_trunk.clear();
+        if (!options_.pose_prior || !(options_.pose_prior_weight > 0))
+            return;
+        const BodyDimensions body = bodyOf(s.body);
+        for (size_t k = 0; k < kfs_.size(); ++k)
+            s.prior_trunk.push_back(posingFeatures(body, poseOf(s, k)));
+    }
+
     BodyPose poseOf(const State& s, size_t k) const
     {
         return models_[k].poseOf(s.x[k], s.world_R_pelvis[k], kfs_[k].pose);
@@ -486,7 +521,8 @@ public:
     {
         r.resize(models_[k].residualCount());
         const BodyPose pose = models_[k].poseOf(x, s.world_R_pelvis[k], kfs_[k].pose);
-        models_[k].residuals(x, pose, body, options_.point_sigma_px, r.data());
+        models_[k].residuals(x, pose, body, options_.point_sigma_px, r.data(),
+                             s.prior_trunk.size() > k ? &s.prior_trunk[k] : nullptr);
     }
 
     // The trunk's points of key-frame k relative to its pelvis (kTrunkPoints, world frame) for its parameters @p x.
@@ -587,11 +623,6 @@ public:
                 keyframeResiduals(s, k, s.x[k], shifted_bodies[j], r1);
                 Jb.col(j) = (r1 - r0) / h;
             }
-            // The pose prior judges the limbs in the trunk's frame, and would as soon turn the trunk as the limbs
-            // to make a limb likelier (the Bandai punches: the head 26 -> 159 mm off, the trunk tilted under arms
-            // the prior found unusual): it moves no trunk coordinate, the marks alone place the trunk.
-            if (models_[k].priorRow() >= 0)
-                J.block(models_[k].priorRow(), 0, 4, models_[k].trunkParameterCount()).setZero();
             L.B.push_back(J.transpose() * J);
             L.E.push_back(J.transpose() * Jb);
             // The shared unknowns are the body and the first stride_ of the key-frame's own.
@@ -806,11 +837,15 @@ WholeBodySummary refineWholeBody(std::vector<WholeBodyKeyframe>& keyframes, Body
         return summary;
     CV_Assert(limits.joints.size() == (size_t)JOINT_COUNT);
     for (const WholeBodyKeyframe& kf : keyframes)
+    {
         CV_Assert(kf.marks && kf.marks->marked.size() == (size_t)FEATURE_COUNT);
+        CV_Assert(!kf.told || kf.told->depth_hints.size() == (size_t)FEATURE_COUNT);
+    }
     if (options.start_on_contacts)
         startOnContacts(keyframes, body, options.scale_body && options.fit_body);
     Problem problem(keyframes, body, limits, options);
     State state = problem.start();
+    problem.holdPriorTrunk(state);
     double cost = problem.cost(state);
     summary.initial_cost = cost;
     double lambda = 1e-3;
@@ -840,6 +875,11 @@ WholeBodySummary refineWholeBody(std::vector<WholeBodyKeyframe>& keyframes, Body
             break;
         const double decrease = cost - new_cost;
         cost = new_cost;
+        if (!state.prior_trunk.empty())
+        {
+            problem.holdPriorTrunk(state);  // the next linearisation's, and the cost the next step must lower
+            cost = problem.cost(state);
+        }
         if (decrease < 1e-9 * std::max(cost, 1.0))
             break;
     }

@@ -20,6 +20,9 @@ namespace detail {
 struct WholeBodyKeyframe
 {
     const ScenePlayerKeyframe* marks = nullptr;  //!< what the user marked (not owned)
+    /** The key-frame as the user marked it where `marks` also carries depth hints the pose prior guessed (null:
+    `marks` are the user's own). Which limbs the pose prior weighs is told by these (WholeBodyOptions::pose_prior). */
+    const ScenePlayerKeyframe* told = nullptr;
     PinholeCamera camera;                        //!< the key-frame's camera
     BodyPose pose;                               //!< in: the start; out: the refined pose (feasible)
 };
@@ -56,7 +59,9 @@ struct WholeBodyOptions
     /** A prior on the limbs' poses (null: none): each limb's PosePrior::limbCost() times `pose_prior_weight` is
     added to the cost (a squared residual of 1 costs a half), as the residual sqrt(2 w (cost + 1)): the constant
     keeps its derivative bounded where the cost reaches 0, and moves no minimum. Only limbs with an open joint (no
-    depth hint, no same-depth mark on the middle joint or the end); it moves no trunk coordinate. */
+    depth hint of the user's, no same-depth mark on the middle joint or the end: WholeBodyKeyframe::told). The
+    limbs' directions are judged against the trunk as it stood at the last linearisation, so that the trunk turns
+    for the prior only by turning the limbs with it. */
     const PosePrior* pose_prior = nullptr;
     double pose_prior_weight = 0;    //!< see pose_prior; 0: no term
 };

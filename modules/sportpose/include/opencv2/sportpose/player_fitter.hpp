@@ -118,8 +118,8 @@ public:
         placed, on the trunk solved once, in the key-frame's own choice and in the choice over the key-frames
         (root_smoothness); with pose_prior_hints it marks the arms' depth hints for a second fit; and the
         whole-body refinement weighs each limb's pose by it (pose_prior_refinement_weight). Automatic mode of the
-        evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, sessions 17 and 18):
-        rr-MPJPE 98.9 -> 71.5 mm, PA-MPJPE 89.6 -> 62.5 mm at seed 1. */
+        evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, sessions 17-19):
+        rr-MPJPE 98.9 -> 71.7 mm, PA-MPJPE 89.6 -> 62.2 mm at seed 1 (seeds 1-3: 72.3 / 62.7). */
         Ptr<PosePrior> pose_prior;
         /** metres per nat: the weight of pose_prior against the joint-limit and travel costs (metres). The choice of
         roots alone (no hints), seed 1: 0.02 gave rr-MPJPE 98.8 mm, 0.1 93.2, 0.3 94.8. */
@@ -143,12 +143,13 @@ public:
         seen across the line of sight lets its far joint 10-20 cm off its parent's depth on either side at no cost
         in the image (CMU and Bandai walks: the fitted knees 15-20 cm in front of or behind the hips that the truth
         has within 5 cm), and the prior pulls it back to a likely pose, which the body fit then explains by a
-        shorter bone. As in the choice of roots, only a limb with an open joint (no depth hint, no same-depth mark)
-        is weighed: in the second fit of pose_prior_hints that is mostly the legs. The term moves no trunk
-        coordinate (it judges the limbs in the trunk's frame, and would as soon turn the trunk), and the choice of
-        the trunk's branch does without it. 0 turns the term off. Automatic mode (doc/accuracy.md, session 18;
-        seed 1): rr-MPJPE 75.4 -> 71.5 mm, PA-MPJPE 66.9 -> 62.5, bone lengths 5.8 -> 5.1 %; the goal setting
-        (every side marked) unchanged. */
+        shorter bone. As in the choice of roots, only a limb with a joint the user left open (no depth hint, no
+        same-depth mark) is weighed; a hint pose_prior_hints guessed leaves it open. The limbs are judged against
+        the trunk as it stood at the refinement's last linearisation: against the trunk being solved, a limb would
+        be made likelier as well by turning the trunk under it and the limb back, which the marks do not see. The
+        choice of the trunk's branch does without the term. 0 turns it off. Automatic mode (doc/accuracy.md,
+        sessions 18 and 19; seed 1): rr-MPJPE 75.4 -> 71.7 mm, PA-MPJPE 66.9 -> 62.2; seeds 1-3 PA 62.7 mm. The
+        goal setting (every side marked) is unchanged. */
         CV_PROP_RW double pose_prior_refinement_weight = 0.5;
         /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
         key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
