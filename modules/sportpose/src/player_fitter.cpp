@@ -902,6 +902,7 @@ void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyfra
                                        BodyDimensions& body, const StaturePrior& prior, bool fit_body,
                                        double fps, const ScenePlayer* told, int max_iterations) const
 {
+    CV_Assert(!told || told->keyframes.size() == kfs.size());  // the same key-frames, in the same order
     std::vector<detail::WholeBodyKeyframe> refined;
     std::vector<size_t> index;
     for (size_t k = 0; k < kfs.size(); ++k)

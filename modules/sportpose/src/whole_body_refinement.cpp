@@ -246,17 +246,18 @@ public:
         if (pose_prior_)
         {
             // The limbs' segments as they point now, hung from that trunk.
-            std::vector<Vec3d> judged = kin.features;
+            std::vector<Vec3d> hung;
             if (prior_trunk && !prior_trunk->empty())
             {
-                judged = *prior_trunk;
+                hung = *prior_trunk;
                 for (int l = 0; l < 4; ++l)
                 {
                     const int a = kPriorRoots[l], b = kPriorMids[l], c = kPriorEnds[l];
-                    judged[b] = judged[a] + (kin.features[b] - kin.features[a]);
-                    judged[c] = judged[b] + (kin.features[c] - kin.features[b]);
+                    hung[b] = hung[a] + (kin.features[b] - kin.features[a]);
+                    hung[c] = hung[b] + (kin.features[c] - kin.features[b]);
                 }
             }
+            const std::vector<Vec3d>& judged = hung.empty() ? kin.features : hung;
             for (int l = 0; l < 4; ++l)
                 r[row++] = prior_open_[l]
                                ? std::sqrt(2 * pose_prior_weight_ * (pose_prior_->limbCost(kPriorEnds[l], judged) + 1))
