@@ -1,6 +1,6 @@
 // This file is part of sportpose. PosePrior: training on 2000 poses, one limb's cost, and the cost it adds to the
 // annotator's first solve of a key-frame without hints (every limb's four root combinations judged), beside the
-// same solve without a prior.
+// same solve without a prior; a whole player's fit with it, with and without the choice of limb sides.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/sportpose/player_fitter.hpp>
@@ -80,9 +80,48 @@ void fitColdKeyframe(benchmark::State& state, bool with_prior)
 void BM_PosePrior_FitKeyframe_Cold_NoHints(benchmark::State& state) { fitColdKeyframe(state, false); }
 void BM_PosePrior_FitKeyframe_Cold_NoHints_WithPrior(benchmark::State& state) { fitColdKeyframe(state, true); }
 
+// fit() of six key-frames 0.2 s apart, each in a pose of its own, marked with 1 px of noise and no hints or
+// contacts, with the prior: the whole player, with and without the choice of limb sides after the refinement.
+void fitPlayerWithPrior(benchmark::State& state, bool choose_limb_sides)
+{
+    std::mt19937 rng(13);
+    const BodyDimensions body(1.78);
+    const JointLimits limits;
+    ScenePlayer player;
+    player.id = "p";
+    PinholeCamera camera;
+    for (int k = 0; k < 6; ++k)
+    {
+        BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 8 * CV_PI / 180);
+        pose.root_position[0] += 0.3 * k;
+        standOnFloor(body, pose);
+        if (k == 0)
+            camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+        player.keyframes.push_back(markPlayer(body, pose, camera, 5 * k, 1.0, 1e9, 0.05, rng));
+    }
+    KeyframeCameras cameras;
+    KeyframeCamera kc;
+    kc.camera = camera;
+    cameras.cameras.push_back(kc);
+    PlayerFitter::Params params;
+    params.pose_prior = trainedPrior();
+    params.choose_limb_sides = choose_limb_sides;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    for (auto _ : state)
+    {
+        const PlayerFit fit = fitter->fit(player, cameras);
+        benchmark::DoNotOptimize(fit.keyframes.data());
+    }
+}
+
+void BM_PosePrior_Fit_6Keyframes(benchmark::State& state) { fitPlayerWithPrior(state, true); }
+void BM_PosePrior_Fit_6Keyframes_NoLimbSideChoice(benchmark::State& state) { fitPlayerWithPrior(state, false); }
+
 }  // namespace
 
 BENCHMARK(BM_PosePrior_Train_2000Poses_12Components)->Unit(benchmark::kMillisecond)->Iterations(1);
 BENCHMARK(BM_PosePrior_LimbCost)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PosePrior_FitKeyframe_Cold_NoHints)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PosePrior_FitKeyframe_Cold_NoHints_WithPrior)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PosePrior_Fit_6Keyframes)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_PosePrior_Fit_6Keyframes_NoLimbSideChoice)->Unit(benchmark::kMillisecond)->Iterations(1);

@@ -333,10 +333,10 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
-    // Measured: 34 mm without a prior, 12 with the true poses' (with or without its hints: the limits and the
+    // Measured: 34 mm without a prior, 13 with the true poses' (12 without its hints: the limits and the
     // smoothness already choose well here; 34 before the prior's term in the whole-body refinement, 15 while it
-    // judged the limbs against the trunk being solved), about 450 with the mirror images': the prior decides where it
-    // disagrees.
+    // judged the limbs against the trunk being solved), 250 with the mirror images' (about 450 before the choice of
+    // limb sides, Params::choose_limb_sides, turned some back): the prior decides where it disagrees.
     EXPECT_LT(error[1], error[0] + 0.005);
     EXPECT_LT(error[2], error[0] + 0.005);
     EXPECT_GT(error[3], 5 * error[1]);
@@ -373,8 +373,50 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     }
     std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
               << ", with it " << 1000 * error[1] << ", the mirror images' prior with it " << 1000 * error[2] << "\n";
-    // Measured: 80 mm without the term, 61 with it, 340 with the mirror images' prior (60 and 317 while the term
-    // judged the limbs against the trunk being solved and left the arms with the prior's hints unweighed).
+    // Measured: 100 mm without the term, 24 with it, 316 with the mirror images' prior (80, 61 and 340 before the
+    // choice of limb sides, Params::choose_limb_sides; 60 and 317 while the term judged the limbs against the trunk
+    // being solved and left the arms with the prior's hints unweighed).
     EXPECT_LT(error[1], 0.9 * error[0]);
     EXPECT_GT(error[2], 2 * error[1]);
+}
+
+TEST(Sportpose_PosePrior, theChoiceOfLimbSidesFreesLimbsTheChoiceOfRootsLeftOnTheWrongSide)
+{
+    // fit() of a player marked without hints or contacts, every key-frame in a pose of its own. A prior of the
+    // limbs' mirror images makes the choice of roots take the mirror sides, and the whole-body refinement cannot
+    // leave them: a side is a separate minimum. After it, each key-frame's limbs are tried on their other sides and
+    // refined alone with every term (Params::choose_limb_sides); where the marks and the joint limits, weighed in
+    // full, cost less on the true side than the prior gains on the mirror's, the limb turns back. With the true
+    // poses' prior nothing must get worse. The Release suite only.
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
+    std::mt19937 rng(33);
+    const BodyDimensions body(1.8);
+    GlidingPlayer g = glidingPlayer(body, false, rng);
+    g.player.stature = body.stature();
+    Ptr<PosePrior> knows, misleads;
+    trainPriors(g.poses, body, g.camera.position(), 6, rng, knows, misleads);
+    double error[4] = {0, 0, 0, 0};  // [the true poses' prior, the mirror images'][without the choice, with it]
+    for (int variant = 0; variant < 4; ++variant)
+    {
+        PlayerFitter::Params params;
+        params.infer_contacts = false;
+        params.pose_prior_hints = false;  // the sides are left to the choice of roots and to this choice
+        params.pose_prior = variant < 2 ? knows : misleads;
+        params.choose_limb_sides = variant % 2 == 1;
+        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        for (size_t k = 0; k < g.poses.size(); ++k)
+        {
+            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            error[variant] += limbError(fit.keyframes[k].features, posingFeatures(body, g.poses[k])) / g.poses.size();
+        }
+    }
+    std::cout << "limb error, mm: the true poses' prior without the choice " << 1000 * error[0] << ", with it "
+              << 1000 * error[1] << "; the mirror images' prior without it " << 1000 * error[2] << ", with it "
+              << 1000 * error[3] << "\n";
+    // Measured: 30 mm with the true poses' prior without the choice and 34 with it (a few limbs turn to sides that
+    // cost as little, refined: the least cost wins, without a margin); 415 without it and 258 with it with the mirror
+    // images' prior.
+    EXPECT_LT(error[1], error[0] + 0.01);
+    EXPECT_LT(error[3], error[2] - 0.08);
 }

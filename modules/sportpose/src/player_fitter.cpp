@@ -4,6 +4,7 @@
 #include "precomp.hpp"
 #include "limb_rays.hpp"
 #include "limb_placement_path.hpp"
+#include "limb_sides.hpp"
 #include "player_marks.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
@@ -422,9 +423,11 @@ public:
                          bool fit_body, double fps, const ScenePlayer* told, int max_iterations = 200) const;
 
     // Key-frame @p kf refined alone by the whole-body refinement with @p body held (@p options: fit_body off), from
-    // and into @p pose; returns the refinement's final cost. Throws as detail::refineWholeBody() does.
+    // and into @p pose; returns the refinement's final cost. Throws as detail::refineWholeBody() does. @p told: the
+    // key-frame as the user marked it where @p kf carries guesses (WholeBodyKeyframe::told).
     double refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
-                        const detail::WholeBodyOptions& options, BodyPose& pose) const;
+                        const detail::WholeBodyOptions& options, BodyPose& pose,
+                        const ScenePlayerKeyframe* told = nullptr) const;
 
     // A pose as the whole-body refinement left it (feet above the floor as they will be levelled) made final in @p f:
     // the feet levelled within the ankles' limits, the limbs of a foot that still dips re-solved, the marks scored.
@@ -467,6 +470,13 @@ public:
     // (Params::trunk_spike_deg, trunk_spike_sigma).
     void repairTrunkSpikes(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras, PlayerFit& out,
                            const StaturePrior& prior) const;
+
+    // After the whole-body refinement, each solved key-frame's limbs tried on the other sides of their depth
+    // ambiguity (detail::mirroredLimbTargets()), each start solved by the IK and refined alone on the fitted body
+    // with every term, the pose prior's too; a start that ends cheaper than the key-frame's own pose refined alone
+    // replaces it (Params::choose_limb_sides). @p told as in refineWholeBody().
+    void chooseLimbSides(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras, PlayerFit& out,
+                         const StaturePrior& prior, const ScenePlayer* told) const;
 
 private:
     // The body's scale and the trunk's depth trade off, and root choices made at a wrong scale can trap the LM: a
@@ -856,10 +866,11 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
 
 double PlayerFitterImpl::refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                       const BodyDimensions& body, const detail::WholeBodyOptions& options,
-                                      BodyPose& pose) const
+                                      BodyPose& pose, const ScenePlayerKeyframe* told) const
 {
     std::vector<detail::WholeBodyKeyframe> alone(1);
     alone[0].marks = &kf;
+    alone[0].told = told;
     alone[0].camera = camera;
     alone[0].pose = pose;
     BodyDimensions held = body;
@@ -1331,6 +1342,88 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
     }
 }
 
+void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                       PlayerFit& out, const StaturePrior& prior, const ScenePlayer* told) const
+{
+    // Only with the pose prior, the setting it was measured in (automatic mode with held-out priors): without one
+    // the two sides of a limb differ by the joint limits and the rotation priors alone, which the choice of roots
+    // has weighed (not measured here).
+    if (!params_.choose_limb_sides || !params_.refine_whole_body || params_.pose_prior.empty())
+        return;
+    CV_Assert(!told || told->keyframes.size() == player.keyframes.size());
+    // As many iterations as the choice of the trunk's branch gives a key-frame alone. The key-frame's own pose is
+    // refined alone as well, so that both sides are judged by the same cost. The least cost wins, without a margin:
+    // automatic mode, seed 1, PA-MPJPE 58.4 mm with none against 59.8 with 1 and 62.2 with 5 (which almost never
+    // switches; doc/accuracy.md, session 20).
+    const int iterations = 60;
+    detail::WholeBodyOptions options = wholeBodyOptions(prior, false, 0, iterations);
+    options.start_on_contacts = false;  // the fit already stands on them
+    const BodyDimensions& body = out.body;
+    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits_);
+    Ptr<ConstrainedIKSkeleton> floor_ik;
+    for (size_t k = 0; k < out.keyframes.size(); ++k)
+    {
+        PlayerKeyframeFit& fit = out.keyframes[k];
+        if (!fit.ok || fit.features.size() != (size_t)FEATURE_COUNT)
+            continue;
+        const ScenePlayerKeyframe& kf = player.keyframes[k];
+        const ScenePlayerKeyframe& said = told ? told->keyframes[k] : kf;
+        const PinholeCamera& camera = cameras[k];
+        auto refined_cost = [&](BodyPose& pose) {
+            return refinedAlone(kf, camera, body, options, pose, told ? &said : nullptr);
+        };
+        double best_cost;
+        try
+        {
+            BodyPose own = fit.pose;
+            best_cost = refined_cost(own);
+        }
+        catch (const cv::Exception&)
+        {
+            continue;  // the key-frame alone cannot be refined: leave it
+        }
+        // A joint may turn where the user left its side open: marked, no depth hint, not marked at its parent's
+        // depth, not on the floor. A hint the pose prior guessed leaves it open, though the refinement charges a
+        // turn against it.
+        std::vector<Vec3d> rays(FEATURE_COUNT);
+        std::vector<uchar> may_turn(FEATURE_COUNT, 0), held(FEATURE_COUNT, 0);
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (!kf.marked[f])
+                continue;
+            rays[f] = camera.rayDirection(kf.keypoints[f]);
+            held[f] = f < (int)kf.contacts.size() && kf.contacts[f];
+            may_turn[f] = said.depth_hints[f] == 0 && !said.isSameDepth(f);
+        }
+        const std::vector<std::vector<Vec3d> > starts =
+            detail::mirroredLimbTargets(fit.features, camera.position(), rays, kf.marked, may_turn, held);
+        PlayerKeyframeFit best;
+        for (const std::vector<Vec3d>& targets : starts)
+        {
+            PlayerKeyframeFit f;
+            f.frame = fit.frame;
+            f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
+            double cost;
+            try
+            {
+                f.pose = ik->solve(targets, kf.marked, fit.pose);
+                cost = refined_cost(f.pose);
+            }
+            catch (const cv::Exception&)
+            {
+                continue;  // a joint behind the camera: not this start
+            }
+            if (cost < best_cost && finishRefinedPose(kf, camera, body, f, floor_ik))
+            {
+                best_cost = cost;
+                best = f;
+            }
+        }
+        if (best.ok)
+            fit = best;
+    }
+}
+
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     detail::checkPlayerMarks(player);
@@ -1480,6 +1573,7 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
             kfs.push_back(&kf);
         refineWholeBody(kfs, kf_cameras, out.keyframes, out.body, prior, params_.fit_body, cameras.fps, told);
         repairTrunkSpikes(player, kf_cameras, out, prior);
+        chooseLimbSides(player, kf_cameras, out, prior, told);
     }
     return out;
 }

@@ -117,9 +117,10 @@ public:
         choice of a limb's roots then also costs pose_prior_weight times PosePrior::limbCost() of the limb so
         placed, on the trunk solved once, in the key-frame's own choice and in the choice over the key-frames
         (root_smoothness); with pose_prior_hints it marks the arms' depth hints for a second fit; and the
-        whole-body refinement weighs each limb's pose by it (pose_prior_refinement_weight). Automatic mode of the
-        evaluation (19 clips, priors trained on the other subjects; doc/accuracy.md, sessions 17-19):
-        rr-MPJPE 98.9 -> 71.7 mm, PA-MPJPE 89.6 -> 62.2 mm at seed 1 (seeds 1-3: 72.3 / 62.7). */
+        whole-body refinement weighs each limb's pose by it (pose_prior_refinement_weight), and the choice of limb
+        sides after it (choose_limb_sides). Automatic mode of the evaluation (19 clips, priors trained on the other
+        subjects; doc/accuracy.md, sessions 17-20): rr-MPJPE 98.9 -> 68.4 mm, PA-MPJPE 89.6 -> 58.4 mm at seed 1
+        (seeds 1-3: 71.4 / 60.4). */
         Ptr<PosePrior> pose_prior;
         /** metres per nat: the weight of pose_prior against the joint-limit and travel costs (metres). The choice of
         roots alone (no hints), seed 1: 0.02 gave rr-MPJPE 98.8 mm, 0.1 93.2, 0.3 94.8. */
@@ -151,6 +152,17 @@ public:
         sessions 18 and 19; seed 1): rr-MPJPE 75.4 -> 71.7 mm, PA-MPJPE 66.9 -> 62.2; seeds 1-3 PA 62.7 mm. The
         goal setting (every side marked) is unchanged. */
         CV_PROP_RW double pose_prior_refinement_weight = 0.5;
+        /** With pose_prior: after the whole-body refinement, each solved key-frame's limbs are tried on the other
+        sides of their depth ambiguity (each limb's middle joint mirrored about its parent's point of its ray, its
+        end, or both; and both legs, or both arms, changed alike), each start solved by the IK and refined alone on
+        the fitted body with every term of the refinement, the pose prior's too; one that ends cheaper than the
+        key-frame's own pose by more than a margin replaces it. The choice of roots weighs a side on the trunk of
+        the first pass and the bones of the table, and holds it through the refinement; here the sides are weighed
+        as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact). The
+        least cost wins: a margin of 1 or 5 turned fewer limbs and gave less. Automatic mode of the evaluation (19
+        clips, held-out priors, mean of seeds 1-3; doc/accuracy.md, session 20): PA-MPJPE 62.7 -> 60.4 mm, rr-MPJPE
+        72.3 -> 71.4, for about a third more time. Nothing turns where every side is marked (the goal setting). */
+        CV_PROP_RW bool choose_limb_sides = true;
         /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
         key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
         refined alone (the whole-body refinement's cost: every mark, the hints, contacts and joint limits), with
