@@ -1,5 +1,5 @@
 // This file is part of sportpose. Tests of the limbs' mirror images used as starts by the fitter's choice of limb
-// sides (sportpose::detail::mirroredLimbTargets, PlayerFitter::Params::choose_limb_sides).
+// sides (detail::mirroredLimbTargets, PlayerFitter::Params::choose_limb_sides).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -9,6 +9,8 @@
 
 using namespace cv;
 using namespace cv::sportpose;
+using cv::sportpose::detail::mirroredLimbTargets;
+using cv::sportpose::detail::mirroredOnRay;
 
 namespace {
 
@@ -16,7 +18,8 @@ const int kRoots[4] = {FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_L_SHOULDER, FEATURE
 const int kMids[4] = {FEATURE_L_KNEE, FEATURE_R_KNEE, FEATURE_L_ELBOW, FEATURE_R_ELBOW};
 const int kEnds[4] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE, FEATURE_L_WRIST, FEATURE_R_WRIST};
 
-// A random body's posing features 30-50 m from a camera at the origin, and the rays through them.
+// A random body's posing features 30-50 m from a camera at the origin, and the rays of their marks: a little off
+// the features, as a fit's features are off its marks' rays.
 void randomView(std::mt19937& rng, std::vector<Vec3d>& features, std::vector<Vec3d>& rays)
 {
     std::uniform_real_distribution<double> u(-1, 1), far(30, 50);
@@ -26,7 +29,7 @@ void randomView(std::mt19937& rng, std::vector<Vec3d>& features, std::vector<Vec
     for (int f = 0; f < FEATURE_COUNT; ++f)
     {
         features[f] = centre + 0.6 * Vec3d(u(rng), u(rng), u(rng));
-        rays[f] = normalize(features[f]);
+        rays[f] = normalize(features[f] + 0.01 * Vec3d(u(rng), u(rng), u(rng)));
     }
 }
 
@@ -40,24 +43,23 @@ double offRay(const Vec3d& p, const Vec3d& ray)
 TEST(Sportpose_LimbSides, mirrorOnTheRayKeepsTheDistanceToItsParentAndUndoesItself)
 {
     std::mt19937 rng(3);
+    const Vec3d eye(0, 0, 0);
     for (int trial = 0; trial < 50; ++trial)
     {
         std::vector<Vec3d> f, rays;
         randomView(rng, f, rays);
-        const Vec3d eye(0, 0, 0);
-        const Vec3d m = sportpose::detail::mirroredOnRay(eye, rays[FEATURE_L_KNEE], f[FEATURE_L_KNEE], f[FEATURE_L_HIP]);
-        EXPECT_LT(offRay(m, rays[FEATURE_L_KNEE]), 1e-9);
-        EXPECT_NEAR(norm(m - f[FEATURE_L_HIP]), norm(f[FEATURE_L_KNEE] - f[FEATURE_L_HIP]), 1e-9);
-        const Vec3d back = sportpose::detail::mirroredOnRay(eye, rays[FEATURE_L_KNEE], m, f[FEATURE_L_HIP]);
-        EXPECT_LT(norm(back - f[FEATURE_L_KNEE]), 1e-9);
+        const Vec3d ray = rays[FEATURE_L_KNEE], hip = f[FEATURE_L_HIP];
+        const Vec3d knee = ray.dot(f[FEATURE_L_KNEE]) * ray;  // on the ray
+        const Vec3d m = mirroredOnRay(eye, ray, knee, hip);
+        EXPECT_LT(offRay(m, ray), 1e-9);
+        EXPECT_NEAR(norm(m - hip), norm(knee - hip), 1e-9);
+        EXPECT_LT(norm(mirroredOnRay(eye, ray, m, hip) - knee), 1e-9);
         // The side swaps: the depth along the ray relative to the parent's point changes sign.
-        const double before = rays[FEATURE_L_KNEE].dot(f[FEATURE_L_KNEE] - f[FEATURE_L_HIP]);
-        const double after = rays[FEATURE_L_KNEE].dot(m - f[FEATURE_L_HIP]);
-        EXPECT_NEAR(after, -before, 1e-9);
+        EXPECT_NEAR(ray.dot(m - hip), -ray.dot(knee - hip), 1e-9);
     }
 }
 
-TEST(Sportpose_LimbSides, targetsStayOnTheMarksRaysAndMoveOnlyWhatMayTurn)
+TEST(Sportpose_LimbSides, targetsTurnEachLimbThreeWaysAndThePairsAlike)
 {
     std::mt19937 rng(5);
     const std::vector<uchar> all(FEATURE_COUNT, 1), none(FEATURE_COUNT, 0);
@@ -65,57 +67,79 @@ TEST(Sportpose_LimbSides, targetsStayOnTheMarksRaysAndMoveOnlyWhatMayTurn)
     {
         std::vector<Vec3d> f, rays;
         randomView(rng, f, rays);
-        const std::vector<std::vector<Vec3d> > t = sportpose::detail::mirroredLimbTargets(f, Vec3d(0, 0, 0), rays, all, all, none);
-        // Every limb three ways, and both legs and both arms three ways together.
+        const std::vector<std::vector<Vec3d> > t = mirroredLimbTargets(f, Vec3d(0, 0, 0), rays, all, all, none);
+        // Every limb three ways (its middle joint, both joints, its end), then both legs and both arms three ways.
         ASSERT_EQ(t.size(), 4u * 3 + 2 * 3);
         for (const std::vector<Vec3d>& targets : t)
         {
             ASSERT_EQ(targets.size(), (size_t)FEATURE_COUNT);
-            int moved = 0;
-            for (int feature = 0; feature < FEATURE_COUNT; ++feature)
-            {
-                EXPECT_LT(offRay(targets[feature], rays[feature]), 1e-9) << "feature " << feature;
-                if (norm(targets[feature] - f[feature]) > 1e-9)
-                    ++moved;
-            }
-            EXPECT_GE(moved, 1);
-            EXPECT_LE(moved, 4);
-            for (int l = 0; l < 4; ++l)
-                EXPECT_LT(norm(targets[kRoots[l]] - f[kRoots[l]]), 1e-12);  // the trunk never moves
+            for (int f_ : {FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_L_SHOULDER,
+                           FEATURE_R_SHOULDER})
+                EXPECT_LT(norm(targets[f_] - f[f_]), 1e-12);  // the trunk never moves
         }
-        // A middle joint turned keeps its distance from its root; an end turned alone, from its middle joint.
         for (int l = 0; l < 4; ++l)
         {
+            const Vec3d mid_ray = rays[kMids[l]], end_ray = rays[kEnds[l]];
+            const Vec3d root = f[kRoots[l]], mid = f[kMids[l]], end = f[kEnds[l]];
+            // The middle joint turned: on its ray, on the other side of its root's point of it; the end moved
+            // along its own ray as far as the middle joint moved along it (its depth kept relative to it).
             const std::vector<Vec3d>& mid_turned = t[3 * l];
-            EXPECT_NEAR(norm(mid_turned[kMids[l]] - f[kRoots[l]]), norm(f[kMids[l]] - f[kRoots[l]]), 1e-9);
+            EXPECT_LT(offRay(mid_turned[kMids[l]], mid_ray), 1e-9);
+            EXPECT_NEAR(mid_ray.dot(mid_turned[kMids[l]] - root), -mid_ray.dot(mid - root), 1e-9);
+            EXPECT_NEAR(end_ray.dot(mid_turned[kEnds[l]] - end), end_ray.dot(mid_turned[kMids[l]] - mid), 1e-9);
+            EXPECT_LT(offRay(mid_turned[kEnds[l]] - end, end_ray), 1e-9);  // moved along its ray only
+            // Both turned: the end on its ray, mirrored about the middle joint's new place.
+            const std::vector<Vec3d>& both = t[3 * l + 1];
+            EXPECT_LT(norm(both[kMids[l]] - mid_turned[kMids[l]]), 1e-12);
+            EXPECT_LT(offRay(both[kEnds[l]], end_ray), 1e-9);
+            EXPECT_NEAR(end_ray.dot(both[kEnds[l]] - both[kMids[l]]),
+                        -end_ray.dot(mid_turned[kEnds[l]] - both[kMids[l]]), 1e-9);
+            // The end alone: the middle joint stays, the end swaps sides about it.
             const std::vector<Vec3d>& end_turned = t[3 * l + 2];
-            EXPECT_LT(norm(end_turned[kMids[l]] - f[kMids[l]]), 1e-12);
-            EXPECT_NEAR(norm(end_turned[kEnds[l]] - f[kMids[l]]), norm(f[kEnds[l]] - f[kMids[l]]), 1e-9);
+            EXPECT_LT(norm(end_turned[kMids[l]] - mid), 1e-12);
+            EXPECT_NEAR(end_ray.dot(end_turned[kEnds[l]] - mid), -end_ray.dot(end - mid), 1e-9);
+            // Nothing else moves in a single limb's change.
+            for (int kind = 0; kind < 3; ++kind)
+                for (int other = 0; other < 4; ++other)
+                {
+                    if (other == l)
+                        continue;
+                    for (int j : {kMids[other], kEnds[other]})
+                        EXPECT_LT(norm(t[3 * l + kind][j] - f[j]), 1e-12);
+                }
         }
+        // A pair is its two limbs' single changes of the same kind together.
+        for (int pair = 0; pair < 2; ++pair)
+            for (int kind = 0; kind < 3; ++kind)
+            {
+                const std::vector<Vec3d>& together = t[12 + 3 * pair + kind];
+                for (int l : {2 * pair, 2 * pair + 1})
+                    for (int j : {kMids[l], kEnds[l]})
+                        EXPECT_LT(norm(together[j] - t[3 * l + kind][j]), 1e-12);
+            }
     }
 }
 
-TEST(Sportpose_LimbSides, heldAndClosedJointsStayAndUnmarkedMiddlesKeepTheirEnds)
+TEST(Sportpose_LimbSides, heldClosedAndUnmarkedJointsStay)
 {
     std::mt19937 rng(7);
     std::vector<Vec3d> f, rays;
     randomView(rng, f, rays);
     std::vector<uchar> marked(FEATURE_COUNT, 1), may_turn(FEATURE_COUNT, 1), held(FEATURE_COUNT, 0);
-    held[FEATURE_L_ANKLE] = 1;         // on the floor: the left leg turns at the knee only
-    may_turn[FEATURE_R_KNEE] = 0;      // hinted: the right leg turns at the ankle only
-    marked[FEATURE_L_ELBOW] = 0;       // the left arm's wrist has no middle joint to turn about
-    may_turn[FEATURE_L_ELBOW] = 0;
-    may_turn[FEATURE_R_ELBOW] = may_turn[FEATURE_R_WRIST] = 0;  // the right arm is the user's
-    const std::vector<std::vector<Vec3d> > t = sportpose::detail::mirroredLimbTargets(f, Vec3d(0, 0, 0), rays, marked, may_turn, held);
-    // Left leg: the knee turned; right leg: the ankle alone; no pair shares a change.
-    ASSERT_EQ(t.size(), 2u);
-    EXPECT_LT(norm(t[0][FEATURE_L_ANKLE] - f[FEATURE_L_ANKLE]), 1e-12);
+    held[FEATURE_L_ANKLE] = 1;      // on the floor: the left leg turns at the knee only, the ankle staying
+    may_turn[FEATURE_R_KNEE] = 0;   // hinted: the right leg turns at the ankle only
+    marked[FEATURE_L_ELBOW] = 0;    // the left wrist has no middle joint to turn about, the elbow no ray
+    marked[FEATURE_R_WRIST] = 0;    // the right elbow turns alone; its unmarked wrist stays
+    const std::vector<std::vector<Vec3d> > t = mirroredLimbTargets(f, Vec3d(0, 0, 0), rays, marked, may_turn, held);
+    // Left leg: the knee; right leg: the ankle alone; right arm: the elbow; no pair shares a change.
+    ASSERT_EQ(t.size(), 3u);
     EXPECT_GT(norm(t[0][FEATURE_L_KNEE] - f[FEATURE_L_KNEE]), 1e-9);
+    EXPECT_LT(norm(t[0][FEATURE_L_ANKLE] - f[FEATURE_L_ANKLE]), 1e-12);
     EXPECT_LT(norm(t[1][FEATURE_R_KNEE] - f[FEATURE_R_KNEE]), 1e-12);
     EXPECT_GT(norm(t[1][FEATURE_R_ANKLE] - f[FEATURE_R_ANKLE]), 1e-9);
+    EXPECT_GT(norm(t[2][FEATURE_R_ELBOW] - f[FEATURE_R_ELBOW]), 1e-9);
     for (const std::vector<Vec3d>& targets : t)
-        for (int feature : {FEATURE_L_ELBOW, FEATURE_L_WRIST, FEATURE_R_ELBOW, FEATURE_R_WRIST})
+        for (int feature : {FEATURE_L_ELBOW, FEATURE_L_WRIST, FEATURE_R_WRIST})
             EXPECT_LT(norm(targets[feature] - f[feature]), 1e-12);
-    EXPECT_THROW(sportpose::detail::mirroredLimbTargets(f, Vec3d(0, 0, 0), std::vector<Vec3d>(3), marked, may_turn, held),
-                 cv::Exception);
+    EXPECT_THROW(mirroredLimbTargets(f, Vec3d(0, 0, 0), std::vector<Vec3d>(3), marked, may_turn, held), cv::Exception);
 }

@@ -324,6 +324,7 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
         params.infer_contacts = false;
         params.pose_prior = variant == 0 ? Ptr<PosePrior>() : variant == 3 ? misleads : knows;
         params.pose_prior_hints = variant != 2;
+        params.choose_limb_sides = false;  // the hints are what is tested (theChoiceOfLimbSides... tests that)
         const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
@@ -333,10 +334,10 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     }
     std::cout << "limb error, mm: no prior " << 1000 * error[0] << ", the true poses' prior " << 1000 * error[1]
               << " (without its hints " << 1000 * error[2] << "), the mirror images' " << 1000 * error[3] << "\n";
-    // Measured: 34 mm without a prior, 13 with the true poses' (12 without its hints: the limits and the
+    // Measured: 34 mm without a prior, 12 with the true poses' (with or without its hints: the limits and the
     // smoothness already choose well here; 34 before the prior's term in the whole-body refinement, 15 while it
-    // judged the limbs against the trunk being solved), 250 with the mirror images' (about 450 before the choice of
-    // limb sides, Params::choose_limb_sides, turned some back): the prior decides where it disagrees.
+    // judged the limbs against the trunk being solved), about 450 with the mirror images': the prior decides where it
+    // disagrees.
     EXPECT_LT(error[1], error[0] + 0.005);
     EXPECT_LT(error[2], error[0] + 0.005);
     EXPECT_GT(error[3], 5 * error[1]);
@@ -364,6 +365,7 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
         PlayerFitter::Params params;
         params.pose_prior = variant == 2 ? misleads : knows;
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
+        params.choose_limb_sides = false;  // the term is what is tested
         const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
@@ -373,9 +375,9 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     }
     std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
               << ", with it " << 1000 * error[1] << ", the mirror images' prior with it " << 1000 * error[2] << "\n";
-    // Measured: 100 mm without the term, 24 with it, 316 with the mirror images' prior (80, 61 and 340 before the
-    // choice of limb sides, Params::choose_limb_sides; 60 and 317 while the term judged the limbs against the trunk
-    // being solved and left the arms with the prior's hints unweighed).
+    // Measured: 80 mm without the term, 61 with it, 340 with the mirror images' prior (60 and 317 while the term
+    // judged the limbs against the trunk being solved and left the arms with the prior's hints unweighed; with the
+    // choice of limb sides, Params::choose_limb_sides, 24 and 316 with the term).
     EXPECT_LT(error[1], 0.9 * error[0]);
     EXPECT_GT(error[2], 2 * error[1]);
 }
@@ -387,7 +389,7 @@ TEST(Sportpose_PosePrior, theChoiceOfLimbSidesFreesLimbsTheChoiceOfRootsLeftOnTh
     // leave them: a side is a separate minimum. After it, each key-frame's limbs are tried on their other sides and
     // refined alone with every term (Params::choose_limb_sides); where the marks and the joint limits, weighed in
     // full, cost less on the true side than the prior gains on the mirror's, the limb turns back. With the true
-    // poses' prior nothing must get worse. The Release suite only.
+    // poses' prior the limbs must stay within a centimetre of where they were. The Release suite only.
     if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(33);

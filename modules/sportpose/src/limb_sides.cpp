@@ -48,15 +48,15 @@ std::vector<std::vector<Vec3d> > mirroredLimbTargets(const std::vector<Vec3d>& f
         const Vec3d& root = features[limb.root];
         const Vec3d& mid = features[limb.mid];
         const Vec3d& end = features[limb.end];
-        const bool turn_mid = may_turn[limb.mid] && !held[limb.mid];
-        const bool turn_end = may_turn[limb.end] && !held[limb.end] && marked[limb.mid];
+        const bool turn_mid = may_turn[limb.mid] && !held[limb.mid] && marked[limb.mid];
+        const bool turn_end = may_turn[limb.end] && !held[limb.end] && marked[limb.end] && marked[limb.mid];
         if (turn_mid)
         {
             const Vec3d mid2 = mirroredOnRay(eye, rays[limb.mid], mid, root);
             // The end keeps its depth relative to the middle joint: moved along its ray as far as the middle
             // joint moved along it. A held end (on the floor) stays.
-            const Vec3d end2 =
-                held[limb.end] || !marked[limb.end] ? end : Vec3d(end + rays[limb.end].dot(mid2 - mid) * rays[limb.end]);
+            const bool end_stays = held[limb.end] || !marked[limb.end];
+            const Vec3d end2 = end_stays ? end : Vec3d(end + rays[limb.end].dot(mid2 - mid) * rays[limb.end]);
             changes[l][0] = {mid2, end2, true};
             if (turn_end)
                 changes[l][1] = {mid2, mirroredOnRay(eye, rays[limb.end], end2, mid2), true};

@@ -1345,10 +1345,11 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
 void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
                                        PlayerFit& out, const StaturePrior& prior, const ScenePlayer* told) const
 {
-    // Only with the pose prior, the setting it was measured in (automatic mode with held-out priors): without one
-    // the two sides of a limb differ by the joint limits and the rotation priors alone, which the choice of roots
-    // has weighed (not measured here).
-    if (!params_.choose_limb_sides || !params_.refine_whole_body || params_.pose_prior.empty())
+    // Only with the pose prior and its term in the refinement, the setting it was measured in (automatic mode with
+    // held-out priors): without them the two sides of a limb differ by the joint limits and the rotation priors
+    // alone, which the choice of roots has weighed (not measured here).
+    if (!params_.choose_limb_sides || !params_.refine_whole_body || params_.pose_prior.empty() ||
+        !(params_.pose_prior_refinement_weight > 0))
         return;
     CV_Assert(!told || told->keyframes.size() == player.keyframes.size());
     // As many iterations as the choice of the trunk's branch gives a key-frame alone. The key-frame's own pose is
@@ -1359,8 +1360,7 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
     detail::WholeBodyOptions options = wholeBodyOptions(prior, false, 0, iterations);
     options.start_on_contacts = false;  // the fit already stands on them
     const BodyDimensions& body = out.body;
-    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits_);
-    Ptr<ConstrainedIKSkeleton> floor_ik;
+    Ptr<ConstrainedIKSkeleton> ik, floor_ik;
     for (size_t k = 0; k < out.keyframes.size(); ++k)
     {
         PlayerKeyframeFit& fit = out.keyframes[k];
@@ -1369,19 +1369,6 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         const ScenePlayerKeyframe& said = told ? told->keyframes[k] : kf;
         const PinholeCamera& camera = cameras[k];
-        auto refined_cost = [&](BodyPose& pose) {
-            return refinedAlone(kf, camera, body, options, pose, told ? &said : nullptr);
-        };
-        double best_cost;
-        try
-        {
-            BodyPose own = fit.pose;
-            best_cost = refined_cost(own);
-        }
-        catch (const cv::Exception&)
-        {
-            continue;  // the key-frame alone cannot be refined: leave it
-        }
         // A joint may turn where the user left its side open: marked, no depth hint, not marked at its parent's
         // depth, not on the floor. A hint the pose prior guessed leaves it open, though the refinement charges a
         // turn against it.
@@ -1397,30 +1384,44 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
         }
         const std::vector<std::vector<Vec3d> > starts =
             detail::mirroredLimbTargets(fit.features, camera.position(), rays, kf.marked, may_turn, held);
-        PlayerKeyframeFit best;
-        for (const std::vector<Vec3d>& targets : starts)
+        if (starts.empty())
+            continue;  // every side marked: nothing to turn
+        // An optional step: whatever fails in it leaves the key-frame as the refinement had it.
+        try
         {
-            PlayerKeyframeFit f;
-            f.frame = fit.frame;
-            f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
-            double cost;
-            try
+            BodyPose own = fit.pose;
+            double best_cost = refinedAlone(kf, camera, body, options, own, told ? &said : nullptr);
+            if (!ik)
+                ik = ConstrainedIKSkeleton::create(body, limits_);
+            PlayerKeyframeFit best;
+            for (const std::vector<Vec3d>& targets : starts)
             {
-                f.pose = ik->solve(targets, kf.marked, fit.pose);
-                cost = refined_cost(f.pose);
+                PlayerKeyframeFit f;
+                f.frame = fit.frame;
+                f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
+                double cost;
+                try
+                {
+                    f.pose = ik->solve(targets, kf.marked, fit.pose);
+                    cost = refinedAlone(kf, camera, body, options, f.pose, told ? &said : nullptr);
+                }
+                catch (const cv::Exception&)
+                {
+                    continue;  // a joint behind the camera: not this start
+                }
+                if (cost < best_cost && finishRefinedPose(kf, camera, body, f, floor_ik))
+                {
+                    best_cost = cost;
+                    best = f;
+                }
             }
-            catch (const cv::Exception&)
-            {
-                continue;  // a joint behind the camera: not this start
-            }
-            if (cost < best_cost && finishRefinedPose(kf, camera, body, f, floor_ik))
-            {
-                best_cost = cost;
-                best = f;
-            }
+            if (best.ok)
+                fit = best;
         }
-        if (best.ok)
-            fit = best;
+        catch (const cv::Exception&)
+        {
+            // the key-frame alone cannot be refined, or its feet not levelled: leave it
+        }
     }
 }
 
