@@ -12,6 +12,7 @@
 #include "whole_body_refinement.hpp"
 
 #include <array>
+#include <functional>
 
 #include "opencv2/sportpose/interpolation.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
@@ -155,7 +156,7 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
             continue;
         const Vec3d eye = cameras[k].position();
         auto free = [&](int feature) {
-            return kf.marked[feature] && kf.depth_hints[feature] == 0 && !kf.isSameDepth(feature) &&
+            return kf.marked[feature] && detail::sideLeftOpen(kf, feature) &&
                    !(feature < (int)kf.contacts.size() && kf.contacts[feature]);
         };
         // The point of `feature`'s ray on `side` (-1 nearer, +1 farther) of the ray point nearest `parent`.
@@ -435,6 +436,16 @@ public:
     bool finishRefinedPose(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
                            PlayerKeyframeFit& f, Ptr<ConstrainedIKSkeleton>& floor_ik) const;
 
+    // Of @p count starts for key-frame @p kf, each made by @p make (into the fit it is given; false: no such start)
+    // and refined by @p refine (from and into the pose; returns the cost it ends at), the one that ends cheapest
+    // and below @p own_cost, made final by finishRefinedPose(); not ok where none does. A start whose making or
+    // refinement throws (a joint behind the camera) is not taken.
+    PlayerKeyframeFit cheapestStart(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                    const BodyDimensions& body, size_t count, double own_cost,
+                                    const std::function<bool(size_t, PlayerKeyframeFit&)>& make,
+                                    const std::function<double(BodyPose&)>& refine,
+                                    Ptr<ConstrainedIKSkeleton>& floor_ik) const;
+
     // The priors of a player's body fits: its given stature, or the typical one.
     StaturePrior staturePrior(const ScenePlayer& player) const
     {
@@ -677,8 +688,7 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                         // prior also weighing those, the goal setting went from 46.4 to 51.0 mm rr-MPJPE).
                         double prior_cost = 0;
                         if (!params_.pose_prior.empty() && has_mid && has_end &&
-                            ((kf.depth_hints[limb.mid] == 0 && !kf.isSameDepth(limb.mid)) ||
-                             (kf.depth_hints[limb.end] == 0 && !kf.isSameDepth(limb.end))))
+                            (detail::sideLeftOpen(kf, limb.mid) || detail::sideLeftOpen(kf, limb.end)))
                             prior_cost = params_.pose_prior_weight * params_.pose_prior->limbCost(limb.end, t);
                         record(m, e, mid, end, has_mid, has_end, cost, prior_cost);
                         if (cost + prior_cost < best_cost - 1e-9)
@@ -906,6 +916,37 @@ bool PlayerFitterImpl::finishRefinedPose(const ScenePlayerKeyframe& kf, const Pi
         return false;
     }
     return f.ok;
+}
+
+PlayerKeyframeFit PlayerFitterImpl::cheapestStart(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
+                                                 const BodyDimensions& body, size_t count, double own_cost,
+                                                 const std::function<bool(size_t, PlayerKeyframeFit&)>& make,
+                                                 const std::function<double(BodyPose&)>& refine,
+                                                 Ptr<ConstrainedIKSkeleton>& floor_ik) const
+{
+    PlayerKeyframeFit best;
+    double best_cost = own_cost;
+    for (size_t i = 0; i < count; ++i)
+    {
+        PlayerKeyframeFit f;
+        double cost;
+        try
+        {
+            if (!make(i, f))
+                continue;
+            cost = refine(f.pose);
+        }
+        catch (const cv::Exception&)
+        {
+            continue;
+        }
+        if (cost < best_cost && finishRefinedPose(kf, camera, body, f, floor_ik))
+        {
+            best_cost = cost;
+            best = f;
+        }
+    }
+    return best;
 }
 
 void PlayerFitterImpl::refineWholeBody(const std::vector<const ScenePlayerKeyframe*>& kfs,
@@ -1302,38 +1343,24 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         turned.world_R_pelvis = world_R_expected * world_R_own.t() * world_R_pelvis;
         turned.world_t_pelvis = own.root_position;
         starts.push_back(turned);
-        double best_cost;
+        double own_cost;
         try
         {
             BodyPose pose = own;
-            best_cost = total(pose);
+            own_cost = total(pose);
         }
         catch (const cv::Exception&)
         {
             continue;  // the key-frame alone cannot be refined: leave it
         }
-        PlayerKeyframeFit best;
-        for (const TrunkFit& start : starts)
-        {
-            KeyframeChoices chosen;
-            PlayerKeyframeFit f = solveKeyframe(kf, cameras[k], body, own, nullptr, &chosen, &start);
-            if (!f.ok)
-                continue;
-            double cost;
-            try
-            {
-                cost = total(f.pose);
-            }
-            catch (const cv::Exception&)
-            {
-                continue;  // a joint behind the camera: not this start
-            }
-            if (cost < best_cost && finishRefinedPose(kf, cameras[k], body, f, floor_ik))
-            {
-                best_cost = cost;
-                best = f;
-            }
-        }
+        const PlayerKeyframeFit best = cheapestStart(
+            kf, cameras[k], body, starts.size(), own_cost,
+            [&](size_t i, PlayerKeyframeFit& f) {
+                KeyframeChoices chosen;
+                f = solveKeyframe(kf, cameras[k], body, own, nullptr, &chosen, &starts[i]);
+                return f.ok;
+            },
+            total, floor_ik);
         if (best.ok)
         {
             out.keyframes[k] = best;
@@ -1380,7 +1407,7 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
                 continue;
             rays[f] = camera.rayDirection(kf.keypoints[f]);
             held[f] = f < (int)kf.contacts.size() && kf.contacts[f];
-            may_turn[f] = said.depth_hints[f] == 0 && !said.isSameDepth(f);
+            may_turn[f] = detail::sideLeftOpen(said, f);
         }
         const std::vector<std::vector<Vec3d> > starts =
             detail::mirroredLimbTargets(fit.features, camera.position(), rays, kf.marked, may_turn, held);
@@ -1390,31 +1417,19 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
         try
         {
             BodyPose own = fit.pose;
-            double best_cost = refinedAlone(kf, camera, body, options, own, told ? &said : nullptr);
+            const double own_cost = refinedAlone(kf, camera, body, options, own, told ? &said : nullptr);
             if (!ik)
                 ik = ConstrainedIKSkeleton::create(body, limits_);
-            PlayerKeyframeFit best;
-            for (const std::vector<Vec3d>& targets : starts)
-            {
-                PlayerKeyframeFit f;
-                f.frame = fit.frame;
-                f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
-                double cost;
-                try
-                {
-                    f.pose = ik->solve(targets, kf.marked, fit.pose);
-                    cost = refinedAlone(kf, camera, body, options, f.pose, told ? &said : nullptr);
-                }
-                catch (const cv::Exception&)
-                {
-                    continue;  // a joint behind the camera: not this start
-                }
-                if (cost < best_cost && finishRefinedPose(kf, camera, body, f, floor_ik))
-                {
-                    best_cost = cost;
-                    best = f;
-                }
-            }
+            const PlayerKeyframeFit best = cheapestStart(
+                kf, camera, body, starts.size(), own_cost,
+                [&](size_t i, PlayerKeyframeFit& f) {
+                    f.frame = fit.frame;
+                    f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
+                    f.pose = ik->solve(starts[i], kf.marked, fit.pose);
+                    return true;
+                },
+                [&](BodyPose& pose) { return refinedAlone(kf, camera, body, options, pose, told ? &said : nullptr); },
+                floor_ik);
             if (best.ok)
                 fit = best;
         }

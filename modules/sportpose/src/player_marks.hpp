@@ -19,6 +19,15 @@ void checkKeyframeMarks(const ScenePlayerKeyframe& keyframe, const String& who);
 //! checkKeyframeMarks() on every key-frame of @p player, and its key-frames in increasing frame order.
 void checkPlayerMarks(const ScenePlayer& player);
 
+/** True where @p keyframe leaves open which side of its depth ambiguity @p feature is on: no depth hint, and not
+marked at its parent's depth. Whether the feature is marked, or held on the floor as a contact, is the caller's to
+add. Pass the key-frame as the user marked it (not one carrying the pose prior's guessed hints) where a guess
+should leave the joint open. */
+inline bool sideLeftOpen(const ScenePlayerKeyframe& keyframe, int feature)
+{
+    return keyframe.depth_hints[feature] == 0 && !keyframe.isSameDepth(feature);
+}
+
 }  // namespace detail
 }  // namespace sportpose
 }  // namespace cv

@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "whole_body_refinement.hpp"
 #include "body_parameters.hpp"
+#include "player_marks.hpp"
 #include "reduced_system.hpp"
 #include "upright_prior.hpp"
 
@@ -127,10 +128,7 @@ public:
         // judges the limb again as it moves (WholeBodyKeyframe::told).
         const ScenePlayerKeyframe& told = kf.told ? *kf.told : m;
         for (int l = 0; l < 4; ++l)
-        {
-            auto open = [&](int f) { return told.depth_hints[f] == 0 && !told.isSameDepth(f); };
-            prior_open_[l] = open(kPriorMids[l]) || open(kPriorEnds[l]);
-        }
+            prior_open_[l] = sideLeftOpen(told, kPriorMids[l]) || sideLeftOpen(told, kPriorEnds[l]);
     }
 
     int parameterCount() const { return n_params_; }
