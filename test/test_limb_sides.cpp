@@ -1,5 +1,6 @@
 // This file is part of sportpose. Tests of the limbs' mirror images used as starts by the fitter's choice of limb
-// sides (detail::mirroredLimbTargets, PlayerFitter::Params::choose_limb_sides).
+// sides, and of what tells two fits' sides apart (detail::mirroredLimbTargets, detail::changesASide,
+// PlayerFitter::Params::choose_limb_sides).
 #include <gtest/gtest.h>
 
 #include <random>
@@ -9,6 +10,7 @@
 
 using namespace cv;
 using namespace cv::sportpose;
+using cv::sportpose::detail::changesASide;
 using cv::sportpose::detail::mirroredLimbTargets;
 using cv::sportpose::detail::mirroredOnRay;
 
@@ -142,4 +144,55 @@ TEST(Sportpose_LimbSides, heldClosedAndUnmarkedJointsStay)
         for (int feature : {FEATURE_L_ELBOW, FEATURE_L_WRIST, FEATURE_R_WRIST})
             EXPECT_LT(norm(targets[feature] - f[feature]), 1e-12);
     EXPECT_THROW(mirroredLimbTargets(f, Vec3d(0, 0, 0), std::vector<Vec3d>(3), marked, may_turn, held), cv::Exception);
+}
+
+TEST(Sportpose_LimbSides, aSideChangesOnlyWhereAJointCrossesItsParentsPointOfItsRay)
+{
+    std::mt19937 rng(11);
+    const Vec3d eye(0, 0, 0);
+    const std::vector<uchar> all(FEATURE_COUNT, 1), none(FEATURE_COUNT, 0);
+    const double tolerance = 0.02;
+    for (int trial = 0; trial < 30; ++trial)
+    {
+        std::vector<Vec3d> f, rays;
+        randomView(rng, f, rays);
+        // Each joint on its ray, at least 5 cm from its parent's point of it, so that every mirror image turns.
+        for (int l = 0; l < 4; ++l)
+            for (int j : {kMids[l], kEnds[l]})
+            {
+                const int parent = j == kMids[l] ? kRoots[l] : kMids[l];
+                const double about = rays[j].dot(f[parent]);
+                double along = rays[j].dot(f[j]) - about;
+                if (std::abs(along) < 0.05)
+                    along = along < 0 ? -0.05 : 0.05;
+                f[j] = (about + along) * rays[j];
+            }
+        EXPECT_FALSE(changesASide(f, f, rays, all, tolerance));
+        // The same pose moved along the rays by less than the tolerance: the same minimum, no side changed.
+        std::vector<Vec3d> nudged = f;
+        for (int j = 0; j < FEATURE_COUNT; ++j)
+            nudged[j] += 0.004 * rays[j];
+        EXPECT_FALSE(changesASide(f, nudged, rays, all, tolerance));
+        // The end alone mirrored about its middle joint: a side changed, seen only where the end may turn.
+        for (int l = 0; l < 4; ++l)
+        {
+            std::vector<Vec3d> turned = f;
+            turned[kEnds[l]] = mirroredOnRay(eye, rays[kEnds[l]], f[kEnds[l]], f[kMids[l]]);
+            EXPECT_TRUE(changesASide(f, turned, rays, all, tolerance)) << "limb " << l;
+            EXPECT_TRUE(changesASide(turned, f, rays, all, tolerance)) << "limb " << l;
+            std::vector<uchar> held_end = all;
+            held_end[kEnds[l]] = 0;
+            EXPECT_FALSE(changesASide(f, turned, rays, held_end, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(f, turned, rays, none, tolerance)) << "limb " << l;
+        }
+    }
+    // A joint at its parent's point of its ray in either fit is on no side: within the tolerance, no change.
+    std::vector<Vec3d> f, rays;
+    randomView(rng, f, rays);
+    std::vector<Vec3d> at = f, beyond = f;
+    const Vec3d ray = rays[FEATURE_L_KNEE];
+    at[FEATURE_L_KNEE] = ray.dot(f[FEATURE_L_HIP]) * ray + 0.01 * ray;
+    beyond[FEATURE_L_KNEE] = ray.dot(f[FEATURE_L_HIP]) * ray - 0.3 * ray;
+    EXPECT_FALSE(changesASide(at, beyond, rays, all, tolerance));
+    EXPECT_THROW(changesASide(std::vector<Vec3d>(3), beyond, rays, all, tolerance), cv::Exception);
 }

@@ -416,9 +416,9 @@ TEST(Sportpose_PosePrior, theChoiceOfLimbSidesFreesLimbsTheChoiceOfRootsLeftOnTh
     std::cout << "limb error, mm: the true poses' prior without the choice " << 1000 * error[0] << ", with it "
               << 1000 * error[1] << "; the mirror images' prior without it " << 1000 * error[2] << ", with it "
               << 1000 * error[3] << "\n";
-    // Measured: 30 mm with the true poses' prior without the choice and 34 with it (a few limbs turn to sides that
-    // cost as little, refined: the least cost wins, without a margin); 415 without it and 258 with it with the mirror
-    // images' prior.
+    // Measured: 30 mm with the true poses' prior without the choice and 36 with it (a few limbs turn to sides that
+    // cost as little, refined: the least cost wins, without a margin; 34 while a winner that turned no joint could
+    // replace the pose too); 415 without it and 258 with it with the mirror images' prior.
     EXPECT_LT(error[1], error[0] + 0.01);
     EXPECT_LT(error[3], error[2] - 0.08);
 }

@@ -5,6 +5,7 @@
 #include <array>
 
 #include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/scene.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -85,6 +86,27 @@ std::vector<std::vector<Vec3d> > mirroredLimbTargets(const std::vector<Vec3d>& f
                 apply(out.back(), l + 1, kind);
             }
     return out;
+}
+
+bool changesASide(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b, const std::vector<Vec3d>& rays,
+                  const std::vector<uchar>& may_turn, double tolerance)
+{
+    CV_CheckEQ(a.size(), (size_t)FEATURE_COUNT, "changesASide: one point per posing feature");
+    CV_CheckEQ(b.size(), (size_t)FEATURE_COUNT, "changesASide: one point per posing feature");
+    CV_CheckEQ(rays.size(), (size_t)FEATURE_COUNT, "changesASide: one ray per posing feature");
+    CV_CheckEQ(may_turn.size(), (size_t)FEATURE_COUNT, "changesASide: one flag per posing feature");
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+    {
+        const int parent = depthHintParent(f);
+        if (parent < 0 || !may_turn[f])
+            continue;
+        // How far beyond its parent's point of its ray the joint lies along it.
+        auto beyond = [&](const std::vector<Vec3d>& p) { return rays[f].dot(p[f] - p[parent]); };
+        const double in_a = beyond(a), in_b = beyond(b);
+        if (in_a * in_b < 0 && std::abs(in_a) > tolerance && std::abs(in_b) > tolerance)
+            return true;
+    }
+    return false;
 }
 
 }  // namespace detail

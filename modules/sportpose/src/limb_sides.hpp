@@ -33,6 +33,13 @@ std::vector<std::vector<Vec3d> > mirroredLimbTargets(const std::vector<Vec3d>& f
                                                      const std::vector<uchar>& may_turn,
                                                      const std::vector<uchar>& held);
 
+/** Whether fits @p a and @p b (posing features, PosingFeature order) put some limb joint on different sides of its
+depth ambiguity: a knee, ankle, elbow or wrist that @p may_turn, along its ray (@p rays, unit directions of the
+marks) nearer than its parent's point of that ray in one fit and farther in the other, by more than @p tolerance
+metres in both. Two refinements that end in the same minimum differ by less. */
+bool changesASide(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b, const std::vector<Vec3d>& rays,
+                  const std::vector<uchar>& may_turn, double tolerance);
+
 }  // namespace detail
 }  // namespace sportpose
 }  // namespace cv

@@ -155,15 +155,16 @@ public:
         /** With pose_prior: after the whole-body refinement, each solved key-frame's limbs are tried on the other
         sides of their depth ambiguity (each limb's middle joint mirrored about its parent's point of its ray, its
         end, or both; and both legs, or both arms, changed alike), each start solved by the IK and refined alone on
-        the fitted body with every term of the refinement, the pose prior's too; one that ends cheaper than the
-        key-frame's own pose, refined alone the same way, replaces it. The choice of roots weighs a side on the
+        the fitted body with every term of the refinement, the pose prior's too; the one that ends cheapest, if
+        cheaper than the key-frame's own pose refined alone the same way and on another side of some joint (by more
+        than 2 cm; not the own pose's minimum again), replaces it. The choice of roots weighs a side on the
         trunk of the first pass and the bones of the table, and holds it through the refinement; here the sides are
         weighed as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact).
         Only with refine_whole_body and a positive pose_prior_refinement_weight; not on the adjust_on_rays path.
         The least cost wins: a margin of 1 or 5 turned fewer limbs and gave less. Automatic mode of the evaluation
         (19 clips, held-out priors, mean of seeds 1-3; doc/accuracy.md, session 20): PA-MPJPE 62.7 -> 60.4 mm,
-        rr-MPJPE 72.3 -> 71.4, for about a third more time. Nothing turns where every side is marked (the goal
-        setting). */
+        rr-MPJPE 72.3 -> 71.4, for about a third more time; 60.3 and 71.2 with the other side required (session
+        21). Nothing turns where every side is marked (the goal setting). */
         CV_PROP_RW bool choose_limb_sides = true;
         /** Where the image cannot tell the trunk's planar solutions apart (TrunkEPnPFitter::fitCandidates()), each
         key-frame takes the branch on which the whole body is explained best: the key-frame is solved on each and
