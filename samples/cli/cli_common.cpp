@@ -120,6 +120,15 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
     return true;
 }
 
+void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params)
+{
+    if (!params.pose_prior.empty())
+        return;
+    for (const std::string& word : given)
+        if (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight")
+            throw CliError(word + ": needs --pose-prior (without a prior the weight has nothing to weigh)");
+}
+
 void writeFileAtomically(const std::string& path, const std::string& text)
 {
     const std::string tmp = path + ".tmp." + std::to_string(::getpid());

@@ -56,6 +56,11 @@ reads Params::pose_prior, `--pose-prior-weight W` (>= 0) sets its weight) and re
 CliError naming the option); otherwise returns false. */
 bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params);
 
+/** Throws CliError where the solver's options parsed from `given` (the command's words) do not go together: a pose
+prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) without `--pose-prior`, which would
+otherwise be ignored without a word. */
+void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params);
+
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
 void writeFileAtomically(const std::string& path, const std::string& text);
 

@@ -77,8 +77,9 @@ const char* kUsage =
     "                        key-frame's lower ankle as on the floor; as `sportpose fit --no-inferred-contacts`)\n"
     "  --pose-prior PRIOR    the solver's pose prior (as `sportpose fit --pose-prior`); train it on other\n"
     "                        subjects than the clip's (`sportpose train-pose-prior`, scripts/eval_mocap_grid.sh)\n"
-    "  --pose-prior-weight W its weight, metres per nat (default 0.1; as `sportpose fit`)\n"
-    "  --pose-prior-refinement-weight W its weight in the whole-body refinement (default 0.5; as `sportpose fit`)\n"
+    "  --pose-prior-weight W its weight, metres per nat (default 0.1; as `sportpose fit`; needs --pose-prior)\n"
+    "  --pose-prior-refinement-weight W its weight in the whole-body refinement (default 0.5; as `sportpose fit`;\n"
+    "                        needs --pose-prior)\n"
     "  --json                print one JSON object on stdout:\n"
     "                        {\"frames\", \"keyframes\", \"rr_mpjpe_mm\" (root-relative: pelvis aligned,\n"
     "                         Human3.6M protocol 1, mean over all 14 joints, the pelvis counting 0),\n"
@@ -121,6 +122,7 @@ Options parse(Args& args)
 {
     Options o;
     EvalMocapSetup& s = o.setup;
+    std::vector<std::string> solver_options;  // the solver's options given, for checkSolverOptions()
     while (!args.empty())
     {
         const std::string a = args.next();
@@ -176,7 +178,7 @@ Options parse(Args& args)
         else if (a == "--json")
             o.json = true;
         else if (parseSolverOption(args, a, o.params))
-            continue;
+            solver_options.push_back(a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
         else if (s.clip.empty())
@@ -186,6 +188,7 @@ Options parse(Args& args)
     }
     if (s.clip.empty())
         throw CliError("eval-mocap: the CLIP.bvh file is required (see sportpose eval-mocap --help)");
+    checkSolverOptions(solver_options, o.params);
     return o;
 }
 

@@ -63,7 +63,8 @@ const char* kUsage =
     "                      the limb so placed is, and the elbows and wrists get the hints the prior prefers for a\n"
     "                      second fit (PlayerFitter::Params::pose_prior, pose_prior_hints; default: none)\n"
     "  --pose-prior-weight W metres per nat, the prior's weight against the joint limits and the limb's travel\n"
-    "                      between key-frames (default 0.1; PlayerFitter::Params::pose_prior_weight)\n"
+    "                      between key-frames (default 0.1; PlayerFitter::Params::pose_prior_weight); this and\n"
+    "                      the next need --pose-prior\n"
     "  --pose-prior-refinement-weight W the prior's weight in the whole-body refinement, per nat, where a\n"
     "                      key-point's squared error of one noise (2 px) costs a half (default 0.5; 0: off;\n"
     "                      PlayerFitter::Params::pose_prior_refinement_weight)\n"
@@ -86,6 +87,7 @@ struct FitOptions
 FitOptions parse(Args& args)
 {
     FitOptions o;
+    std::vector<std::string> solver_options;  // the solver's options given, for checkSolverOptions()
     while (!args.empty())
     {
         const std::string a = args.next();
@@ -101,7 +103,7 @@ FitOptions parse(Args& args)
         else if (a == "--json")
             o.json = true;
         else if (parseSolverOption(args, a, o.params))
-            continue;
+            solver_options.push_back(a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
         else if (o.scene.empty())
@@ -111,6 +113,7 @@ FitOptions parse(Args& args)
     }
     if (o.scene.empty())
         throw CliError("fit: the SCENE file is required (see sportpose fit --help)");
+    checkSolverOptions(solver_options, o.params);
     if (o.output.empty())
         throw CliError("fit: -o RECON is required");
     // Fail before the (slow) solve rather than after it.
