@@ -112,8 +112,8 @@ TEST(Sportpose_CliTrainPosePrior, a_priors_weight_without_a_prior_is_refused)
     // Without --pose-prior the weights would be ignored without a word: the user meant a prior and got none.
     const std::string dir = tempDir("weight_without_prior");
     const std::vector<std::vector<std::string> > cases = {
-        {"eval-mocap", kWalk, "--pose-prior-weight", "0.2"},
-        {"eval-mocap", kWalk, "--pose-prior-refinement-weight", "1"},
+        {"eval-mocap", kWalk, "--frames", "0", "5", "--pose-prior-weight", "0.2"},
+        {"eval-mocap", kWalk, "--frames", "0", "5", "--pose-prior-refinement-weight", "1"},
         {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior-weight", "0.2"},
         {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior-refinement-weight", "0"},
     };

@@ -168,31 +168,45 @@ TEST(Sportpose_LimbSides, aSideChangesOnlyWhereAJointCrossesItsParentsPointOfIts
                 f[j] = (about + along) * rays[j];
             }
         EXPECT_FALSE(changesASide(f, f, rays, all, tolerance));
-        // The same pose moved along the rays by less than the tolerance: the same minimum, no side changed.
-        std::vector<Vec3d> nudged = f;
-        for (int j = 0; j < FEATURE_COUNT; ++j)
-            nudged[j] += 0.004 * rays[j];
-        EXPECT_FALSE(changesASide(f, nudged, rays, all, tolerance));
-        // The end alone mirrored about its middle joint: a side changed, seen only where the end may turn.
+        // Joint j put `along` metres beyond its parent's point of its ray.
+        auto placed = [&](std::vector<Vec3d> p, int j, int parent, double along) {
+            p[j] = (rays[j].dot(p[parent]) + along) * rays[j];
+            return p;
+        };
         for (int l = 0; l < 4; ++l)
         {
-            std::vector<Vec3d> turned = f;
-            turned[kEnds[l]] = mirroredOnRay(eye, rays[kEnds[l]], f[kEnds[l]], f[kMids[l]]);
-            EXPECT_TRUE(changesASide(f, turned, rays, all, tolerance)) << "limb " << l;
-            EXPECT_TRUE(changesASide(turned, f, rays, all, tolerance)) << "limb " << l;
-            std::vector<uchar> held_end = all;
-            held_end[kEnds[l]] = 0;
-            EXPECT_FALSE(changesASide(f, turned, rays, held_end, tolerance)) << "limb " << l;
-            EXPECT_FALSE(changesASide(f, turned, rays, none, tolerance)) << "limb " << l;
+            std::vector<uchar> only_mid = none, only_end = none, not_this_limb = all;
+            only_mid[kMids[l]] = only_end[kEnds[l]] = 1;
+            not_this_limb[kMids[l]] = not_this_limb[kEnds[l]] = 0;
+            // Across the parent's point, but within the tolerance on one side: no side changed, in either order.
+            const std::vector<Vec3d> near = placed(f, kMids[l], kRoots[l], 0.015);
+            const std::vector<Vec3d> near_other = placed(f, kMids[l], kRoots[l], -0.015);
+            const std::vector<Vec3d> beyond = placed(f, kMids[l], kRoots[l], -0.3);
+            EXPECT_FALSE(changesASide(near, near_other, rays, only_mid, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(near, beyond, rays, only_mid, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(beyond, near, rays, only_mid, tolerance)) << "limb " << l;
+            // Beyond the tolerance on both sides: changed.
+            const std::vector<Vec3d> clear = placed(f, kMids[l], kRoots[l], 0.03);
+            const std::vector<Vec3d> clear_other = placed(f, kMids[l], kRoots[l], -0.03);
+            EXPECT_TRUE(changesASide(clear, clear_other, rays, only_mid, tolerance)) << "limb " << l;
+            EXPECT_TRUE(changesASide(clear_other, clear, rays, only_mid, tolerance)) << "limb " << l;
+            // The middle joint mirrored about its root: a side changed, seen only where the limb may turn.
+            std::vector<Vec3d> mid_turned = f;
+            mid_turned[kMids[l]] = mirroredOnRay(eye, rays[kMids[l]], f[kMids[l]], f[kRoots[l]]);
+            EXPECT_TRUE(changesASide(f, mid_turned, rays, all, tolerance)) << "limb " << l;
+            EXPECT_TRUE(changesASide(f, mid_turned, rays, only_mid, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(f, mid_turned, rays, not_this_limb, tolerance)) << "limb " << l;
+            // The end alone mirrored about its middle joint: the same, for the end.
+            std::vector<Vec3d> end_turned = f;
+            end_turned[kEnds[l]] = mirroredOnRay(eye, rays[kEnds[l]], f[kEnds[l]], f[kMids[l]]);
+            EXPECT_TRUE(changesASide(f, end_turned, rays, all, tolerance)) << "limb " << l;
+            EXPECT_TRUE(changesASide(end_turned, f, rays, only_end, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(f, end_turned, rays, only_mid, tolerance)) << "limb " << l;
+            EXPECT_FALSE(changesASide(f, end_turned, rays, none, tolerance)) << "limb " << l;
         }
     }
-    // A joint at its parent's point of its ray in either fit is on no side: within the tolerance, no change.
     std::vector<Vec3d> f, rays;
     randomView(rng, f, rays);
-    std::vector<Vec3d> at = f, beyond = f;
-    const Vec3d ray = rays[FEATURE_L_KNEE];
-    at[FEATURE_L_KNEE] = ray.dot(f[FEATURE_L_HIP]) * ray + 0.01 * ray;
-    beyond[FEATURE_L_KNEE] = ray.dot(f[FEATURE_L_HIP]) * ray - 0.3 * ray;
-    EXPECT_FALSE(changesASide(at, beyond, rays, all, tolerance));
-    EXPECT_THROW(changesASide(std::vector<Vec3d>(3), beyond, rays, all, tolerance), cv::Exception);
+    EXPECT_THROW(changesASide(std::vector<Vec3d>(3), f, rays, all, tolerance), cv::Exception);
+    EXPECT_THROW(changesASide(f, f, rays, std::vector<uchar>(2, 1), tolerance), cv::Exception);
 }

@@ -1433,8 +1433,9 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
             // Without a margin, a start that falls back into the own pose's minimum can end a rounding cheaper; it
             // would only swap the jointly refined pose for one refined alone. A winner must have turned a joint
             // (automatic mode, means of seeds 1-3: PA-MPJPE 60.3 mm against 60.4, rr-MPJPE 71.2 against 71.4;
-            // doc/accuracy.md, session 21): some joint on the other side of its parent's point of its ray, by more
-            // than 2 cm on both sides.
+            // doc/accuracy.md, session 21): some joint the user left open (a contact's too, which may move with its
+            // parent) on the other side of its parent's point of its ray from where the own pose refined alone has
+            // it, by more than 2 cm in both poses.
             const double side_tolerance = 0.02;
             if (best.ok && detail::changesASide(posingFeatures(body, own), best.features, rays, may_turn,
                                                 side_tolerance))

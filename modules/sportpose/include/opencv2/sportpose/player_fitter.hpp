@@ -156,8 +156,8 @@ public:
         sides of their depth ambiguity (each limb's middle joint mirrored about its parent's point of its ray, its
         end, or both; and both legs, or both arms, changed alike), each start solved by the IK and refined alone on
         the fitted body with every term of the refinement, the pose prior's too; the one that ends cheapest, if
-        cheaper than the key-frame's own pose refined alone the same way and on another side of some joint (by more
-        than 2 cm; not the own pose's minimum again), replaces it. The choice of roots weighs a side on the
+        cheaper than the key-frame's own pose refined alone the same way and with some joint on the other side from
+        where that pose has it (by more than 2 cm in both; not the own pose's minimum again), replaces it. The choice of roots weighs a side on the
         trunk of the first pass and the bones of the table, and holds it through the refinement; here the sides are
         weighed as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact).
         Only with refine_whole_body and a positive pose_prior_refinement_weight; not on the adjust_on_rays path.
