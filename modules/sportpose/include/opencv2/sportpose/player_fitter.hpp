@@ -157,9 +157,9 @@ public:
         end, or both; and both legs, or both arms, changed alike), each start solved by the IK and refined alone on
         the fitted body with every term of the refinement, the pose prior's too; the one that ends cheapest, if
         cheaper than the key-frame's own pose refined alone the same way and with some joint on the other side from
-        where that pose has it (by more than 2 cm in both; not the own pose's minimum again), replaces it. The choice of roots weighs a side on the
-        trunk of the first pass and the bones of the table, and holds it through the refinement; here the sides are
-        weighed as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact).
+        where that pose has it (by more than 2 cm in both; not the own pose's minimum again), replaces it. The
+        choice of roots weighs a side on the trunk of the first pass and the bones of the table, and holds it
+        through the refinement; here the sides are weighed as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact).
         Only with refine_whole_body and a positive pose_prior_refinement_weight; not on the adjust_on_rays path.
         The least cost wins: a margin of 1 or 5 turned fewer limbs and gave less. Automatic mode of the evaluation
         (19 clips, held-out priors, mean of seeds 1-3; doc/accuracy.md, session 20): PA-MPJPE 62.7 -> 60.4 mm,
