@@ -677,6 +677,12 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
     p.inferred_contact_band = 0;
     EXPECT_NO_THROW(PlayerFitter::create(p));
+    // The passes of the guesses: 0 fits the marks as they are; fewer is bad input.
+    p = PlayerFitter::Params();
+    p.guess_passes = -1;
+    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    p.guess_passes = 0;
+    EXPECT_NO_THROW(PlayerFitter::create(p));
     // The pose prior: an untrained one is bad input, as is a negative weight; 0 weighs it not at all.
     p = PlayerFitter::Params();
     p.pose_prior = PosePrior::create();

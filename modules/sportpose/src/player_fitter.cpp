@@ -364,6 +364,7 @@ public:
         CV_CheckLT(p.trunk_spike_deg, 180.0, "PlayerFitter: trunk_spike_deg must be in [0, 180)");
         CV_CheckGT(p.trunk_spike_sigma, 0.0, "PlayerFitter: trunk_spike_sigma must be positive");
         CV_CheckGE(p.inferred_contact_band, 0.0, "PlayerFitter: inferred_contact_band must be non-negative");
+        CV_CheckGE(p.guess_passes, 0, "PlayerFitter: guess_passes must be non-negative");
         params_ = p;
     }
 
@@ -1455,42 +1456,54 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     const bool guess_hints = !params_.pose_prior.empty() && params_.pose_prior_hints;
     if (!guess_contacts && !guess_hints)
         return fitAsMarked(player, cameras);
-    PlayerFit first = fitAsMarked(player, cameras);
-    ScenePlayer guessed = player;
-    if (guess_contacts)
-        guessed = withInferredContacts(guessed, first, params_.inferred_contact_band);
-    if (guess_hints)
+    CV_Assert(!cameras.cameras.empty());
+    std::vector<PinholeCamera> kf_cameras;
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+        kf_cameras.push_back(cameras.nearest(kf.frame));
+    // The player with what `fit` guesses added to the user's marks.
+    auto guessedFrom = [&](const PlayerFit& fit) {
+        ScenePlayer guessed = player;
+        if (guess_contacts)
+            guessed = withInferredContacts(guessed, fit, params_.inferred_contact_band);
+        if (guess_hints)
+            guessed = withPriorHints(guessed, fit, kf_cameras, *params_.pose_prior, params_.pose_prior_hint_margin);
+        return guessed;
+    };
+    auto sameGuesses = [](const ScenePlayer& a, const ScenePlayer& b) {
+        for (size_t k = 0; k < a.keyframes.size(); ++k)
+            if (a.keyframes[k].contacts != b.keyframes[k].contacts ||
+                a.keyframes[k].depth_hints != b.keyframes[k].depth_hints)
+                return false;
+        return true;
+    };
+    PlayerFit kept = fitAsMarked(player, cameras);
+    ScenePlayer last = player;  // the marks the kept fit was made with
+    for (int pass = 0; pass < params_.guess_passes; ++pass)
     {
-        CV_Assert(!cameras.cameras.empty());
-        std::vector<PinholeCamera> kf_cameras;
-        for (const ScenePlayerKeyframe& kf : player.keyframes)
-            kf_cameras.push_back(cameras.nearest(kf.frame));
-        guessed = withPriorHints(guessed, first, kf_cameras, *params_.pose_prior, params_.pose_prior_hint_margin);
+        const ScenePlayer guessed = guessedFrom(kept);
+        if (sameGuesses(guessed, last))
+            break;  // the same marks would give the same fit
+        PlayerFit next;
+        try
+        {
+            next = fitAsMarked(guessed, cameras, &player);
+        }
+        catch (const cv::Exception&)
+        {
+            break;  // marks the user never made must not fail a scene that solves without them
+        }
+        // A guess that fails a key-frame the kept fit solved is not kept. It is kept however much worse it
+        // explains the marks: a player 0.3 m in the air, marked exactly, fits 0.17 px off without contacts and
+        // 1.2 px with them on the floor, but the depth without them is 19-35 m off and with them about a metre.
+        std::vector<int> failed_kept = kept.failed_keyframes, failed_next = next.failed_keyframes;
+        std::sort(failed_kept.begin(), failed_kept.end());
+        std::sort(failed_next.begin(), failed_next.end());
+        if (!std::includes(failed_kept.begin(), failed_kept.end(), failed_next.begin(), failed_next.end()))
+            break;
+        kept = next;
+        last = guessed;
     }
-    bool changed = false;
-    for (size_t k = 0; k < player.keyframes.size() && !changed; ++k)
-        changed = guessed.keyframes[k].contacts != player.keyframes[k].contacts ||
-                  guessed.keyframes[k].depth_hints != player.keyframes[k].depth_hints;
-    if (!changed)
-        return first;
-    PlayerFit second;
-    try
-    {
-        second = fitAsMarked(guessed, cameras, &player);
-    }
-    catch (const cv::Exception&)
-    {
-        return first;  // marks the user never made must not fail a scene that solves without them
-    }
-    // A guess that fails a key-frame the marks alone solved is not kept. It is kept however much worse it
-    // explains the marks: a player 0.3 m in the air, marked exactly, fits 0.17 px off without contacts and
-    // 1.2 px with them on the floor, but the depth without them is 19-35 m off and with them about a metre.
-    std::vector<int> failed_first = first.failed_keyframes, failed_second = second.failed_keyframes;
-    std::sort(failed_first.begin(), failed_first.end());
-    std::sort(failed_second.begin(), failed_second.end());
-    return std::includes(failed_first.begin(), failed_first.end(), failed_second.begin(), failed_second.end())
-               ? second
-               : first;
+    return kept;
 }
 
 PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras,

@@ -159,7 +159,8 @@ public:
         cheaper than the key-frame's own pose refined alone the same way and with some joint on the other side from
         where that pose has it (by more than 2 cm in both; not the own pose's minimum again), replaces it. The
         choice of roots weighs a side on the trunk of the first pass and the bones of the table, and holds it
-        through the refinement; here the sides are weighed as refined. Only joints the user left open turn (no depth hint, no same-depth mark, not a contact).
+        through the refinement; here the sides are weighed as refined. Only joints the user left open turn (no
+        depth hint, no same-depth mark, not a contact).
         Only with refine_whole_body and a positive pose_prior_refinement_weight; not on the adjust_on_rays path.
         The least cost wins: a margin of 1 or 5 turned fewer limbs and gave less. Automatic mode of the evaluation
         (19 clips, held-out priors, mean of seeds 1-3; doc/accuracy.md, session 20): PA-MPJPE 62.7 -> 60.4 mm,
@@ -215,6 +216,16 @@ public:
         evaluation's automatic mode 0.10 gave rr-MPJPE 98.9 / 100.9 mm and PA-MPJPE 89.6 / 89.1 at seeds 1 / 2, 0.05
         101.9 / 104.5 and 90.9 / 94.4 (doc/accuracy.md, session 16). */
         CV_PROP_RW double inferred_contact_band = 0.10;
+        /** How many times the guesses (infer_contacts, pose_prior_hints) are made, each from the latest fit, and
+        the player fitted again with them and the user's marks; it stops where the guesses repeat the last ones or
+        a key-frame the latest fit solved fails. 1: from the first fit only, which has no contact. The first fit's
+        heights mean little (its depth is pinned by nothing): it gives a key-frame in the air a contact and
+        guesses the arms' hints on limbs it placed badly; a fit that stands on its contacts guesses them again
+        better. Automatic mode of the evaluation (19 clips, held-out priors, means of seeds 1-3; doc/accuracy.md,
+        session 22): 2 against 1, PA-MPJPE 59.0 against 60.3 mm, rr-MPJPE 69.4 against 71.2, most of it on one clip
+        (the Bandai dash, seed 3: 169 -> 100 mm PA). Each pass is a whole fit of the player. 0: the marks as they
+        are. */
+        CV_PROP_RW int guess_passes = 2;
         /** The whole-body refinement's prior on the motion of the player's root (the pelvis) between key-frames, in
         m/s^2: the spread of its acceleration at each key-frame between two others (the second divided difference of
         the root positions over the key-frames' times, KeyframeCameras::fps) when they are 0.2 s apart; it scales as
