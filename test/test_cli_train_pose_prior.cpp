@@ -57,16 +57,19 @@ TEST(Sportpose_CliTrainPosePrior, writes_a_prior_that_fit_and_eval_mocap_read)
     for (const cv::String& left : listFiles(dir))
         EXPECT_EQ(left, prior) << "left behind";
 
-    // eval-mocap solves with it (5 frames, 2 key-frames: a run of seconds) and says so.
-    const CliRun eval = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--noise", "1", "--pose-prior", prior,
-                                "--pose-prior-weight", "0.05", "--pose-prior-refinement-weight", "0.25", "--json"});
+    // eval-mocap solves with it (5 frames, 2 key-frames: a run of seconds) and says so. With hints: automatic mode
+    // fits each player three times (its guesses of contacts), which is not what is tested, and under the sanitizers
+    // took 190 s against about 60.
+    const CliRun eval =
+        runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--hints", "--noise", "1", "--pose-prior", prior,
+                "--pose-prior-weight", "0.05", "--pose-prior-refinement-weight", "0.25", "--json"});
     ASSERT_EQ(eval.exit_code, 0) << eval.err;
     const json j = json::parse(eval.out);
     EXPECT_EQ(j["setup"]["pose_prior_poses"].get<int>(), 140);
     EXPECT_DOUBLE_EQ(j["setup"]["pose_prior_weight"].get<double>(), 0.05);
     EXPECT_DOUBLE_EQ(j["setup"]["pose_prior_refinement_weight"].get<double>(), 0.25);
     EXPECT_TRUE(std::isfinite(j["rr_mpjpe_mm"].get<double>()));
-    const CliRun none = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--json"});
+    const CliRun none = runCli({"eval-mocap", kWalk, "--frames", "0", "5", "--hints", "--json"});
     ASSERT_EQ(none.exit_code, 0) << none.err;
     EXPECT_EQ(json::parse(none.out)["setup"]["pose_prior_poses"].get<int>(), 0);
 }

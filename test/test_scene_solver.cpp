@@ -362,9 +362,13 @@ TEST(Sportpose_SceneSolver, smoothInterpolationKeepsTheKeyframesAndCurvesBetween
     Truth truth;
     Scene scene = makeScene(rng, {{0, 4, 20}}, truth, {0});
     useGivenCamera(scene, truth);
-    const Reconstruction linear = reconstructScene(scene);
+    // The marks hold no contacts: without this, each solve would guess them and fit the player three times, which
+    // is not what is tested.
+    PlayerFitter::Params params;
+    params.infer_contacts = false;
+    const Reconstruction linear = reconstructScene(scene, params);
     scene.interpolation = Scene::INTERPOLATION_SMOOTH;
-    const Reconstruction smooth = reconstructScene(scene);
+    const Reconstruction smooth = reconstructScene(scene, params);
     const std::vector<ReconstructionPlayerFrame>& a = linear.players[0].frames;
     const std::vector<ReconstructionPlayerFrame>& b = smooth.players[0].frames;
     ASSERT_EQ(a.size(), 21u);
