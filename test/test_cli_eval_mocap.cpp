@@ -102,6 +102,7 @@ TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_de
     const json a = json::parse(with.out), b = json::parse(without.out);
     EXPECT_TRUE(a["setup"]["inferred_contacts"].get<bool>());
     EXPECT_FALSE(b["setup"]["inferred_contacts"].get<bool>());
+    EXPECT_EQ(a["setup"]["guess_passes"].get<int>(), 2);  // the solver's default, echoed
     EXPECT_LT(a["root_error_mm"].get<double>(), 250.0);
     EXPECT_LT(a["root_error_mm"].get<double>(), 0.5 * b["root_error_mm"].get<double>());
     EXPECT_LT(a["rr_mpjpe_mm"].get<double>(), b["rr_mpjpe_mm"].get<double>());
@@ -159,6 +160,8 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--motion-prior", "-5"}, "negative motion prior"},
         {{"eval-mocap", kClip, "--trunk-spike", "180"}, "trunk spike of 180 degrees"},
         {{"eval-mocap", kClip, "--trunk-motion-prior", "nan"}, "NaN trunk motion prior"},
+        {{"eval-mocap", kClip, "--guess-passes", "2.5"}, "fractional guess passes"},
+        {{"eval-mocap", kClip, "--guess-passes", "1", "--no-inferred-contacts"}, "guess passes, nothing to guess"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);
@@ -177,6 +180,7 @@ TEST(Sportpose_CliEvalMocap, help_exits_0_and_is_listed)
     EXPECT_NE(help.out.find("--hip-rotation-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--shoulder-rotation-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--no-inferred-contacts"), std::string::npos);
+    EXPECT_NE(help.out.find("--guess-passes"), std::string::npos);
     EXPECT_NE(help.out.find("--motion-prior"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-spike"), std::string::npos);
     EXPECT_NE(help.out.find("--trunk-motion-prior"), std::string::npos);

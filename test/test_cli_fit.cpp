@@ -344,6 +344,12 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"trunk spike of 180 degrees", s.file.dump(), {"SCENE", "-o", recon, "--trunk-spike", "180"}, "[0, 180)"},
         {"negative trunk motion prior", s.file.dump(), {"SCENE", "-o", recon, "--trunk-motion-prior", "-2"},
          "--trunk-motion-prior"},
+        {"negative guess passes", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes", "-1"}, "[0, 10]"},
+        {"fractional guess passes", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes", "1.5"}, "integer"},
+        {"too many guess passes", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes", "11"}, "[0, 10]"},
+        {"guess passes without a value", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes"}, "--guess-passes"},
+        {"guess passes with nothing to guess", s.file.dump(),
+         {"SCENE", "-o", recon, "--no-inferred-contacts", "--guess-passes", "1"}, "nothing is guessed"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -373,7 +379,8 @@ TEST(Sportpose_CliFit, bvhExportHoldsEveryFrameAndGivesBackTheReconstructedJoint
     const std::string bvh_dir = dir + "/bvh";
     ASSERT_EQ(::mkdir(bvh_dir.c_str(), 0755), 0);
     writeFile(scene, s.file.dump(2));
-    const CliRun r = runCli({"fit", scene, "-o", recon, "--bvh", bvh_dir});
+    // Without the guesses of contacts: the export is what is tested, and they would fit each player three times.
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--bvh", bvh_dir, "--no-inferred-contacts"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find(bvh_dir + "/p1.bvh"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;  // the summary is over key-frames only
@@ -469,9 +476,10 @@ TEST(Sportpose_CliFit, rotationPriorsReachTheSolver)
     std::cout << "[ priors  ] exact marks off by " << 1000 * hips << " mm with the hips' rotation prior, "
               << 1000 * shoulders << " mm with the shoulders'" << std::endl;
     // The defaults are those values: the run without the options off equals the one with them given.
-    const CliRun a = runCli({"fit", scene, "-o", dir + "/a.json", "--upright-prior", "0"});
+    // Without the guesses of contacts, which would fit each player three times for nothing this test looks at.
+    const CliRun a = runCli({"fit", scene, "-o", dir + "/a.json", "--upright-prior", "0", "--no-inferred-contacts"});
     const CliRun b = runCli({"fit", scene, "-o", dir + "/b.json", "--upright-prior", "0", "--hip-rotation-prior", "17",
-                             "--shoulder-rotation-prior", "23"});
+                             "--shoulder-rotation-prior", "23", "--no-inferred-contacts"});
     ASSERT_EQ(a.exit_code, 0) << a.err;
     ASSERT_EQ(b.exit_code, 0) << b.err;
     EXPECT_EQ(readFile(dir + "/a.json"), readFile(dir + "/b.json"));
@@ -510,6 +518,27 @@ TEST(Sportpose_CliFit, motionPriorReachesTheSolver)
     EXPECT_EQ(trunk_default, worstJoint({"--motion-prior", "0", "--trunk-motion-prior", "2"}));
 }
 
+TEST(Sportpose_CliFit, guessPassesReachTheSolver)
+{
+    // A player marked without contacts on one key-frame: by default the solver guesses them. With --guess-passes 0
+    // it fits the marks as they are, which is what --no-inferred-contacts does; one pass guesses the contacts once,
+    // from the fit without them, and moves the player. (That the default is 2 the eval-mocap tests read from its
+    // setup.)
+    std::mt19937 rng(66);
+    const SyntheticScene s = makeScene(rng, {{0}});
+    const std::string dir = tempDir("cli_fit_passes"), scene = dir + "/scene.json";
+    writeFile(scene, s.file.dump(2));
+    auto fitted = [&](const std::string& name, const std::vector<std::string>& extra) {
+        const std::string recon = dir + "/" + name + ".json";
+        const CliRun r = runCli(std::vector<std::string>{"fit", scene, "-o", recon} + extra);
+        EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+        return readFile(recon);
+    };
+    const std::string none = fitted("none", {"--guess-passes", "0"});
+    EXPECT_EQ(none, fitted("off", {"--no-inferred-contacts"}));
+    EXPECT_NE(fitted("one", {"--guess-passes", "1"}), none);
+}
+
 TEST(Sportpose_CliFit, helpDescribesTheCommand)
 {
     const CliRun r = runCli({"fit", "--help"});
@@ -517,7 +546,7 @@ TEST(Sportpose_CliFit, helpDescribesTheCommand)
     EXPECT_TRUE(r.err.empty()) << r.err;
     for (const char* word : {"usage: sportpose fit SCENE -o RECON", "--bvh", "--json", "\"frames\"", "\"keyframes\"",
                              "reprojection_px_mean", "failed_keyframes", "seconds", "--upright-prior", "--motion-prior", "--trunk-spike",
-                             "--trunk-motion-prior", "--hip-rotation-prior", "--shoulder-rotation-prior", "--no-inferred-contacts",
+                             "--trunk-motion-prior", "--hip-rotation-prior", "--shoulder-rotation-prior", "--no-inferred-contacts", "--guess-passes",
                              "exit codes"})
         EXPECT_NE(r.out.find(word), std::string::npos) << word;
     const CliRun top = runCli({"--help"});

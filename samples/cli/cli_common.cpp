@@ -101,6 +101,14 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
         params.trunk_acceleration_sigma = motionPriorSigma(args, option);
     else if (option == "--no-inferred-contacts")
         params.infer_contacts = false;
+    else if (option == "--guess-passes")
+    {
+        const double n = args.numbers(option, 1)[0];
+        // More passes than this have never been seen to change a guess: the loop stops where they repeat.
+        if (!(n == std::floor(n) && n >= 0 && n <= 10))
+            throw CliError(option + ": expects an integer in [0, 10]");
+        params.guess_passes = (int)n;
+    }
     else if (option == "--pose-prior")
         params.pose_prior = readPosePrior(args.value(option));
     else if (option == "--pose-prior-weight")
@@ -122,11 +130,13 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
 
 void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params)
 {
-    if (!params.pose_prior.empty())
-        return;
     for (const std::string& word : given)
-        if (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight")
+    {
+        if (params.pose_prior.empty() && (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight"))
             throw CliError(word + ": needs --pose-prior (without a prior the weight has nothing to weigh)");
+        if (!params.infer_contacts && params.pose_prior.empty() && word == "--guess-passes")
+            throw CliError(word + ": with --no-inferred-contacts and no --pose-prior nothing is guessed");
+    }
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text)

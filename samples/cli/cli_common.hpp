@@ -51,13 +51,15 @@ double parseNumber(const std::string& text, const std::string& what);
 /** The solver's options that `fit` and `eval-mocap` share (PlayerFitter::Params): if `option` is one of
 `--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)),
 `--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
-into `params` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--pose-prior FILE`
-reads Params::pose_prior, `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws
-CliError naming the option); otherwise returns false. */
+into `params` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N`
+(an integer in [0, 10]) sets Params::guess_passes; `--pose-prior FILE` reads Params::pose_prior,
+`--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws CliError naming the option);
+otherwise returns false. */
 bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params);
 
 /** Throws CliError where the solver's options parsed from `given` (the command's words) do not go together: a pose
-prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) without `--pose-prior`, which would
+prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) without `--pose-prior`, or
+`--guess-passes` with `--no-inferred-contacts` and no `--pose-prior` (nothing to guess), either of which would
 otherwise be ignored without a word. */
 void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params);
 

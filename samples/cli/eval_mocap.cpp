@@ -26,7 +26,7 @@ const char* kUsage =
     "                            [--unit M] [--corner-noise PX] [--stature] [--upright-prior DEG]\n"
     "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n"
     "                            [--trunk-motion-prior M/S2] [--hip-rotation-prior DEG]\n"
-    "                            [--shoulder-rotation-prior DEG] [--no-inferred-contacts]\n"
+    "                            [--shoulder-rotation-prior DEG] [--no-inferred-contacts] [--guess-passes N]\n"
     "                            [--pose-prior PRIOR] [--pose-prior-weight W]\n"
     "                            [--pose-prior-refinement-weight W]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
@@ -75,6 +75,9 @@ const char* kUsage =
     "  --shoulder-rotation-prior DEG the same for each shoulder's rotation (default 23; 0: off)\n"
     "  --no-inferred-contacts in automatic mode, leave the solver without contacts (by default it takes each\n"
     "                        key-frame's lower ankle as on the floor; as `sportpose fit --no-inferred-contacts`)\n"
+    "  --guess-passes N      how many times those contacts (in automatic mode) and a --pose-prior's hints are\n"
+    "                        guessed again from the fit that stands on the last guesses (default 2; 0-10; as\n"
+    "                        `sportpose fit --guess-passes`)\n"
     "  --pose-prior PRIOR    the solver's pose prior (as `sportpose fit --pose-prior`); train it on other\n"
     "                        subjects than the clip's (`sportpose train-pose-prior`, scripts/eval_mocap_grid.sh)\n"
     "  --pose-prior-weight W its weight, metres per nat (default 0.1; as `sportpose fit`; needs --pose-prior)\n"
@@ -289,6 +292,7 @@ int runEvalMocap(Args& args)
                   {"hip_rotation_prior_deg", o.params.hip_rotation_sigma_deg},
                   {"shoulder_rotation_prior_deg", o.params.shoulder_rotation_sigma_deg},
                   {"inferred_contacts", o.params.infer_contacts && !s.hints},
+                  {"guess_passes", o.params.guess_passes},
                   {"pose_prior_poses", o.params.pose_prior ? o.params.pose_prior->getTrainingPoses() : 0},
                   {"pose_prior_weight", o.params.pose_prior_weight},
                   {"pose_prior_refinement_weight", o.params.pose_prior_refinement_weight},
