@@ -13,6 +13,7 @@
 
 #include <array>
 #include <functional>
+#include <utility>
 
 #include "opencv2/sportpose/interpolation.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
@@ -1480,7 +1481,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     ScenePlayer last = player;  // the marks the kept fit was made with
     for (int pass = 0; pass < params_.guess_passes; ++pass)
     {
-        const ScenePlayer guessed = guessedFrom(kept);
+        ScenePlayer guessed = guessedFrom(kept);
         if (sameGuesses(guessed, last))
             break;  // the same marks would give the same fit
         PlayerFit next;
@@ -1500,8 +1501,8 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
         std::sort(failed_next.begin(), failed_next.end());
         if (!std::includes(failed_kept.begin(), failed_kept.end(), failed_next.begin(), failed_next.end()))
             break;
-        kept = next;
-        last = guessed;
+        kept = std::move(next);
+        last = std::move(guessed);
     }
     return kept;
 }
