@@ -99,10 +99,12 @@ double endEffectorError(const std::vector<Vec3d>& solved, const std::vector<Vec3
 
 // ------------------------------------------------------------------------------------------------------- ours
 
-void BM_ConstrainedIK_FullBody(benchmark::State& state)
+// Solves the trajectory's frames in turn, each warm-started from the last (from the first pose at each wrap);
+// reports the worst end-effector error against the noise-free features.
+void solveAlongTrajectory(benchmark::State& state, const ConstrainedIKSkeleton& ik,
+                          const std::vector<std::vector<Vec3d>>& targets)
 {
     const Trajectory& tr = trajectory();
-    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(tr.body, tr.limits);
     BodyPose warm = tr.poses[0];
     double error_m = 0;
     size_t i = 0;
@@ -111,14 +113,41 @@ void BM_ConstrainedIK_FullBody(benchmark::State& state)
         const size_t k = i++ % tr.poses.size();
         if (k == 0)
             warm = tr.poses[0];
-        warm = ik->solve(tr.features[k], noArray(), warm);
+        warm = ik.solve(targets[k], noArray(), warm);
         state.PauseTiming();
         error_m = std::max(error_m, endEffectorError(posingFeatures(tr.body, warm), tr.features[k]));
         state.ResumeTiming();
     }
     state.counters["error_m"] = error_m;
 }
+
+void BM_ConstrainedIK_FullBody(benchmark::State& state)
+{
+    const Trajectory& tr = trajectory();
+    solveAlongTrajectory(state, *ConstrainedIKSkeleton::create(tr.body, tr.limits), tr.features);
+}
 BENCHMARK(BM_ConstrainedIK_FullBody)->Unit(benchmark::kMicrosecond);
+
+// The same trajectory with 1 cm of Gaussian noise on every target, as PlayerFitter's targets lifted from noisy
+// marks are: no solve is exact, so with the default (Params::trunk_restart_above 0) every trunk solve restarts from
+// the other starts; with 0.15 m only those that end decimetres off do.
+void noisyTargets(benchmark::State& state, double restart_above)
+{
+    const Trajectory& tr = trajectory();
+    ConstrainedIKSkeleton::Params params;
+    params.trunk_restart_above = restart_above;
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.01);
+    std::vector<std::vector<Vec3d>> targets = tr.features;
+    for (std::vector<Vec3d>& frame : targets)
+        for (Vec3d& p : frame)
+            p += Vec3d(noise(rng), noise(rng), noise(rng));
+    solveAlongTrajectory(state, *ConstrainedIKSkeleton::create(tr.body, tr.limits, params), targets);
+}
+void BM_ConstrainedIK_FullBody_NoisyTargets(benchmark::State& state) { noisyTargets(state, 0); }
+void BM_ConstrainedIK_FullBody_NoisyTargets_RestartAbove15cm(benchmark::State& state) { noisyTargets(state, 0.15); }
+BENCHMARK(BM_ConstrainedIK_FullBody_NoisyTargets)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ConstrainedIK_FullBody_NoisyTargets_RestartAbove15cm)->Unit(benchmark::kMicrosecond);
 
 // --------------------------------------------------------------------------------------------------- NLopt peer
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 
 #include "test_budget.hpp"
@@ -249,11 +250,12 @@ TEST(Sportpose_ConstrainedIK, roundTripOfRandomFeasiblePoses)
 
 // Cold-start round trips (random feasible pose -> FK -> features -> IK from the rest pose): how many end on the
 // features to 1e-9 m and how many more than 5 cm off; every solution must be feasible.
-void coldRoundTrips(double fraction, unsigned seed, int n, int& exact, int& far)
+void coldRoundTrips(double fraction, unsigned seed, int n, int& exact, int& far,
+                    const ConstrainedIKSkeleton::Params& params = ConstrainedIKSkeleton::Params())
 {
     const BodyDimensions body(1.70);
     const JointLimits limits;
-    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits);
+    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits, params);
     std::mt19937 rng(seed);
     exact = far = 0;
     for (int i = 0; i < n; ++i)
@@ -288,6 +290,22 @@ TEST(Sportpose_ConstrainedIK, roundTripOnTheWholeRangesIsMostlyExact)
     coldRoundTrips(1.0, 29, n, exact, far);
     EXPECT_GE(exact, n * 98 / 100);
     EXPECT_LE(far, n * 2 / 100);
+}
+
+TEST(Sportpose_ConstrainedIK, trunkRestartsFindWhatAColdStartMisses)
+{
+    // The same cold round trips on the whole ranges without the trunk's restarts from other starts
+    // (Params::trunk_restart_above beyond any body): more of them end in a local minimum.
+    ConstrainedIKSkeleton::Params no_restarts;
+    no_restarts.trunk_restart_above = 1e9;
+    int exact = 0, far = 0, exact_without = 0, far_without = 0;
+    const int n = 200;
+    coldRoundTrips(1.0, 29, n, exact, far);
+    coldRoundTrips(1.0, 29, n, exact_without, far_without, no_restarts);
+    std::cout << "[ restarts] cold round trips exact " << exact << " of " << n << ", " << far << " over 5 cm off; "
+              << "without the restarts " << exact_without << " and " << far_without << std::endl;
+    EXPECT_LT(exact_without, exact);
+    EXPECT_GE(far_without, far);
 }
 
 TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryIsExact)
@@ -626,6 +644,12 @@ TEST(Sportpose_ConstrainedIK, namedFeaturesAndBadInput)
     t[3][1] = std::nan("");
     EXPECT_THROW(ik->solve(t, noArray(), rest), cv::Exception);
     EXPECT_THROW(ik->solve(std::vector<Vec3d>(13), noArray(), rest), cv::Exception);
+    for (double above : {-0.1, std::nan("")})
+    {
+        ConstrainedIKSkeleton::Params p;
+        p.trunk_restart_above = above;
+        EXPECT_THROW(ConstrainedIKSkeleton::create(body, JointLimits(), p), cv::Exception) << above;
+    }
 }
 
 TEST(Sportpose_ConstrainedIK, algorithmPersistence)
@@ -636,6 +660,7 @@ TEST(Sportpose_ConstrainedIK, algorithmPersistence)
     ConstrainedIKSkeleton::Params params;
     params.swivel_samples = 36;
     params.use_floor = false;
+    params.trunk_restart_above = 0.15;
     const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits, params);
     FileStorage out("ik.yml", FileStorage::WRITE | FileStorage::MEMORY);
     ik->write(out);
@@ -646,4 +671,5 @@ TEST(Sportpose_ConstrainedIK, algorithmPersistence)
     EXPECT_EQ(back->getLimits().joints[JOINT_R_KNEE].twist, Vec2d(0, 2.0));
     EXPECT_EQ(back->getParams().swivel_samples, 36);
     EXPECT_FALSE(back->getParams().use_floor);
+    EXPECT_EQ(back->getParams().trunk_restart_above, 0.15);
 }

@@ -489,7 +489,9 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
         body_like = std::abs((targets.p[FEATURE_L_HIP] - targets.p[FEATURE_R_HIP]).norm() - width) < kBodyLike &&
                     (!targets.has[FEATURE_PELVIS] || (targets.p[FEATURE_PELVIS] - mid).norm() < kBodyLike);
     }
-    if (best > tol2 && (body_like || best < kRestartBelow * kRestartBelow) && starts.size() > 1)
+    const double restart_above = model.params.trunk_restart_above;
+    if (best > std::max(tol2, restart_above * restart_above) && (body_like || best < kRestartBelow * kRestartBelow) &&
+        starts.size() > 1)
     {
         // The warm start ended close to the targets but not on them: likely a local minimum on a limit. Screen
         // the other starts with a few iterations and finish the most promising one. (Far from the targets they

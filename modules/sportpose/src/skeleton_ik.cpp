@@ -19,6 +19,8 @@ void checkParams(const ConstrainedIKSkeleton::Params& p)
     CV_CheckGE(p.swivel_samples, 8, "ConstrainedIKSkeleton: swivel_samples must be >= 8");
     if (!(p.trunk_tolerance >= 0))
         CV_Error(Error::StsBadArg, "ConstrainedIKSkeleton: trunk_tolerance must be >= 0");
+    if (!(p.trunk_restart_above >= 0))  // NaN too
+        CV_Error(Error::StsBadArg, "ConstrainedIKSkeleton: trunk_restart_above must be >= 0");
 }
 
 void checkLimits(const JointLimits& l)
@@ -168,7 +170,7 @@ public:
         fs << "params" << "{"
            << "use_floor" << (int)params_.use_floor << "max_trunk_iterations" << params_.max_trunk_iterations
            << "trunk_tolerance" << params_.trunk_tolerance << "floor_retries" << params_.floor_retries
-           << "swivel_samples" << params_.swivel_samples << "}";
+           << "swivel_samples" << params_.swivel_samples << "trunk_restart_above" << params_.trunk_restart_above << "}";
     }
 
     void read(const FileNode& node) CV_OVERRIDE
@@ -191,6 +193,8 @@ public:
                 params.floor_retries = (int)p["floor_retries"];
             if (!p["swivel_samples"].empty())
                 params.swivel_samples = (int)p["swivel_samples"];
+            if (!p["trunk_restart_above"].empty())
+                params.trunk_restart_above = (double)p["trunk_restart_above"];
         }
         setBody(body);
         setLimits(limits);
