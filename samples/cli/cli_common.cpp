@@ -104,7 +104,7 @@ bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::Pla
     else if (option == "--guess-passes")
     {
         const double n = args.numbers(option, 1)[0];
-        // More passes than this have never been seen to change a guess: the loop stops where they repeat.
+        // Bounded so that a slip of the keyboard cannot ask for hours: each pass is a whole fit of the player.
         if (!(n == std::floor(n) && n >= 0 && n <= 10))
             throw CliError(option + ": expects an integer in [0, 10]");
         params.guess_passes = (int)n;
