@@ -285,62 +285,13 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
     return cost;
 }
 
-}  // namespace
-
-void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& kin)
+// The starts other than the warm start `pose` (with `kin` its forward kinematics): the thorax turned in closed form
+// towards the shoulders (the spine twist and bend the warm start may lack), the turn shared by the lumbar and
+// thoracic joints. Built only when a solve restarts: most solves end on their targets, or too far off to try.
+std::vector<PoseQ> otherStarts(const IKModel& model, const Targets& targets, const PoseQ& pose, const Kin& kin)
 {
     const BodyTable& table = model.table;
-    // Rule 1: the pelvis feature is the root. Without it, the midpoint of the hips (the pelvis by definition).
-    if (targets.has[FEATURE_PELVIS])
-        pose.root = targets.p[FEATURE_PELVIS];
-    else if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
-        pose.root = 0.5 * (targets.p[FEATURE_L_HIP] + targets.p[FEATURE_R_HIP]);
-    // The hip axis turns the pelvis (yaw and roll) in closed form, keeping the warm start's tilt about it: the
-    // least-squares iterations below then start near the answer even after a half turn.
-    if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
-    {
-        const Vec3 axis = targets.p[FEATURE_R_HIP] - targets.p[FEATURE_L_HIP];
-        if (axis.norm() > 1e-9)
-        {
-            const Vec3 current = pose.q[JOINT_PELVIS] * Vec3::UnitX();
-            pose.q[JOINT_PELVIS] = (minimalRotation(current, axis.normalized()) * pose.q[JOINT_PELVIS]).normalized();
-        }
-    }
-    for (int j = 1; j < JOINT_COUNT; ++j)
-        pose.q[j] = toQuat(model.limits[j].project(fromQuat(pose.q[j])));
-    trunkForward(table, pose, kin);
-
-    TrunkProblem problem{model, targets, {}, {}, false};
-    std::vector<ImpliedLimb> limbs;
-    for (int f : kTrunkFeatures)
-        if (targets.has[f])
-            problem.rows.push_back(f);
-    if (problem.rows.empty())
-        return;
-    for (const LimbChain& limb : kLimbs)
-    {
-        if (!targets.has[limb.f_root] || !targets.has[limb.f_mid] || !targets.has[limb.f_end])
-            continue;
-        const Vec3 upper = targets.p[limb.f_mid] - targets.p[limb.f_root];
-        const Vec3 lower = targets.p[limb.f_end] - targets.p[limb.f_mid];
-        if (upper.norm() < 1e-9 || lower.norm() < 1e-9)
-            continue;
-        const Vec3 t = upper.normalized(), s = lower.normalized();
-        const Vec3 b1 = table.offset[limb.mid].normalized(), b2 = table.offset[limb.end].normalized();
-        const Vec3 hinge = toVec(model.limits[limb.mid].axis).normalized();
-        ImpliedLimb l{limb.root, kJointParent[limb.root], Mat3::Identity(), true};
-        const double theta = std::atan2(t.cross(s).norm(), t.dot(s));
-        if (model.limits[limb.mid].type != JointLimit::HINGE ||
-            !limbRootFromDirections(b1, b2, hinge, theta, t, s, l.world_R_root))
-        {
-            l.world_R_root = minimalRotation(b1, t).toRotationMatrix();  // straight limb: the swing alone
-            l.twist_defined = false;
-        }
-        limbs.push_back(l);
-    }
-    // Starts: the warm start, and the thorax turned in closed form towards the shoulders (the spine twist and
-    // bend the warm start may lack), the turn shared by the lumbar and thoracic joints.
-    std::vector<PoseQ> starts(1, pose);
+    std::vector<PoseQ> starts;
     // The same from the pelvis tilted forwards and backwards about the hip axis (the tilt the hips leave free and
     // a cold start knows nothing of): a lean of the trunk may be the pelvis's rather than the spine's.
     // And the thorax raised towards the head rather than the shoulders' midpoint (which raised clavicles lift).
@@ -450,6 +401,62 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
             }
         }
     }
+    return starts;
+}
+
+}  // namespace
+
+void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& kin)
+{
+    const BodyTable& table = model.table;
+    // Rule 1: the pelvis feature is the root. Without it, the midpoint of the hips (the pelvis by definition).
+    if (targets.has[FEATURE_PELVIS])
+        pose.root = targets.p[FEATURE_PELVIS];
+    else if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
+        pose.root = 0.5 * (targets.p[FEATURE_L_HIP] + targets.p[FEATURE_R_HIP]);
+    // The hip axis turns the pelvis (yaw and roll) in closed form, keeping the warm start's tilt about it: the
+    // least-squares iterations below then start near the answer even after a half turn.
+    if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
+    {
+        const Vec3 axis = targets.p[FEATURE_R_HIP] - targets.p[FEATURE_L_HIP];
+        if (axis.norm() > 1e-9)
+        {
+            const Vec3 current = pose.q[JOINT_PELVIS] * Vec3::UnitX();
+            pose.q[JOINT_PELVIS] = (minimalRotation(current, axis.normalized()) * pose.q[JOINT_PELVIS]).normalized();
+        }
+    }
+    for (int j = 1; j < JOINT_COUNT; ++j)
+        pose.q[j] = toQuat(model.limits[j].project(fromQuat(pose.q[j])));
+    trunkForward(table, pose, kin);
+
+    TrunkProblem problem{model, targets, {}, {}, false};
+    std::vector<ImpliedLimb> limbs;
+    for (int f : kTrunkFeatures)
+        if (targets.has[f])
+            problem.rows.push_back(f);
+    if (problem.rows.empty())
+        return;
+    for (const LimbChain& limb : kLimbs)
+    {
+        if (!targets.has[limb.f_root] || !targets.has[limb.f_mid] || !targets.has[limb.f_end])
+            continue;
+        const Vec3 upper = targets.p[limb.f_mid] - targets.p[limb.f_root];
+        const Vec3 lower = targets.p[limb.f_end] - targets.p[limb.f_mid];
+        if (upper.norm() < 1e-9 || lower.norm() < 1e-9)
+            continue;
+        const Vec3 t = upper.normalized(), s = lower.normalized();
+        const Vec3 b1 = table.offset[limb.mid].normalized(), b2 = table.offset[limb.end].normalized();
+        const Vec3 hinge = toVec(model.limits[limb.mid].axis).normalized();
+        ImpliedLimb l{limb.root, kJointParent[limb.root], Mat3::Identity(), true};
+        const double theta = std::atan2(t.cross(s).norm(), t.dot(s));
+        if (model.limits[limb.mid].type != JointLimit::HINGE ||
+            !limbRootFromDirections(b1, b2, hinge, theta, t, s, l.world_R_root))
+        {
+            l.world_R_root = minimalRotation(b1, t).toRotationMatrix();  // straight limb: the swing alone
+            l.twist_defined = false;
+        }
+        limbs.push_back(l);
+    }
     const double tol2 = model.params.trunk_tolerance * model.params.trunk_tolerance;
     // The three phases from one start; returns the final squared residual.
     auto solveFrom = [&](PoseQ& p, Kin& k, int iterations) {
@@ -476,7 +483,7 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
     };
     const int iterations = model.params.max_trunk_iterations;
     Kin k0 = kin;
-    PoseQ p0 = starts[0];
+    PoseQ p0 = pose;
     double best = solveFrom(p0, k0, iterations);
     // Targets that look like a body (the hips as far apart as the body's, the pelvis feature between them) are
     // solved again from the other starts however far the first solve ended: a far miss of such targets is a local
@@ -490,18 +497,16 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
                     (!targets.has[FEATURE_PELVIS] || (targets.p[FEATURE_PELVIS] - mid).norm() < kBodyLike);
     }
     const double restart_above = model.params.trunk_restart_above;
-    if (best > std::max(tol2, restart_above * restart_above) && (body_like || best < kRestartBelow * kRestartBelow) &&
-        starts.size() > 1)
+    if (best > std::max(tol2, restart_above * restart_above) && (body_like || best < kRestartBelow * kRestartBelow))
     {
         // The warm start ended close to the targets but not on them: likely a local minimum on a limit. Screen
         // the other starts with a few iterations and finish the most promising one. (Far from the targets they
         // cannot be matched anyway, and the extra starts would only cost time.)
         const int screening = std::min(iterations, 8);
         std::vector<std::pair<double, size_t>> order;
-        std::vector<PoseQ> screened(starts.size());
-        for (size_t i = 1; i < starts.size(); ++i)
+        std::vector<PoseQ> screened = otherStarts(model, targets, pose, kin);
+        for (size_t i = 0; i < screened.size(); ++i)
         {
-            screened[i] = starts[i];
             Kin k = kin;
             order.emplace_back(solveFrom(screened[i], k, screening), i);
         }
