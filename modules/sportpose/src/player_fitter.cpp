@@ -25,6 +25,15 @@ namespace sportpose {
 
 namespace {
 
+// The camera of each of the player's key-frames: the nearest camera key-frame's.
+std::vector<PinholeCamera> keyframeCamerasOf(const ScenePlayer& player, const KeyframeCameras& cameras)
+{
+    std::vector<PinholeCamera> out;
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+        out.push_back(cameras.nearest(kf.frame));
+    return out;
+}
+
 struct LimbSpec
 {
     int root, mid, end;               // posing features
@@ -1004,12 +1013,9 @@ PlayerFit PlayerFitterImpl::fitOnRays(const ScenePlayer& player, const KeyframeC
     const StaturePrior prior = staturePrior(player);
     out.body = BodyDimensions(prior.stature);
     std::vector<const ScenePlayerKeyframe*> kfs;
-    std::vector<PinholeCamera> kf_cameras;
     for (const ScenePlayerKeyframe& kf : player.keyframes)
-    {
         kfs.push_back(&kf);
-        kf_cameras.push_back(cameras.nearest(kf.frame));
-    }
+    const std::vector<PinholeCamera> kf_cameras = keyframeCamerasOf(player, cameras);
     std::vector<PlayerKeyframeFit> fits =
         fitTogether(kfs, kf_cameras, out.body, prior.stature, prior.sigma,
                     params_.fit_body && params_.max_body_iterations > 0, BodyPose());
@@ -1458,9 +1464,7 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     if (!guess_contacts && !guess_hints)
         return fitAsMarked(player, cameras);
     CV_Assert(!cameras.cameras.empty());
-    std::vector<PinholeCamera> kf_cameras;
-    for (const ScenePlayerKeyframe& kf : player.keyframes)
-        kf_cameras.push_back(cameras.nearest(kf.frame));
+    const std::vector<PinholeCamera> kf_cameras = keyframeCamerasOf(player, cameras);
     // The player with what `fit` guesses added to the user's marks.
     auto guessedFrom = [&](const PlayerFit& fit) {
         ScenePlayer guessed = player;
@@ -1528,13 +1532,12 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
         out.body = BodyDimensions(searchStature(player, cameras, prior.stature));
 
     // First pass with the prior body: chooses trunk branches and limb roots, and finds the failures.
-    std::vector<PinholeCamera> kf_cameras;
+    const std::vector<PinholeCamera> kf_cameras = keyframeCamerasOf(player, cameras);
     std::vector<KeyframeChoices> choices(player.keyframes.size());
     std::vector<PlayerKeyframeFit> fits;
     BodyPose previous;
     for (size_t k = 0; k < player.keyframes.size(); ++k)
     {
-        kf_cameras.push_back(cameras.nearest(player.keyframes[k].frame));
         fits.push_back(solveKeyframe(player.keyframes[k], kf_cameras[k], out.body, previous, nullptr, &choices[k]));
         if (fits.back().ok)
             previous = fits.back().pose;

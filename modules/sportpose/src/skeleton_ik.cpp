@@ -170,7 +170,8 @@ public:
         fs << "params" << "{"
            << "use_floor" << (int)params_.use_floor << "max_trunk_iterations" << params_.max_trunk_iterations
            << "trunk_tolerance" << params_.trunk_tolerance << "floor_retries" << params_.floor_retries
-           << "swivel_samples" << params_.swivel_samples << "trunk_restart_above" << params_.trunk_restart_above << "}";
+           << "swivel_samples" << params_.swivel_samples << "trunk_restart_above" << params_.trunk_restart_above
+           << "}";
     }
 
     void read(const FileNode& node) CV_OVERRIDE
