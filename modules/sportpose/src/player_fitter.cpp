@@ -2,9 +2,12 @@
 // The multibody fit of one player (paper section 3.3): trunk, limbs on their rays, constrained IK, and the body
 // dimensions by LM over all key-frames.
 #include "precomp.hpp"
+#include "contact_stance.hpp"
 #include "limb_rays.hpp"
 #include "limb_placement_path.hpp"
 #include "limb_sides.hpp"
+#include "player_guesses.hpp"
+#include "player_limbs.hpp"
 #include "player_marks.hpp"
 #include "body_parameters.hpp"
 #include "ray_bundle.hpp"
@@ -33,21 +36,6 @@ std::vector<PinholeCamera> keyframeCamerasOf(const ScenePlayer& player, const Ke
         out.push_back(cameras.nearest(kf.frame));
     return out;
 }
-
-struct LimbSpec
-{
-    int root, mid, end;               // posing features
-    double BodyDimensions::*upper;    // root -> mid
-    double BodyDimensions::*lower;    // mid -> end
-    bool leg;
-};
-
-const std::array<LimbSpec, 4> kLimbs = {{
-    {FEATURE_L_HIP, FEATURE_L_KNEE, FEATURE_L_ANKLE, &BodyDimensions::thigh, &BodyDimensions::shank, true},
-    {FEATURE_L_SHOULDER, FEATURE_L_ELBOW, FEATURE_L_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
-    {FEATURE_R_HIP, FEATURE_R_KNEE, FEATURE_R_ANKLE, &BodyDimensions::thigh, &BodyDimensions::shank, true},
-    {FEATURE_R_SHOULDER, FEATURE_R_ELBOW, FEATURE_R_WRIST, &BodyDimensions::upper_arm, &BodyDimensions::forearm, false},
-}};
 
 // A key-frame that could not be solved: why, and nothing half-solved left in it.
 void markFailed(const cv::Exception& e, PlayerKeyframeFit& out)
@@ -96,138 +84,6 @@ BodyPose levelFeet(const BodyDimensions& body, const BodyPose& pose)
     return level;
 }
 
-// Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
-double contactHeight(int feature, const BodyDimensions& body)
-{
-    return (feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE) ? body.ankle_height : 0.05;
-}
-
-bool hasFloorContact(const ScenePlayer& player)
-{
-    for (const ScenePlayerKeyframe& kf : player.keyframes)
-        if (std::count(kf.contacts.begin(), kf.contacts.end(), 1) > 0)
-            return true;
-    return false;
-}
-
-/* @p player with floor contacts guessed from @p fit, a fit of it (Params::infer_contacts; its key-frames in the
-player's order): at each solved key-frame the lower of the marked ankles, and the other where it is within @p band
-of that height. The fit's depth is what the guess is for, so its heights are off, but mostly by a common shift
-along the line of sight: which ankle is the lower is seen far better than how high it is. A key-frame whose
-unmarked ankle is the lower by more than @p band gets none: the foot on the floor is hidden, and the one seen may
-be lifted. */
-ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit, double band)
-{
-    CV_Assert(fit.keyframes.size() == player.keyframes.size());
-    ScenePlayer out = player;
-    const int ankles[2] = {FEATURE_L_ANKLE, FEATURE_R_ANKLE};
-    for (size_t k = 0; k < out.keyframes.size(); ++k)
-    {
-        ScenePlayerKeyframe& kf = out.keyframes[k];
-        const PlayerKeyframeFit& f = fit.keyframes[k];
-        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT)
-            continue;
-        double lowest_marked = std::numeric_limits<double>::infinity(), lowest = lowest_marked;
-        for (int a : ankles)
-        {
-            lowest = std::min(lowest, f.features[a][2]);
-            if (kf.marked[a])
-                lowest_marked = std::min(lowest_marked, f.features[a][2]);
-        }
-        if (!std::isfinite(lowest_marked) || lowest_marked > lowest + band)
-            continue;
-        kf.contacts.resize(FEATURE_COUNT, 0);
-        for (int a : ankles)
-            if (kf.marked[a] && f.features[a][2] <= lowest_marked + band)
-                kf.contacts[a] = 1;
-    }
-    return out;
-}
-
-/* @p player with depth hints guessed by @p prior from @p fit, a fit of it (Params::pose_prior_hints; key-frames in
-the player's order, @p cameras theirs). An arm joint without a hint or a same-depth mark, on a solved key-frame, is
-put on either side of its parent's point of its ray (each limb's middle joint first, its end from the middle's
-side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
-joint's hint. The sides are probed where the bone reaches the ray, but at least 0.3 of its length from the ray's
-point nearest the parent: where the bone does not reach (a fit's bone is a little short, the body being
-estimated), its two roots meet at that point, so the choice of roots sees no sides, and the whole-body refinement
-slides the joint to whichever side it starts nearer; a hint holds it on its side. A contact's joint stays where
-the fit has it. */
-ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, const std::vector<PinholeCamera>& cameras,
-                           const PosePrior& prior, double margin)
-{
-    CV_Assert(fit.keyframes.size() == player.keyframes.size() && cameras.size() == player.keyframes.size());
-    ScenePlayer out = player;
-    for (size_t k = 0; k < out.keyframes.size(); ++k)
-    {
-        ScenePlayerKeyframe& kf = out.keyframes[k];
-        const PlayerKeyframeFit& f = fit.keyframes[k];
-        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT)
-            continue;
-        const Vec3d eye = cameras[k].position();
-        auto free = [&](int feature) {
-            return kf.marked[feature] && detail::sideLeftOpen(kf, feature) &&
-                   !(feature < (int)kf.contacts.size() && kf.contacts[feature]);
-        };
-        // The point of `feature`'s ray on `side` (-1 nearer, +1 farther) of the ray point nearest `parent`.
-        auto probe = [&](int feature, const Vec3d& parent, double length, int side) {
-            const Vec3d d = cameras[k].rayDirection(kf.keypoints[feature]);
-            const double along = d.dot(parent - eye);
-            const double off_ray = std::max(norm(parent - eye) * norm(parent - eye) - along * along, 0.0);
-            const double reach = std::sqrt(std::max(length * length - off_ray, 0.0));
-            return Vec3d(eye + (along + side * std::max(reach, 0.3 * length)) * d);
-        };
-        for (const LimbSpec& limb : kLimbs)
-        {
-            // The arms only: the legs' hints cost more than they gave (automatic mode, 19 clips, seed 1: rr-MPJPE
-            // 78.8 mm with the arms' alone, 81.7 with the legs' too; pelvis 191 against 242 mm). Contacts and the
-            // knees' limits hold the legs; a wrong hint on a knee moves the depth of the whole player.
-            if (limb.leg)
-                continue;
-            const bool decide_mid = free(limb.mid), decide_end = free(limb.end) && kf.marked[limb.mid];
-            if (!decide_mid && !decide_end)
-                continue;
-            const double upper = fit.body.*limb.upper, lower = fit.body.*limb.lower;
-            // The middle joint's sides: its own hint where it has one, else both.
-            std::vector<int> mid_sides = {-1, 1};
-            if (!decide_mid)
-                mid_sides = {kf.depth_hints[limb.mid] > 0 ? -1 : kf.depth_hints[limb.mid] < 0 ? 1 : 0};
-            double best[2][2];  // [mid side][end side]: the prior's cost
-            for (int ms : mid_sides)
-                for (int es = 0; es < 2; ++es)
-                {
-                    std::vector<Vec3d> placed = f.features;
-                    if (ms != 0)
-                        placed[limb.mid] = probe(limb.mid, f.features[limb.root], upper, ms);
-                    if (decide_end)
-                        placed[limb.end] = probe(limb.end, placed[limb.mid], lower, es ? 1 : -1);
-                    else  // an end that is not judged keeps its place relative to the middle joint
-                        placed[limb.end] = placed[limb.mid] + (f.features[limb.end] - f.features[limb.mid]);
-                    best[ms > 0][es] = prior.limbCost(limb.end, placed);
-                }
-            int mid_side = mid_sides.size() == 1 ? mid_sides[0] : 0;
-            if (decide_mid)
-            {
-                const double nearer = std::min(best[0][0], best[0][1]), farther = std::min(best[1][0], best[1][1]);
-                if (std::abs(nearer - farther) > margin)
-                {
-                    mid_side = nearer < farther ? -1 : 1;
-                    kf.depth_hints[limb.mid] = mid_side < 0 ? 1 : -1;
-                }
-            }
-            // The end is judged from the middle joint's side: the one decided, or the fit's where the middle joint
-            // is not the prior's to decide (hinted, same depth, a contact); not where the prior left it open.
-            if (decide_end && (!decide_mid || mid_side != 0))
-            {
-                const double* c = best[mid_side > 0];
-                if (std::abs(c[0] - c[1]) > margin)
-                    kf.depth_hints[limb.end] = c[0] < c[1] ? 1 : -1;
-            }
-        }
-    }
-    return out;
-}
-
 // Which ray-sphere root each limb joint took (0 nearer, 1 farther), and the trunk's branch: fixed while the body
 // dimensions are fitted, so that the residual is a smooth function of them.
 struct KeyframeChoices
@@ -236,90 +92,9 @@ struct KeyframeChoices
     TrunkFit trunk;                 // after the contacts' depth correction
     std::vector<Vec3d> targets;     // the IK targets: trunk features, limb joints on their rays
     std::vector<uchar> present;
-    // Per limb (kLimbs order), every placement of its joints that was considered, with its limit cost.
+    // Per limb (kPlacedLimbs order), every placement of its joints that was considered, with its limit cost.
     std::array<std::vector<detail::LimbPlacement>, 4> placements;
 };
-
-// A leg whose ankle is marked on the floor: its hip where the trunk puts it, its ankle where the ankle's ray meets
-// the sole height.
-struct ContactLeg
-{
-    Vec3d hip, ankle;
-};
-
-std::vector<ContactLeg> contactLegs(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
-                                    const BodyDimensions& body, const std::vector<Vec3d>& rest, const TrunkFit& trunk)
-{
-    const Vec3d eye = camera.position();
-    std::vector<ContactLeg> legs;
-    for (int side = 0; side < 2; ++side)
-    {
-        const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
-        Vec3d on_floor;
-        if (kf.marked[ankle] && kf.contacts[ankle] &&
-            detail::rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
-            legs.push_back({trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis, on_floor});
-    }
-    return legs;
-}
-
-/* Moves the trunk along its line of sight (scales its position about the camera centre) until its hips stand, on
-average, at the horizontal distance from the camera of the ankles marked on the floor (contactLegs()): a leg on the
-floor is near vertical. Under a telephoto lens the trunk's size tells its depth only to a few metres (CMU 13_39: 3 m
-short of its feet), and the limbs placed from a trunk that far off miss their hints (the knees taken 0.3-0.4 m to the
-wrong side), which the whole-body refinement then had to undo against its prior towards that start. The contacts
-are absolute. A key-frame without contacts is left as it is. @p rest: restPelvisFrameFeatures(body). */
-void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
-                       const std::vector<Vec3d>& rest, TrunkFit& trunk)
-{
-    const Vec3d eye = camera.position();
-    double hips = 0, ankles = 0;
-    for (const ContactLeg& l : contactLegs(kf, camera, body, rest, trunk))
-    {
-        const Vec3d h = l.hip - eye, a = l.ankle - eye;
-        hips += std::hypot(h[0], h[1]);
-        ankles += std::hypot(a[0], a[1]);
-    }
-    if (!(hips > 0) || !(ankles > 0))
-        return;  // no contact, or a camera right above the hips
-    const double scale = std::min(std::max(ankles / hips, 0.5), 2.0);
-    trunk.world_t_pelvis = eye + scale * (trunk.world_t_pelvis - eye);
-}
-
-// The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
-// that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
-// only to a few metres; the contacts are absolute. @p rest: restPelvisFrameFeatures(body).
-void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
-                   const std::vector<Vec3d>& rest, TrunkFit& trunk)
-{
-    const std::vector<ContactLeg> legs = contactLegs(kf, camera, body, rest, trunk);
-    if (legs.empty())
-        return;
-    const Vec3d eye = camera.position();
-    const double reach = body.thigh + body.shank;
-    const Vec3d away = trunk.world_t_pelvis - eye;
-    auto excess = [&](double scale) {
-        double e = -std::numeric_limits<double>::infinity();
-        for (const ContactLeg& l : legs)
-            e = std::max(e, norm(l.hip + (scale - 1) * away - l.ankle) - reach);
-        return e;
-    };
-    if (excess(1.0) <= 0)
-        return;
-    // The scale nearest 1 that reaches (steps of 0.05 %, up to a factor 1.75 either way), else the one that
-    // comes closest.
-    double best = 1.0, best_excess = excess(1.0);
-    for (int i = 1; i <= 1500 && best_excess > 0; ++i)
-        for (double scale : {1.0 - 0.0005 * i, 1.0 + 0.0005 * i})
-        {
-            const double e = excess(scale);
-            if (e < best_excess && (best_excess > 0))
-                best = scale, best_excess = e;
-            if (e <= 0)
-                break;
-        }
-    trunk.world_t_pelvis = eye + best * away;
-}
 
 // The stature a body fit holds, how firmly (relative), and the spread of the trunk's proportions. With the stature
 // known, the trunk's size is seen at the depth that the contacts and the stature pin, and a real trunk can be
@@ -466,7 +241,7 @@ public:
         // what sets the scale, and is held as the limbs are (eval-mocap automatic mode, seed 1: rr-MPJPE 128.5 mm at
         // proportion_sigma, 138.6 mm at trunk_sigma).
         return {params_.stature_prior, params_.stature_sigma,
-                hasFloorContact(player) ? params_.trunk_sigma : params_.proportion_sigma, false};
+                detail::hasFloorContact(player) ? params_.trunk_sigma : params_.proportion_sigma, false};
     }
 
     // Where the image does not tell the trunk's planar branches apart, each solved key-frame takes the branch on
@@ -565,9 +340,9 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
         TrunkFit trunk = trunk_start ? trunk_->refine(camera, kf.keypoints, kf.marked, body, *trunk_start)
                                : trunk_->fit(camera, kf.keypoints, kf.marked, body);
         // On a fixed branch too: its refinement puts the trunk back where its size alone says.
-        standOverContacts(kf, camera, body, rest, trunk);
+        detail::standOverContacts(kf, camera, body, rest, trunk);
         if (!fixed && params_.adjust_on_rays)
-            reachContacts(kf, camera, body, rest, trunk);
+            detail::reachContacts(kf, camera, body, rest, trunk);
         if (chosen)
             chosen->trunk = trunk;
 
@@ -591,9 +366,9 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
         // The root choices of a limb are compared on the trunk solved once (the limbs hang from it, chains 2-5).
         BodyPose trunk_pose;
         bool trunk_solved = false;
-        for (size_t limb_index = 0; limb_index < kLimbs.size(); ++limb_index)
+        for (size_t limb_index = 0; limb_index < detail::kPlacedLimbs.size(); ++limb_index)
         {
-            const LimbSpec& limb = kLimbs[limb_index];
+            const detail::LimbSpec& limb = detail::kPlacedLimbs[limb_index];
             const double upper = body.*limb.upper, lower = body.*limb.lower;
             // The candidate positions of mid and end for a choice of roots.
             auto place = [&](int mid_root, int end_root, Vec3d& mid, Vec3d& end, bool& has_mid, bool& has_end) {
@@ -603,7 +378,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                 if (has_mid)
                 {
                     const Vec3d d = camera.rayDirection(kf.keypoints[limb.mid]);
-                    if (!(kf.contacts[limb.mid] && detail::rayAtHeight(eye, d, contactHeight(limb.mid, body), mid)))
+                    if (!(kf.contacts[limb.mid] &&
+                          detail::rayAtHeight(eye, d, detail::contactHeight(limb.mid, body), mid)))
                     {
                         const detail::RaySphereRoots r = detail::raySphere(eye, d, root, upper);
                         mid = mid_root ? r.farther : r.nearer;
@@ -612,7 +388,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                 if (has_end)
                 {
                     const Vec3d d = camera.rayDirection(kf.keypoints[limb.end]);
-                    if (!(kf.contacts[limb.end] && detail::rayAtHeight(eye, d, contactHeight(limb.end, body), end)))
+                    if (!(kf.contacts[limb.end] &&
+                          detail::rayAtHeight(eye, d, detail::contactHeight(limb.end, body), end)))
                     {
                         // Without its middle joint the end is only known to be within reach of the root.
                         const detail::RaySphereRoots r =
@@ -828,7 +605,7 @@ std::vector<PlayerKeyframeFit> PlayerFitterImpl::fitTogether(const std::vector<c
         // mark), at the ray-sphere root nearer the adjusted point; where the ray passes out of reach, its point
         // nearest the parent.
         const Vec3d eye = cameras[k].position();
-        for (const LimbSpec& limb : kLimbs)
+        for (const detail::LimbSpec& limb : detail::kPlacedLimbs)
         {
             const double upper = body.*limb.upper, lower = body.*limb.lower;
             for (int f : {limb.mid, limb.end})
@@ -1243,7 +1020,7 @@ void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std:
     std::sort(order.begin(), order.end(),
               [&](size_t a, size_t b) { return player.keyframes[a].frame < player.keyframes[b].frame; });
     std::vector<bool> changed(fits.size(), false);
-    for (size_t l = 0; l < kLimbs.size(); ++l)
+    for (size_t l = 0; l < detail::kPlacedLimbs.size(); ++l)
     {
         std::vector<std::vector<detail::LimbPlacement> > path;
         for (size_t k : order)
@@ -1255,10 +1032,10 @@ void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std:
                 continue;
             const detail::LimbPlacement& p = path[i][picked[i]];
             KeyframeChoices& c = choices[order[i]];
-            if (c.root[kLimbs[l].mid] != p.mid_root || c.root[kLimbs[l].end] != p.end_root)
+            if (c.root[detail::kPlacedLimbs[l].mid] != p.mid_root || c.root[detail::kPlacedLimbs[l].end] != p.end_root)
             {
-                c.root[kLimbs[l].mid] = p.mid_root;
-                c.root[kLimbs[l].end] = p.end_root;
+                c.root[detail::kPlacedLimbs[l].mid] = p.mid_root;
+                c.root[detail::kPlacedLimbs[l].end] = p.end_root;
                 changed[order[i]] = true;
             }
         }
@@ -1459,7 +1236,7 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
 PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras& cameras) const
 {
     detail::checkPlayerMarks(player);
-    const bool guess_contacts = params_.infer_contacts && !hasFloorContact(player);
+    const bool guess_contacts = params_.infer_contacts && !detail::hasFloorContact(player);
     const bool guess_hints = !params_.pose_prior.empty() && params_.pose_prior_hints;
     if (!guess_contacts && !guess_hints)
         return fitAsMarked(player, cameras);
@@ -1469,9 +1246,10 @@ PlayerFit PlayerFitterImpl::fit(const ScenePlayer& player, const KeyframeCameras
     auto guessedFrom = [&](const PlayerFit& fit) {
         ScenePlayer guessed = player;
         if (guess_contacts)
-            guessed = withInferredContacts(guessed, fit, params_.inferred_contact_band);
+            guessed = detail::withInferredContacts(guessed, fit, params_.inferred_contact_band);
         if (guess_hints)
-            guessed = withPriorHints(guessed, fit, kf_cameras, *params_.pose_prior, params_.pose_prior_hint_margin);
+            guessed = detail::withPriorHints(guessed, fit, kf_cameras, *params_.pose_prior,
+                                             params_.pose_prior_hint_margin);
         return guessed;
     };
     auto sameGuesses = [](const ScenePlayer& a, const ScenePlayer& b) {
@@ -1517,7 +1295,7 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
     CV_Assert(!cameras.cameras.empty());
     // Without a floor contact nothing pins the scale of the adjustment but the priors, and it can run away
     // (eval-mocap automatic mode: a 12 m body): the adjustment is only used with contacts.
-    if (params_.adjust_on_rays && hasFloorContact(player))
+    if (params_.adjust_on_rays && detail::hasFloorContact(player))
         return fitOnRays(player, cameras, told);
     PlayerFit out;
     out.id = player.id;

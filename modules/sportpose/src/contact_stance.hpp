@@ -1,0 +1,43 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+// Internal: a key-frame's trunk moved along its line of sight to stand on the ankles marked on the floor.
+#ifndef OPENCV_SPORTPOSE_CONTACT_STANCE_HPP
+#define OPENCV_SPORTPOSE_CONTACT_STANCE_HPP
+
+#include <vector>
+
+#include "opencv2/sportpose/body_model.hpp"
+#include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/scene.hpp"
+#include "opencv2/sportpose/trunk_fitter.hpp"
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+//! Height above the floor of a joint that touches it: the ankle by its sole height, anything else by a few cm.
+inline double contactHeight(int feature, const BodyDimensions& body)
+{
+    return (feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE) ? body.ankle_height : 0.05;
+}
+
+/** Moves the trunk along its line of sight (scales its position about the camera centre) until its hips stand, on
+average, at the horizontal distance from the camera of the ankles marked on the floor (where their rays meet the
+sole height): a leg on the floor is near vertical. Under a telephoto lens the trunk's size tells its depth only to
+a few metres (CMU 13_39: 3 m short of its feet), and the limbs placed from a trunk that far off miss their hints
+(the knees taken 0.3-0.4 m to the wrong side), which the whole-body refinement then had to undo against its prior
+towards that start. The contacts are absolute. A key-frame without contacts is left as it is. @p rest:
+restPelvisFrameFeatures(body). */
+void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                       const std::vector<Vec3d>& rest, TrunkFit& trunk);
+
+/** The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
+that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
+only to a few metres; the contacts are absolute. @p rest: restPelvisFrameFeatures(body). */
+void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
+                   const std::vector<Vec3d>& rest, TrunkFit& trunk);
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv
+
+#endif
