@@ -397,77 +397,113 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
     }
 }
 
-TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
+// The trunk's error per key-frame, degrees, of fits without [0] and with [1] the repair of trunk spikes, for a
+// player who stands leaning away from an elevated camera through five key-frames, moving only the limbs, with only
+// the trunk marked on key-frame `spike`: neither the trunk's marks nor the limbs tell its planar mirror image (more
+// upright) from the truth there, and it takes the mirror. Its neighbours, fully marked with hints and contacts, take
+// the truth where the whole body tells them.
+static std::array<std::vector<double>, 2> trunkErrorsAroundATrunkOnlyKeyframe(std::mt19937& rng, size_t spike)
 {
-    // A player who stands leaning away from an elevated camera through five key-frames, moving only the limbs: on
-    // the middle one only the trunk is marked, so neither the trunk's marks nor the limbs tell its planar mirror
-    // image (more upright) from the truth, and it takes the mirror. Its neighbours, fully marked with hints and
-    // contacts, take the truth where the whole body tells them; the middle key-frame then turns away from where
-    // they agree it is, and is solved again with them.
-    std::mt19937 rng(41);
-    const int n_trials = trials(6, 3);
-    int wrong[2] = {0, 0}, middles = 0;
+    SyntheticPlayer s = makePlayer(rng, 5, 1.0, 0.3, true);
+    const PinholeCamera camera = s.cameras.cameras[0].camera;
+    for (size_t k = 0; k < s.poses.size(); ++k)
+    {
+        s.poses[k].setRootOrientation(s.poses[0].rootOrientation());
+        s.poses[k].root_position = s.poses[0].root_position;
+        leanAlongTheSight(s.body, camera, -40 * CV_PI / 180, s.poses[k]);
+        s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(5 * k), 1.0, 0.03, 0.05, rng);
+    }
+    ScenePlayerKeyframe& trunk_only = s.player.keyframes[spike];
+    for (int f : {FEATURE_L_KNEE, FEATURE_R_KNEE, FEATURE_L_ANKLE, FEATURE_R_ANKLE, FEATURE_L_ELBOW, FEATURE_R_ELBOW,
+                  FEATURE_L_WRIST, FEATURE_R_WRIST})
+    {
+        trunk_only.marked[f] = 0;
+        trunk_only.depth_hints[f] = 0;
+        trunk_only.contacts[f] = 0;
+    }
+    std::array<std::vector<double>, 2> error_deg;
+    for (int on = 0; on < 2; ++on)
+    {
+        PlayerFitter::Params params;
+        params.trunk_spike_deg = on ? 40 : 0;
+        params.fit_body = false;  // the true body: the trunk's branch is what is tested
+        params.infer_contacts = false;  // the contacts as marked
+        // The repair alone: with the trunk's motion prior the refinement draws a flipped key-frame's
+        // neighbours towards it, and the repair then finds a second spike beside the first (trial 0: key-frame
+        // 3, 45 degrees off, repaired to 82).
+        params.trunk_acceleration_sigma = 0;
+        // And without the rotation priors: these limbs are drawn across their whole range, the hips and
+        // shoulders turned up to their limits, far from the neutral the priors pull towards (with them, trial 0's
+        // neighbours took 97 and 88 degrees off, and the repair found a second spike beside the first).
+        params.hip_rotation_sigma_deg = params.shoulder_rotation_sigma_deg = 0;
+        const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
+        for (size_t k = 0; k < fit.keyframes.size(); ++k)
+        {
+            EXPECT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
+            error_deg[on].push_back(
+                fit.keyframes[k].ok
+                    ? rotationAngle(fit.keyframes[k].pose.rootOrientation(), s.poses[k].rootOrientation()) * 180 / CV_PI
+                    : 180.0);
+        }
+    }
+    return error_deg;
+}
+
+// trunkErrorsAroundATrunkOnlyKeyframe() over `n_trials` trials: how often key-frame `spike` ends more than 30 degrees
+// off without [0] and with [1] the repair. Only that key-frame may change, and the first and the last, which the
+// repair judges against their one neighbour: those only nearer the truth.
+static std::array<int, 2> trunkOnlyKeyframesOff(std::mt19937& rng, int n_trials, size_t spike)
+{
+    std::array<int, 2> wrong = {0, 0};
     for (int trial = 0; trial < n_trials; ++trial)
     {
-        SyntheticPlayer s = makePlayer(rng, 5, 1.0, 0.3, true);
-        const PinholeCamera camera = s.cameras.cameras[0].camera;
-        for (size_t k = 0; k < s.poses.size(); ++k)
+        const std::array<std::vector<double>, 2> error_deg = trunkErrorsAroundATrunkOnlyKeyframe(rng, spike);
+        for (size_t k = 0; k < error_deg[0].size(); ++k)
         {
-            s.poses[k].setRootOrientation(s.poses[0].rootOrientation());
-            s.poses[k].root_position = s.poses[0].root_position;
-            leanAlongTheSight(s.body, camera, -40 * CV_PI / 180, s.poses[k]);
-            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(5 * k), 1.0, 0.03, 0.05, rng);
-        }
-        ScenePlayerKeyframe& middle = s.player.keyframes[2];
-        for (int f : {FEATURE_L_KNEE, FEATURE_R_KNEE, FEATURE_L_ANKLE, FEATURE_R_ANKLE, FEATURE_L_ELBOW, FEATURE_R_ELBOW,
-                      FEATURE_L_WRIST, FEATURE_R_WRIST})
-        {
-            middle.marked[f] = 0;
-            middle.depth_hints[f] = 0;
-            middle.contacts[f] = 0;
-        }
-        std::vector<double> error_deg[2];
-        for (int on = 0; on < 2; ++on)
-        {
-            PlayerFitter::Params params;
-            params.trunk_spike_deg = on ? 40 : 0;
-            params.fit_body = false;  // the true body: the trunk's branch is what is tested
-            params.infer_contacts = false;  // the contacts as marked
-            // The repair alone: with the trunk's motion prior the refinement draws a flipped key-frame's
-            // neighbours towards it, and the repair then finds a second spike beside the first (trial 0: key-frame
-            // 3, 45 degrees off, repaired to 82).
-            params.trunk_acceleration_sigma = 0;
-            // And without the rotation priors: these limbs are drawn across their whole range, the hips and
-            // shoulders turned up to their limits, far from the neutral the priors pull towards (with them, trial 0's
-            // neighbours took 97 and 88 degrees off, and the repair found a second spike beside the first).
-            params.hip_rotation_sigma_deg = params.shoulder_rotation_sigma_deg = 0;
-            const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
-            for (size_t k = 0; k < fit.keyframes.size(); ++k)
+            if (k == spike)
             {
-                ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
-                const double angle =
-                    rotationAngle(fit.keyframes[k].pose.rootOrientation(), s.poses[k].rootOrientation()) * 180 / CV_PI;
-                error_deg[on].push_back(angle);
-                if (k == 2)
-                {
-                    wrong[on] += angle > 30;
-                }
-                else if (on)
-                {
-                    EXPECT_NEAR(angle, error_deg[0][k], 1e-9) << "only the spike is solved again";
-                }
+                wrong[0] += error_deg[0][k] > 30;
+                wrong[1] += error_deg[1][k] > 30;
+            }
+            else if (k == 0 || k + 1 == error_deg[0].size())
+            {
+                EXPECT_LT(error_deg[1][k], error_deg[0][k] + 1.0) << "an end solved again, and worse: key-frame " << k;
+            }
+            else
+            {
+                EXPECT_NEAR(error_deg[1][k], error_deg[0][k], 1e-9) << "only the spike is solved again";
             }
         }
-        ++middles;
         std::printf("trial %d: trunk error per key-frame, deg, without / with the repair:", trial);
         for (size_t k = 0; k < error_deg[0].size(); ++k)
             std::printf(" %.0f/%.0f", error_deg[0][k], error_deg[1][k]);
         std::printf("\n");
     }
-    std::printf("middle key-frame more than 30 deg off: %d of %d with the repair, %d without\n", wrong[1], middles,
-                wrong[0]);
+    std::printf("key-frame %d more than 30 deg off: %d of %d with the repair, %d without\n", (int)spike, wrong[1],
+                n_trials, wrong[0]);
+    return wrong;
+}
+
+TEST(Sportpose_PlayerFitter, trunkSpikeIsSolvedAgainWithItsNeighbours)
+{
+    // The middle key-frame, trunk only, takes its trunk's mirror image; it then turns away from where its
+    // neighbours agree it is, and is solved again with them.
+    std::mt19937 rng(41);
+    const std::array<int, 2> wrong = trunkOnlyKeyframesOff(rng, trials(6, 3), 2);
     // Measured: 2 of 6 with the repair, 6 of 6 without (the first three trials: 1 of 3, 3 of 3); the two left are
     // trials whose neighbours took the mirror image too.
+    EXPECT_LT(wrong[1], wrong[0]);
+}
+
+TEST(Sportpose_PlayerFitter, trunkSpikeAtAnEndIsSolvedAgainWithItsNeighbour)
+{
+    // The same with the last key-frame trunk only: it has one neighbour, and is solved again with that one (motion
+    // capture: the last key-frame of the Bandai kick, automatic mode, flipped 172 degrees, and of CMU martial_07 at
+    // 0 px noise 141 degrees; doc/accuracy.md, session 24).
+    std::mt19937 rng(43);
+    const std::array<int, 2> wrong = trunkOnlyKeyframesOff(rng, trials(6, 3), 4);
+    // Measured: 1 of 6 with the repair, 6 of 6 without (the first three trials: 0 of 3, 3 of 3); the one left is a
+    // trial whose neighbours took the mirror image too.
     EXPECT_LT(wrong[1], wrong[0]);
 }
 

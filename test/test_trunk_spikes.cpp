@@ -81,20 +81,55 @@ TEST(Sportpose_TrunkSpikes, aTurnAwayAndBackIsASpikeASteadyTurnIsNot)
         f[2] = turnedBody(body, 10 * kDeg + 35 * kDeg);
         EXPECT_TRUE(findTrunkSpikes(f, frames, spike).empty());
     }
-    // Neighbours farther apart than the key-frame is from their midpoint: a fast motion, not a spike.
+    // Neighbours farther apart than the key-frame is from their midpoint: a fast motion, not a spike. (The first
+    // key-frame, 100 degrees from its neighbour where the next gap turns 20, is an end's spike: below.)
     {
         const std::vector<int> frames = {0, 5, 10};
         const std::vector<std::vector<Vec3d> > f = {turnedBody(body, 0), turnedBody(body, 100 * kDeg, 0),
                                                     turnedBody(body, 120 * kDeg)};
-        EXPECT_TRUE(findTrunkSpikes(f, frames, spike).empty());
+        for (const TrunkSpike& s : findTrunkSpikes(f, frames, spike))
+            EXPECT_NE(s.at, 1u);
+        const std::vector<std::vector<Vec3d> > g = {turnedBody(body, 0), turnedBody(body, 100 * kDeg, 0),
+                                                    turnedBody(body, 170 * kDeg)};
+        EXPECT_TRUE(findTrunkSpikes(g, frames, spike).empty());
     }
-    // The first and the last key-frame have no neighbour on one side: never spikes; nor anything in fewer than 3.
+    // The first and the last key-frame, against their one neighbour: a flip away from two that agree is a spike,
+    // with both neighbours its neighbour; nothing in fewer than 3.
     {
-        const std::vector<int> frames = {0, 5, 10};
-        const std::vector<std::vector<Vec3d> > f = {turnedBody(body, 90 * kDeg), turnedBody(body, 0),
-                                                    turnedBody(body, 0)};
-        EXPECT_TRUE(findTrunkSpikes(f, frames, spike).empty());
+        const std::vector<int> frames = {0, 5, 10, 15};
+        std::vector<std::vector<Vec3d> > f = {turnedBody(body, 150 * kDeg), turnedBody(body, 5 * kDeg),
+                                              turnedBody(body, 10 * kDeg), turnedBody(body, 15 * kDeg)};
+        std::vector<TrunkSpike> s = findTrunkSpikes(f, frames, spike);
+        ASSERT_EQ(s.size(), 1u);
+        EXPECT_EQ(s[0].at, 0u);
+        EXPECT_EQ(s[0].before, 1u);
+        EXPECT_EQ(s[0].after, 1u);
+        EXPECT_EQ(s[0].t, 0.0);
+        EXPECT_NEAR(s[0].deviation, 145 * kDeg, 1e-6);
+        EXPECT_LT(rotationAngle(s[0].expected, trunkFrame(f[1])), 1e-12);
+        f[3] = turnedBody(body, 10 * kDeg, -120 * kDeg);  // the last too: a trunk thrown on its back
+        s = findTrunkSpikes(f, frames, spike);
+        ASSERT_EQ(s.size(), 2u);
+        EXPECT_EQ(s[1].at, 3u);
+        EXPECT_EQ(s[1].before, 2u);
+        EXPECT_EQ(s[1].after, 2u);
         EXPECT_TRUE(findTrunkSpikes({f[0], f[1]}, {0, 5}, spike).empty());
+    }
+    // An end that turns on as its neighbours turn is no spike, however fast, and with the gaps uneven: 8 degrees a
+    // frame, 80 over the first gap (10 frames) after 40 over the next (5), 120 over the last (15).
+    {
+        const std::vector<int> frames = {0, 10, 15, 30};
+        std::vector<std::vector<Vec3d> > f;
+        for (int frame : frames)
+            f.push_back(turnedBody(body, 8 * kDeg * frame));
+        EXPECT_TRUE(findTrunkSpikes(f, frames, spike).empty());
+        // More than twice what the neighbours' rate gives over the gap (2 x 80): the first key-frame is a spike.
+        f[0] = turnedBody(body, 80 * kDeg + 170 * kDeg);
+        const std::vector<TrunkSpike> s = findTrunkSpikes(f, frames, spike);
+        ASSERT_EQ(s.size(), 1u);
+        EXPECT_EQ(s[0].at, 0u);
+        f[0] = turnedBody(body, 80 * kDeg + 150 * kDeg);
+        EXPECT_TRUE(findTrunkSpikes(f, frames, spike).empty());
     }
 }
 

@@ -45,6 +45,24 @@ std::vector<TrunkSpike> findTrunkSpikes(const std::vector<std::vector<Vec3d> >& 
         if (s.deviation > spike_rad && s.deviation > rotationAngle(q[k - 1], q[k + 1]))
             spikes.push_back(s);
     }
+    // The first and the last key-frame, against the one neighbour they have: with half the evidence, twice the
+    // angle. That neighbour's own turn from the next one in, at the rate it shows, is what a real motion could
+    // have done in the gap: a spike also turns more than twice that, so that a steady turn, evenly spaced or not,
+    // never is one.
+    const size_t last = frames.size() - 1;
+    const size_t ends[2][3] = {{0, 1, 2}, {last, last - 1, last - 2}};  // the end, its neighbour, the next in
+    for (const auto& e : ends)
+    {
+        TrunkSpike s;
+        s.at = e[0], s.before = s.after = e[1], s.t = 0;
+        s.expected = q[e[1]];
+        s.deviation = rotationAngle(q[e[0]], s.expected);
+        // (The loop above checked that the frames increase.)
+        const double gap = std::abs(frames[e[0]] - frames[e[1]]), inner_gap = std::abs(frames[e[1]] - frames[e[2]]);
+        const double possible = rotationAngle(q[e[1]], q[e[2]]) * gap / inner_gap;
+        if (s.deviation > 2 * spike_rad && s.deviation > 2 * possible)
+            spikes.push_back(s);
+    }
     return spikes;
 }
 

@@ -21,7 +21,8 @@ Vec4d trunkFrame(const std::vector<Vec3d>& features);
 //! A key-frame whose trunk turns away from its neighbours' agreement (findTrunkSpikes()).
 struct TrunkSpike
 {
-    size_t before = 0, at = 0, after = 0;  //!< indices into the key-frames given, in time order
+    size_t before = 0, at = 0, after = 0;  //!< indices into the key-frames given, in time order; at an end of the
+                                           //!< sequence `before` and `after` are both its one neighbour
     double t = 0;                          //!< where `at` lies between `before` (0) and `after` (1) in time
     Vec4d expected;                        //!< the neighbours' trunk frames interpolated at t (SLERP)
     double deviation = 0;                  //!< radians between the key-frame's trunk frame and `expected`
@@ -31,8 +32,12 @@ struct TrunkSpike
 from the SLERP of their neighbours' at their time and farther from it than the neighbours are from each other:
 a trunk that turns 80 degrees and back within two key-frame steps, while the two around it nearly agree, is a
 choice between the trunk's mirror images (the planar ambiguity) or a local minimum, far more often than a real
-motion. A steady turn, however fast, is not one: its middle lies on the SLERP. @p frame_features: the posing
-features of each key-frame. */
+motion. A steady turn, however fast, is not one: its middle lies on the SLERP. The first and the last key-frame
+have one neighbour: each is a spike where its trunk frame lies more than twice @p spike_rad from that neighbour's
+and more than twice as far as the neighbour's own turn from the next key-frame in, scaled to the gap, would take it
+(an end key-frame flipped 130-170 degrees, while its neighbours agree, was left by the middle's test: motion
+capture, Bandai kick and CMU martial arts, doc/accuracy.md). @p frame_features: the posing features of each
+key-frame. */
 std::vector<TrunkSpike> findTrunkSpikes(const std::vector<std::vector<Vec3d> >& frame_features,
                                         const std::vector<int>& frames, double spike_rad);
 

@@ -256,8 +256,13 @@ public:
         one the player was in; a steady turn, however fast, is no spike. On the motion-capture evaluation (19
         clips) 40 took the rr-MPJPE from 63.3 to 61.5 mm and the key-frames' from 59.9 to 58.0 mm (means of three
         seeds; 10 clip runs of 57 better by 2-21 mm, 2 worse by 1-2 mm; on seed 1, 30 and 50 did the same as 40;
-        doc/accuracy.md, session 12). 0 turns it off (a player who really twists and back within two key-frame
-        steps). */
+        doc/accuracy.md, session 12). The first and the last key-frame, which have one neighbour, are solved again
+        where their trunk turns more than twice this from it and more than twice what the neighbour's own turn from
+        the next key-frame in gives over the gap (a steady turn is no spike at an end either), with the distance
+        from that neighbour's trunk held a quarter as firmly, since the neighbour may be wrong too: an end flipped
+        130-170 degrees while its neighbours agreed was left as it was before (motion capture, the last key-frame
+        of the Bandai kick in automatic mode and of CMU martial_07 at 0 px noise; doc/accuracy.md, session 24). 0
+        turns it off (a player who really twists and back within two key-frame steps). */
         CV_PROP_RW double trunk_spike_deg = 40.0;
         /** Metres: the spread of a repaired key-frame's head, hips and shoulders (relative to its pelvis) about the
         interpolation of its neighbours' (`trunk_spike_deg`). The shoulders and head count, so that a pelvis turned
