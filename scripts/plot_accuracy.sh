@@ -4,7 +4,8 @@
 #   scripts/plot_accuracy.sh CLIPS.jsonl SWEEPS.jsonl OUTDIR
 #
 # CLIPS.jsonl holds the runs "goal" and "auto" of every clip (one window length); SWEEPS.jsonl the runs "goal",
-# "noiseS", "heightP" and "stepN" (another window length is fine). Writes OUTDIR/accuracy_per_clip.png (rr- and
+# "noiseS", "heightP" and "stepN" (another window length is fine), and optionally "auto" and "autonoiseS" (automatic
+# mode's noise sweep, drawn dashed beside the hints'). Writes OUTDIR/accuracy_per_clip.png (rr- and
 # PA-MPJPE per clip, both modes), OUTDIR/accuracy_per_joint.png (key-frame rr error per joint) and
 # OUTDIR/accuracy_sweeps.png (the means against noise, player height and key-frame step). Needs jq and gnuplot
 # (Debian: jq, gnuplot-nox); failed runs are left out.
@@ -33,16 +34,22 @@ jq -s -r '[.[] | select(.result.error | not)] as $all |
           ["head","l_hip","r_hip","l_knee","r_knee","l_ankle","r_ankle","l_shoulder","r_shoulder","l_elbow","r_elbow","l_wrist","r_wrist"][] as $j |
           def m(run): ([$all[] | select(.run == run) | .result.keyframe_per_joint_rr_mm[$j]] | if length > 0 then add / length else "NaN" end);
           "\($j) \(m("goal")) \(m("auto"))"' "$clips" > "$tmp/joints.dat"
-# Sweeps: one file per swept quantity, "x mean_rr mean_pa"; the goal run is the point at 2 px, 250 px, step 5.
-sweep() {  # $1 run-name prefix, $2 goal-setting value, $3 output
-    jq -s -r --arg p "$1" --arg g "$2" '[.[] | select(.result.error | not)] | group_by(.run)[] |
-        (.[0].run) as $r | select(($r | startswith($p)) or $r == "goal") |
-        "\(if $r == "goal" then $g else ($r | ltrimstr($p)) end) \(map(.result.rr_mpjpe_mm) | add / length) \(map(.result.pa_mpjpe_mm) | add / length)"' \
+# Sweeps: one file per swept quantity, "x mean_rr mean_pa"; the run of the goal setting (hints: "goal", automatic
+# mode: "auto") is the point at 2 px, 250 px, step 5.
+sweep() {  # $1 run-name prefix, $2 goal-setting value, $3 output, $4 the goal setting's run (default goal)
+    jq -s -r --arg p "$1" --arg g "$2" --arg base "${4:-goal}" '[.[] | select(.result.error | not)] | group_by(.run)[] |
+        (.[0].run) as $r | select(($r | startswith($p)) or $r == $base) |
+        "\(if $r == $base then $g else ($r | ltrimstr($p)) end) \(map(.result.rr_mpjpe_mm) | add / length) \(map(.result.pa_mpjpe_mm) | add / length)"' \
         "$sweeps" | sort -n > "$3"
 }
 sweep noise 2 "$tmp/noise.dat"
 sweep height 250 "$tmp/height.dat"
 sweep step 5 "$tmp/step.dat"
+# Automatic mode's noise sweep ("autonoiseS" and "auto"), drawn beside the hints' where SWEEPS has it.
+sweep autonoise 2 "$tmp/autonoise.dat" auto
+autonoise_plot=""
+[ "$(grep -c . "$tmp/autonoise.dat")" -gt 1 ] &&
+    autonoise_plot=", \"$tmp/autonoise.dat\" using 1:2 title \"rr-MPJPE, automatic\" lw 2 pt 7 dt 2, \"\" using 1:3 title \"PA-MPJPE, automatic\" lw 2 pt 5 dt 2"
 
 gnuplot <<EOF
 set terminal pngcairo size 1400,520 font "DejaVu Sans,11" noenhanced
@@ -70,11 +77,11 @@ set terminal pngcairo size 1400,420 font "DejaVu Sans,11" noenhanced
 set output "$out/accuracy_sweeps.png"
 unset style
 set style data linespoints
-set multiplot layout 1,3 title "Sweeps (hints; mean over the clips; one setting changed at a time)"
+set multiplot layout 1,3 title "Sweeps (hints, and automatic mode where dashed; mean over the clips; one setting changed at a time)"
 set key bottom right
 set title "key-point noise"
 set xlabel "sigma, px"
-plot "$tmp/noise.dat" using 1:2 title "rr-MPJPE" lw 2 pt 7, "" using 1:3 title "PA-MPJPE" lw 2 pt 5
+plot "$tmp/noise.dat" using 1:2 title "rr-MPJPE" lw 2 pt 7, "" using 1:3 title "PA-MPJPE" lw 2 pt 5$autonoise_plot
 set title "player height"
 set xlabel "px"
 plot "$tmp/height.dat" using 1:2 title "rr-MPJPE" lw 2 pt 7, "" using 1:3 title "PA-MPJPE" lw 2 pt 5
