@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "whole_body_refinement.hpp"
 #include "body_parameters.hpp"
+#include "contact_stance.hpp"
 #include "player_marks.hpp"
 #include "reduced_system.hpp"
 #include "upright_prior.hpp"
@@ -42,8 +43,6 @@ const int kTrunkJointCount = 6;
 // (rr-MPJPE of three seeds 55.7 against 54.8 mm without; doc/accuracy.md, session 14).
 const int kTrunkPoints[] = {FEATURE_L_SHOULDER, FEATURE_R_SHOULDER, FEATURE_L_HIP, FEATURE_R_HIP};
 const int kTrunkPointCount = 4;
-
-bool isAnkle(int feature) { return feature == FEATURE_L_ANKLE || feature == FEATURE_R_ANKLE; }
 
 const int kPriorEnds[4] = {FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE, FEATURE_R_ANKLE};
 const int kPriorMids[4] = {FEATURE_L_ELBOW, FEATURE_R_ELBOW, FEATURE_L_KNEE, FEATURE_R_KNEE};
@@ -224,8 +223,7 @@ public:
             }
             if (m.contacts[f])
             {
-                const double contact_height = isAnkle(f) ? body.ankle_height : 0.05;
-                r[row++] = hinge(p[2] - contact_height - kContactBand) / kContactSlack;
+                r[row++] = hinge(p[2] - contactHeight(f, body) - kContactBand) / kContactSlack;
             }
         }
         for (int j = 0; j < JOINT_COUNT; ++j)
@@ -784,7 +782,7 @@ double contactDepthRatio(const WholeBodyKeyframe& kf, const BodyDimensions& body
     {
         if (!m.marked[f] || !m.contacts[f])
             continue;
-        const double height = isAnkle(f) ? body.ankle_height : 0.05;
+        const double height = contactHeight(f, body);
         const Vec3d d = features[f] - eye;
         if (!(d[2] < -1e-9) || !(eye[2] > height))
             continue;  // the joint is not below the camera: no floor point on its line of sight
