@@ -72,6 +72,7 @@ TEST(Sportpose_TrunkSpikes, aTurnAwayAndBackIsASpikeASteadyTurnIsNot)
         EXPECT_EQ(s[0].before, 1u);
         EXPECT_EQ(s[0].after, 3u);
         EXPECT_NEAR(s[0].t, 0.5, 1e-12);
+        EXPECT_EQ(s[0].prior_scale, 1.0);
         EXPECT_NEAR(s[0].deviation, 80 * kDeg, 1e-6);
         EXPECT_LT(rotationAngle(s[0].expected, trunkFrame(turnedBody(body, 10 * kDeg))), 1e-6);
         // A lean away is a turn too (the trunk's planar mirror image leans the other way).
@@ -105,6 +106,7 @@ TEST(Sportpose_TrunkSpikes, aTurnAwayAndBackIsASpikeASteadyTurnIsNot)
         EXPECT_EQ(s[0].before, 1u);
         EXPECT_EQ(s[0].after, 1u);
         EXPECT_EQ(s[0].t, 0.0);
+        EXPECT_EQ(s[0].prior_scale, 2.0);  // one neighbour, which may itself be wrong: held a quarter as firmly
         EXPECT_NEAR(s[0].deviation, 145 * kDeg, 1e-6);
         EXPECT_LT(rotationAngle(s[0].expected, trunkFrame(f[1])), 1e-12);
         f[3] = turnedBody(body, 10 * kDeg, -120 * kDeg);  // the last too: a trunk thrown on its back

@@ -1104,9 +1104,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         tried[spike.at] = 1;
         const size_t k = order[spike.at];
         const ScenePlayerKeyframe& kf = player.keyframes[k];
-        // An end of the sequence has one neighbour to go by, which may itself be wrong: its prior is held a quarter
-        // as firmly, so that it breaks a tie between mirror images but does not outweigh the marks.
-        const double sigma = (spike.before == spike.after ? 2 : 1) * params_.trunk_spike_sigma;
+        const double sigma = spike.prior_scale * params_.trunk_spike_sigma;
         auto total = [&](BodyPose& pose) {
             const double cost = refinedAlone(kf, cameras[k], body, alone_options, pose);
             return cost + detail::trunkSpikePrior(posingFeatures(body, pose), features[spike.before],

@@ -54,7 +54,7 @@ std::vector<TrunkSpike> findTrunkSpikes(const std::vector<std::vector<Vec3d> >& 
     for (const auto& e : ends)
     {
         TrunkSpike s;
-        s.at = e[0], s.before = s.after = e[1], s.t = 0;
+        s.at = e[0], s.before = s.after = e[1], s.t = 0, s.prior_scale = 2;
         s.expected = q[e[1]];
         s.deviation = rotationAngle(q[e[0]], s.expected);
         // (The loop above checked that the frames increase.)

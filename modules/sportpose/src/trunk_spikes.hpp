@@ -26,6 +26,10 @@ struct TrunkSpike
     double t = 0;                          //!< where `at` lies between `before` (0) and `after` (1) in time
     Vec4d expected;                        //!< the neighbours' trunk frames interpolated at t (SLERP)
     double deviation = 0;                  //!< radians between the key-frame's trunk frame and `expected`
+    double prior_scale = 1;                //!< how loosely the repair holds the candidates to the neighbours: the
+                                           //!< factor on trunkSpikePrior()'s sigma (2 at an end, whose one
+                                           //!< neighbour may itself be wrong: a quarter of the weight, so that it
+                                           //!< breaks a tie between mirror images but does not outweigh the marks)
 };
 
 /** The key-frames (each between two others, @p frames increasing) whose trunk frame lies more than @p spike_rad
