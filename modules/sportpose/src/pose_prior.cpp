@@ -9,24 +9,15 @@
 #include <opencv2/ml.hpp>
 
 #include "opencv2/sportpose/pose_prior.hpp"
+#include "player_limbs.hpp"
 
 namespace cv {
 namespace sportpose {
 
 namespace {
 
-struct LimbJoints
-{
-    int root, mid, end;
-    bool left, arm;
-};
-
-const std::array<LimbJoints, 4> kLimbs = {{
-    {FEATURE_L_SHOULDER, FEATURE_L_ELBOW, FEATURE_L_WRIST, true, true},
-    {FEATURE_R_SHOULDER, FEATURE_R_ELBOW, FEATURE_R_WRIST, false, true},
-    {FEATURE_L_HIP, FEATURE_L_KNEE, FEATURE_L_ANKLE, true, false},
-    {FEATURE_R_HIP, FEATURE_R_KNEE, FEATURE_R_ANKLE, false, false},
-}};
+using detail::kPlacedLimbs;
+using detail::LimbSpec;
 
 constexpr int kDims = 6;  // two unit vectors
 constexpr double kMinimumCap = 30;  // nats
@@ -42,10 +33,10 @@ bool unit(const Vec3d& v, Vec3d& out)
 
 /* The limb's two segment directions in the trunk's frame (rows x, y, z of trunk_R_world), the left limbs mirrored
 onto the right (x negated): false when an axis or a segment has no length. */
-bool limbSample(const std::vector<Vec3d>& f, const LimbJoints& limb, double* sample)
+bool limbSample(const std::vector<Vec3d>& f, const LimbSpec& limb, double* sample)
 {
     Vec3d x, z, upper, lower;
-    const Vec3d across = limb.arm ? f[FEATURE_R_SHOULDER] - f[FEATURE_L_SHOULDER] : f[FEATURE_R_HIP] - f[FEATURE_L_HIP];
+    const Vec3d across = !limb.leg ? f[FEATURE_R_SHOULDER] - f[FEATURE_L_SHOULDER] : f[FEATURE_R_HIP] - f[FEATURE_L_HIP];
     if (!unit(across, x))
         return false;
     Vec3d up = 0.5 * (f[FEATURE_L_SHOULDER] + f[FEATURE_R_SHOULDER]) - f[FEATURE_PELVIS];
@@ -160,13 +151,13 @@ public:
                 if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2]))
                     CV_Error(Error::StsBadArg, format("PosePrior::train: pose %d has a feature that is not finite",
                                                       static_cast<int>(p)));
-            for (const LimbJoints& limb : kLimbs)
+            for (const LimbSpec& limb : kPlacedLimbs)
             {
                 double s[kDims];
                 if (!limbSample(f, limb, s))
                     CV_Error(Error::StsBadArg, format("PosePrior::train: pose %d has a segment or a trunk axis of "
                                                       "zero length", static_cast<int>(p)));
-                samples[limb.arm ? 1 : 0].push_back(Mat(1, kDims, CV_64F, s));
+                samples[!limb.leg ? 1 : 0].push_back(Mat(1, kDims, CV_64F, s));
             }
         }
         // EM starts from k-means++ on the thread's generator: seeded here, and given back as it was.
@@ -218,14 +209,14 @@ public:
         CV_Assert(isTrained());
         CV_CheckEQ(static_cast<int>(features.size()), static_cast<int>(FEATURE_COUNT),
                    "PosePrior::limbCost: the 14 posing features are needed");
-        const auto limb = std::find_if(kLimbs.begin(), kLimbs.end(),
-                                       [&](const LimbJoints& l) { return l.end == end_feature; });
-        if (limb == kLimbs.end())
+        const auto limb = std::find_if(kPlacedLimbs.begin(), kPlacedLimbs.end(),
+                                       [&](const LimbSpec& l) { return l.end == end_feature; });
+        if (limb == kPlacedLimbs.end())
             CV_Error(Error::StsBadArg, "PosePrior::limbCost: end_feature must be a wrist or an ankle");
         double s[kDims];
         if (!limbSample(features, *limb, s))
             return 0;  // no direction to judge
-        const Mixture& m = limb->arm ? arms_ : legs_;
+        const Mixture& m = !limb->leg ? arms_ : legs_;
         const double cost = m.negLogLikelihood(s) - m.reference;
         return std::isfinite(cost) ? std::min(std::max(cost, 0.0), m.cap) : m.cap;
     }
