@@ -116,7 +116,8 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     const Vec3d C = ms.camera.position();
     Sums all, key, between;
     std::vector<double> trunk_deg;
-    json keyframe_trunk = json::array(), keyframe_rr = json::array();
+    json keyframe_trunk = json::array(), keyframe_rr = json::array(), keyframe_root = json::array(),
+         keyframe_root_farther = json::array();
     int trunk_flips = 0, planar_flips = 0, missing = 0;
     double bone_truth[9] = {0}, bone_fit[9] = {0};
     double trunk_truth[kTrunkSpans] = {0}, trunk_fit[kTrunkSpans] = {0};
@@ -171,6 +172,8 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
             trunk_deg.push_back(trunkRotationDeg(p, t));
             keyframe_trunk.push_back(trunk_deg.back());
             keyframe_rr.push_back(rr * 1000);
+            keyframe_root.push_back(norm(root_err) * 1000);
+            keyframe_root_farther.push_back(root_err.dot(sight) * 1000);
             if (trunk_deg.back() > 30)
                 ++trunk_flips;
             if (trunkPlanarFlip(p, t, normalize(t[FEATURE_PELVIS] - C)))
@@ -252,6 +255,8 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     // Each scored key-frame in frame order: where along the clip the errors are.
     j["keyframe_trunk_rotation_error_deg"] = keyframe_trunk;
     j["keyframe_rr_mm"] = keyframe_rr;
+    j["keyframe_root_mm"] = keyframe_root;  // the pelvis's absolute error
+    j["keyframe_root_farther_mm"] = keyframe_root_farther;  // its signed part along the line of sight (+: too far)
     j["reprojection_px_mean"] = reproj_n ? json(reproj / reproj_n) : json();
     j["failed_keyframes"] = player.failed_keyframes;
     j["unscored_frames"] = missing;
