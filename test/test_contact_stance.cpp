@@ -23,10 +23,10 @@ struct Stance
     ScenePlayerKeyframe kf;
     std::vector<Vec3d> ankles;
 
-    explicit Stance(double pelvis_height, double spread = 0.0)
+    explicit Stance(double pelvis_height, double spread = 0.0, Vec2d floor_at = Vec2d(3.0, 2.0))
     {
         truth.world_R_pelvis = Matx33d::eye();
-        truth.world_t_pelvis = Vec3d(3.0, 2.0, pelvis_height);
+        truth.world_t_pelvis = Vec3d(floor_at[0], floor_at[1], pelvis_height);
         camera = sportpose_test::lookAtCamera(6000, Point2d(960, 540), Vec3d(-30, -25, 12), truth.world_t_pelvis);
         kf.keypoints.assign(FEATURE_COUNT, Point2d());
         kf.marked.assign(FEATURE_COUNT, 0);
@@ -122,4 +122,83 @@ TEST(Sportpose_ContactStance, theLeastMoveThatLetsEveryLegReachItsAnkle)
     TrunkFit t = st.truth;
     sportpose::detail::reachContacts(st.kf, st.camera, st.body, st.rest, t);
     EXPECT_EQ(t.world_t_pelvis, st.truth.world_t_pelvis);
+}
+
+// The horizontal distance of the hips from the camera, their mean.
+static double hipsDistance(const Stance& st, const TrunkFit& t)
+{
+    const Vec3d eye = st.camera.position();
+    double sum = 0;
+    for (int hip : {FEATURE_L_HIP, FEATURE_R_HIP})
+    {
+        const Vec3d h = st.hipOf(t, hip) - eye;
+        sum += 0.5 * std::hypot(h[0], h[1]);
+    }
+    return sum;
+}
+
+TEST(Sportpose_ContactStance, aKeyframeInTheAirStandsWhereItsNeighboursOnTheFloorDo)
+{
+    // A player running towards the camera, 0.8 m per key-frame; the key-frames at frames 5 and 20 have their
+    // contacts, those at 0, 10, 15 and 25 are in the air (their ankles marked, not on the floor). Given out of
+    // time order.
+    const std::vector<int> frames = {10, 0, 25, 15, 5, 20};
+    std::vector<Stance> stances;
+    ScenePlayer player;
+    std::vector<PinholeCamera> cameras;
+    for (int frame : frames)
+    {
+        const double along = 0.8 * frame / 5.0;
+        stances.emplace_back(0.95, 0.0, Vec2d(3.0 - 0.77 * along, 2.0 - 0.64 * along));
+        ScenePlayerKeyframe kf = stances.back().kf;
+        kf.frame = frame;
+        if (frame != 5 && frame != 20)
+            kf.contacts.assign(FEATURE_COUNT, 0);
+        player.keyframes.push_back(kf);
+        cameras.push_back(stances.back().camera);
+    }
+    const BodyDimensions& body = stances[0].body;
+    const std::vector<double> stand = sportpose::detail::standDistances(player, cameras, body);
+    ASSERT_EQ(stand.size(), frames.size());
+    const double at5 = sportpose::detail::contactDistance(player.keyframes[4], cameras[4], body);
+    const double at20 = sportpose::detail::contactDistance(player.keyframes[5], cameras[5], body);
+    // The contacts' distance is the ankles' (right below the hips here).
+    EXPECT_NEAR(at5, hipsDistance(stances[4], stances[4].truth), 1e-6);
+    EXPECT_TRUE(std::isnan(stand[4]) && std::isnan(stand[5])) << "on its own contacts";
+    EXPECT_NEAR(stand[0], at5 + (at20 - at5) / 3, 1e-9) << "between: interpolated in time";
+    EXPECT_NEAR(stand[3], at5 + 2 * (at20 - at5) / 3, 1e-9) << "between: interpolated in time";
+    // Beyond the first and the last contact: on the line through the contacts (the run's speed carried on).
+    EXPECT_NEAR(stand[1], at5 - (at20 - at5) / 3, 1e-9) << "before the first contact";
+    EXPECT_NEAR(stand[2], at20 + (at20 - at5) / 3, 1e-9) << "after the last contact";
+    // The hips' true distance there: within the few centimetres the hips' offset and the camera's angle bend it.
+    EXPECT_NEAR(stand[1], hipsDistance(stances[1], stances[1].truth), 0.05);
+    EXPECT_NEAR(stand[2], hipsDistance(stances[2], stances[2].truth), 0.05);
+    EXPECT_TRUE(std::isnan(sportpose::detail::contactDistance(player.keyframes[1], cameras[1], body)));
+
+    // A trunk in the air placed metres off by its size stands back at that distance, moved along its line of sight.
+    for (double scale : {1.15, 0.85})
+    {
+        const Stance& st = stances[0];
+        TrunkFit t = st.moved(scale);
+        const Point2d before = st.camera.project(t.world_t_pelvis);
+        sportpose::detail::standAtDistance(st.camera, st.rest, stand[0], t);
+        // (The pelvis is scaled about the camera, the hips keep their offset from it: within a millimetre.)
+        EXPECT_NEAR(hipsDistance(st, t), stand[0], 1e-3) << "scale " << scale;
+        EXPECT_LT(norm(st.camera.project(t.world_t_pelvis) - before), 1e-6) << "scale " << scale;
+        EXPECT_LT(norm(t.world_t_pelvis - st.truth.world_t_pelvis), 0.05) << "scale " << scale;
+    }
+
+    // With one contact, its distance is held on both sides.
+    ScenePlayer one = player;
+    one.keyframes[5].contacts.assign(FEATURE_COUNT, 0);
+    const std::vector<double> held = sportpose::detail::standDistances(one, cameras, body);
+    EXPECT_NEAR(held[1], at5, 1e-9);
+    EXPECT_NEAR(held[2], at5, 1e-9);
+    EXPECT_NEAR(held[5], at5, 1e-9);
+
+    // Without a contact anywhere, nothing to go by.
+    for (ScenePlayerKeyframe& kf : player.keyframes)
+        kf.contacts.assign(FEATURE_COUNT, 0);
+    for (double d : sportpose::detail::standDistances(player, cameras, body))
+        EXPECT_TRUE(std::isnan(d));
 }

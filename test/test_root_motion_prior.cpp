@@ -43,6 +43,26 @@ SyntheticPlayer makeClip(std::mt19937& rng, const BodyDimensions& body, const st
     return c;
 }
 
+// Five key-frames 0.2 s apart of a player of 1.65-1.9 m running at 3 m/s in a random direction, each pose's lower
+// ankle 1 cm above its sole height (a contact on the ground) and then raised by `lifts`; 2 px of noise, hints
+// beyond 3 cm, contacts within 3 cm.
+SyntheticPlayer runningClip(std::mt19937& rng, const JointLimits& limits, const std::vector<double>& lifts)
+{
+    const BodyDimensions body(uniform(rng, 1.65, 1.9));
+    std::vector<BodyPose> poses;
+    for (int k = 0; k < 5; ++k)
+    {
+        BodyPose pose = rigidTrunkPose(body, limits, rng, 0.3, 5 * CV_PI / 180);
+        const std::vector<Vec3d> features = posingFeatures(body, pose);
+        const double ankle = std::min(features[FEATURE_L_ANKLE][2], features[FEATURE_R_ANKLE][2]);
+        pose.root_position = Vec3d(0, 0, pose.root_position[2] + body.ankle_height + 0.01 - ankle);
+        poses.push_back(pose);
+    }
+    const double heading = uniform(rng, -CV_PI, CV_PI);
+    return makeClip(rng, body, {0, 5, 10, 15, 20}, poses, lifts,
+                    3.0 * Vec3d(std::cos(heading), std::sin(heading), 0), 2.0, 0.03, 0.03);
+}
+
 }  // namespace
 
 TEST(Sportpose_PlayerFitter, rootMotionPriorLeavesASteadyMotionAlone)
@@ -101,20 +121,7 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorHoldsAJumpInLine)
     const int n = 4;
     for (int trial = 0; trial < n; ++trial)
     {
-        const BodyDimensions body(uniform(rng, 1.65, 1.9));
-        std::vector<BodyPose> poses;
-        for (int k = 0; k < 5; ++k)
-        {
-            // Its lower ankle 1 cm above its sole height (a contact on the ground); makeClip lifts it into the air.
-            BodyPose pose = rigidTrunkPose(body, limits, rng, 0.3, 5 * CV_PI / 180);
-            const std::vector<Vec3d> features = posingFeatures(body, pose);
-            const double ankle = std::min(features[FEATURE_L_ANKLE][2], features[FEATURE_R_ANKLE][2]);
-            pose.root_position = Vec3d(0, 0, pose.root_position[2] + body.ankle_height + 0.01 - ankle);
-            poses.push_back(pose);
-        }
-        const double heading = uniform(rng, -CV_PI, CV_PI);
-        const SyntheticPlayer c = makeClip(rng, body, {0, 5, 10, 15, 20}, poses, lifts,
-                                3.0 * Vec3d(std::cos(heading), std::sin(heading), 0), 2.0, 0.03, 0.03);
+        const SyntheticPlayer c = runningClip(rng, limits, lifts);
         for (const Ptr<PlayerFitter>& fitter : {fit_with, fit_without})
         {
             const PlayerFit fit = fitter->fit(c.player, c.cameras);
@@ -133,3 +140,36 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorHoldsAJumpInLine)
     EXPECT_LT(error_with, 0.25);
 }
 
+TEST(Sportpose_PlayerFitter, aKeyframeInTheAirStartsWhereItsNeighboursOnTheFloorStand)
+{
+    // Five key-frames 0.2 s apart of a player running at 3 m/s, the first 0.3 m in the air (a landing): the root
+    // motion prior ties it to its neighbours only at its one side, and its apparent size alone placed it metres
+    // off, where the refinement kept it with its trunk turned to fit (eval-mocap, Bandai run 2, seed 4: 6.2 m
+    // short, 74 degrees off). It starts on the line of the distances its neighbours stand at on their contacts
+    // (detail::standDistances()), and the repair of a trunk spike, which refines it alone, holds its root near
+    // where the whole sequence put it: before either, 1.6 m off on average and 6.2 m at worst; with the start
+    // alone 1.5 and 5.7 m (the repair slid it metres nearer); with both 57 mm and 115 mm.
+    // An accuracy figure: the Release suite only.
+    if (!longTests())
+        GTEST_SKIP() << "an accuracy figure; set SPORTPOSE_LONG_TESTS=1 to run it";
+    std::mt19937 rng(63);
+    const JointLimits limits;
+    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const std::vector<double> lifts = {0.3, 0, 0, 0, 0};
+    const int n = 4;
+    double error = 0, worst = 0;
+    for (int trial = 0; trial < n; ++trial)
+    {
+        const SyntheticPlayer c = runningClip(rng, limits, lifts);
+        ASSERT_FALSE(c.player.keyframes[0].contacts[FEATURE_L_ANKLE] || c.player.keyframes[0].contacts[FEATURE_R_ANKLE]);
+        const PlayerFit fit = fitter->fit(c.player, c.cameras);
+        ASSERT_TRUE(fit.keyframes[0].ok) << fit.keyframes[0].failure;
+        const Vec3d truth = posingFeatures(c.body, c.poses[0])[FEATURE_PELVIS];
+        const double e = norm(fit.keyframes[0].features[FEATURE_PELVIS] - truth);
+        error += e / n;
+        worst = std::max(worst, e);
+    }
+    std::cout << "[ landing ] the first key-frame's pelvis off by " << 1000 * error << " mm on average, at worst "
+              << 1000 * worst << std::endl;
+    EXPECT_LT(worst, 0.3);
+}

@@ -4,6 +4,9 @@
 #include "contact_stance.hpp"
 #include "limb_rays.hpp"
 
+#include <algorithm>
+#include <utility>
+
 namespace cv {
 namespace sportpose {
 namespace detail {
@@ -35,6 +38,37 @@ std::vector<ContactLeg> contactLegs(const ScenePlayerKeyframe& kf, const Pinhole
 
 }  // namespace
 
+namespace {
+
+// How many key-frames with a contact, the nearest in time, a key-frame in the air beyond the first or the last
+// contact is extrapolated from: with one (the distance held) a player running at 3 m/s towards the camera started
+// a first key-frame in the air 0.5 m off, with three 0.12 m at worst (test_root_motion_prior.cpp, 4 trials), and
+// with two the stance feet's stride, each ahead or behind the hips, is doubled.
+const size_t kEndFit = 3;
+
+// The mean horizontal distance from the camera of the trunk's hips (rest: restPelvisFrameFeatures(body)).
+double hipsDistance(const Vec3d& eye, const std::vector<Vec3d>& rest, const TrunkFit& trunk)
+{
+    double sum = 0;
+    for (int hip : {FEATURE_L_HIP, FEATURE_R_HIP})
+    {
+        const Vec3d h = trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis - eye;
+        sum += 0.5 * std::hypot(h[0], h[1]);
+    }
+    return sum;
+}
+
+// The trunk's position scaled about the camera centre by target / current, within a factor 2 either way.
+void scaleAboutCamera(const Vec3d& eye, double current, double target, TrunkFit& trunk)
+{
+    if (!(current > 0) || !(target > 0))
+        return;  // a camera right above the hips
+    const double scale = std::min(std::max(target / current, 0.5), 2.0);
+    trunk.world_t_pelvis = eye + scale * (trunk.world_t_pelvis - eye);
+}
+
+}  // namespace
+
 void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
                        const std::vector<Vec3d>& rest, TrunkFit& trunk)
 {
@@ -46,10 +80,87 @@ void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camer
         hips += std::hypot(h[0], h[1]);
         ankles += std::hypot(a[0], a[1]);
     }
-    if (!(hips > 0) || !(ankles > 0))
-        return;  // no contact, or a camera right above the hips
-    const double scale = std::min(std::max(ankles / hips, 0.5), 2.0);
-    trunk.world_t_pelvis = eye + scale * (trunk.world_t_pelvis - eye);
+    scaleAboutCamera(eye, hips, ankles, trunk);  // (no contact: both 0, nothing moves)
+}
+
+double contactDistance(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body)
+{
+    const Vec3d eye = camera.position();
+    double sum = 0;
+    int n = 0;
+    for (int ankle : {FEATURE_L_ANKLE, FEATURE_R_ANKLE})
+    {
+        Vec3d on_floor;
+        if (kf.marked[ankle] && kf.contacts[ankle] &&
+            rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+        {
+            sum += std::hypot(on_floor[0] - eye[0], on_floor[1] - eye[1]);
+            ++n;
+        }
+    }
+    return n ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<double> standDistances(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                   const BodyDimensions& body)
+{
+    CV_Assert(cameras.size() == player.keyframes.size());
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    const size_t n = player.keyframes.size();
+    std::vector<double> own(n, none), out(n, none);
+    for (size_t k = 0; k < n; ++k)
+        own[k] = contactDistance(player.keyframes[k], cameras[k], body);
+    for (size_t k = 0; k < n; ++k)
+    {
+        if (std::isfinite(own[k]))
+            continue;  // stood on its own contacts
+        // The nearest key-frames in time on either side with a contact (the key-frames need not be in order).
+        const int frame = player.keyframes[k].frame;
+        int before = -1, after = -1;
+        for (size_t j = 0; j < n; ++j)
+        {
+            if (!std::isfinite(own[j]))
+                continue;
+            const int f = player.keyframes[j].frame;
+            if (f < frame && (before < 0 || f > player.keyframes[before].frame))
+                before = (int)j;
+            if (f > frame && (after < 0 || f < player.keyframes[after].frame))
+                after = (int)j;
+        }
+        if (before >= 0 && after >= 0)
+        {
+            const double f0 = player.keyframes[before].frame, f1 = player.keyframes[after].frame;
+            const double t = (frame - f0) / (f1 - f0);
+            out[k] = (1 - t) * own[before] + t * own[after];
+        }
+        else if (before >= 0 || after >= 0)
+        {
+            // Beyond the first or last contact: extrapolated by a line fitted over the nearest key-frames with a
+            // contact (kEndFit, all on that side), which averages out where each stance foot lies.
+            std::vector<std::pair<int, size_t> > side;
+            for (size_t j = 0; j < n; ++j)
+                if (std::isfinite(own[j]))
+                    side.push_back({std::abs(player.keyframes[j].frame - frame), j});
+            std::sort(side.begin(), side.end());
+            side.resize(std::min(side.size(), kEndFit));
+            double sum_t = 0, sum_d = 0, sum_tt = 0, sum_td = 0;  // t: frames from the key-frame
+            for (const auto& e : side)
+            {
+                const double t = player.keyframes[e.second].frame - frame, d = own[e.second];
+                sum_t += t, sum_d += d, sum_tt += t * t, sum_td += t * d;
+            }
+            const double m = (double)side.size(), det = m * sum_tt - sum_t * sum_t;
+            // The line's value at t = 0, or the one contact's distance held.
+            out[k] = det > 1e-9 ? (sum_d * sum_tt - sum_t * sum_td) / det : sum_d / m;
+        }
+    }
+    return out;
+}
+
+void standAtDistance(const PinholeCamera& camera, const std::vector<Vec3d>& rest, double distance, TrunkFit& trunk)
+{
+    const Vec3d eye = camera.position();
+    scaleAboutCamera(eye, hipsDistance(eye, rest, trunk), distance, trunk);
 }
 
 void reachContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,

@@ -30,6 +30,23 @@ restPelvisFrameFeatures(body). */
 void standOverContacts(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
                        const std::vector<Vec3d>& rest, TrunkFit& trunk);
 
+/** The mean horizontal distance from the camera of the points where the rays of the key-frame's ankles marked on
+the floor meet their sole height; NaN without such a contact. */
+double contactDistance(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body);
+
+/** For each key-frame of @p player without a floor contact, the horizontal distance from its camera (@p cameras,
+one per key-frame) at which its hips are expected: contactDistance() of the nearest key-frames in time with a
+contact, interpolated linearly in time, or beyond the first or the last contact extrapolated by a line fitted to
+the three nearest; NaN for a key-frame with a contact and where no key-frame has one. A key-frame in the air has nothing but its trunk's size to tell its depth, which
+under a telephoto lens is metres off (Bandai run 2, seed 4: the first key-frame 52 m away and then 37 m, between
+neighbours at 44 m), and the whole-body refinement does not undo a start that far: its trunk turns to fit there. */
+std::vector<double> standDistances(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                   const BodyDimensions& body);
+
+/** Moves the trunk along its line of sight (scales its position about the camera centre, by at most a factor 2)
+until its hips are, on average, @p distance (horizontal) from the camera. @p rest: restPelvisFrameFeatures(body). */
+void standAtDistance(const PinholeCamera& camera, const std::vector<Vec3d>& rest, double distance, TrunkFit& trunk);
+
 /** The least change of the trunk's distance from the camera (a scaling of its position about the camera centre)
 that lets every leg with an ankle on the floor reach it. Under a telephoto lens the trunk's size tells its depth
 only to a few metres; the contacts are absolute. @p rest: restPelvisFrameFeatures(body). */

@@ -28,6 +28,12 @@ namespace sportpose {
 
 namespace {
 
+// metres: how far a key-frame refined alone after the whole-body refinement (a trunk spike's repair, the choice of
+// limb sides) may move its root from where that refinement put it. Alone, nothing but its size holds a key-frame
+// without a contact along its line of sight. The root's motion prior (5 m/s^2 at key-frames 0.2 s apart) holds a
+// key-frame's root within about 0.1 m of its neighbours' line in the middle of a sequence and 0.2 m at an end.
+const double kAloneRootSigma = 0.2;
+
 // The camera of each of the player's key-frames: the nearest camera key-frame's.
 std::vector<PinholeCamera> keyframeCamerasOf(const ScenePlayer& player, const KeyframeCameras& cameras)
 {
@@ -185,10 +191,13 @@ public:
 
     // One key-frame. With `fixed`, the trunk is refined from its stored pose and the roots are those stored;
     // otherwise everything is chosen afresh and written to `chosen`, the trunk refined from `trunk_branch` if given
-    // (another branch of its planar ambiguity). Never throws: a failure is reported in the result.
+    // (another branch of its planar ambiguity). A key-frame without a floor contact stands at @p stand_distance
+    // from the camera where that is finite (standDistances()). Never throws: a failure is reported in the
+    // result.
     PlayerKeyframeFit solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                     const BodyDimensions& body, const BodyPose& initial, const KeyframeChoices* fixed,
-                                    KeyframeChoices* chosen, const TrunkFit* trunk_branch = nullptr) const;
+                                    KeyframeChoices* chosen, const TrunkFit* trunk_branch = nullptr,
+                                    double stand_distance = std::numeric_limits<double>::quiet_NaN()) const;
 
     // The constrained IK on given targets, and the residuals of the marks.
     PlayerKeyframeFit finishKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
@@ -209,12 +218,24 @@ public:
                          std::vector<PlayerKeyframeFit>& fits, BodyDimensions& body, const StaturePrior& prior,
                          bool fit_body, double fps, const ScenePlayer* told, int max_iterations = 200) const;
 
+    // Where each key-frame without a contact starts from the camera (detail::standDistances()), NaN elsewhere.
+    // Only with the root's motion prior, whose assumption it shares: key-frames near in time are near in space
+    // (with it off, the key-frames are independent poses; a test of the rotation priors has them up to 20 m apart).
+    std::vector<double> standDistances(const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                                       const BodyDimensions& body) const
+    {
+        if (!(params_.root_acceleration_sigma > 0))
+            return std::vector<double>(player.keyframes.size(), std::numeric_limits<double>::quiet_NaN());
+        return detail::standDistances(player, cameras, body);
+    }
+
     // Key-frame @p kf refined alone by the whole-body refinement with @p body held (@p options: fit_body off), from
     // and into @p pose; returns the refinement's final cost. Throws as detail::refineWholeBody() does. @p told: the
     // key-frame as the user marked it where @p kf carries guesses (WholeBodyKeyframe::told).
     double refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body,
                         const detail::WholeBodyOptions& options, BodyPose& pose,
-                        const ScenePlayerKeyframe* told = nullptr) const;
+                        const ScenePlayerKeyframe* told = nullptr, double root_anchor_sigma = 0,
+                        const Vec3d& root_anchor = Vec3d()) const;
 
     // A pose as the whole-body refinement left it (feet above the floor as they will be levelled) made final in @p f:
     // the feet levelled within the ankles' limits, the limbs of a foot that still dips re-solved, the marks scored.
@@ -283,6 +304,10 @@ private:
     double searchStature(const ScenePlayer& player, const KeyframeCameras& cameras, double prior) const
     {
         const double log_prior = std::log(prior);
+        // A key-frame in the air stands where its size says here, not where its neighbours do
+        // (standDistances()): at a held depth the table's body of each stature makes its pose's size vote on the
+        // scale, and a jump's tuck is no table pose (CMU 13_40, hints, seed 1: stature 1.66 -> 1.75 m, rr-MPJPE
+        // 36.7 -> 72.8 mm; 41 without it here; doc/accuracy.md, session 25).
         auto cost = [&](double log_stature) {
             const BodyDimensions body(std::exp(log_stature));
             double c = std::pow((log_stature - log_prior) / params_.stature_sigma, 2);
@@ -328,7 +353,7 @@ private:
 PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                                   const BodyDimensions& body, const BodyPose& initial,
                                                   const KeyframeChoices* fixed, KeyframeChoices* chosen,
-                                                  const TrunkFit* trunk_branch) const
+                                                  const TrunkFit* trunk_branch, double stand_distance) const
 {
     PlayerKeyframeFit out;
     out.frame = kf.frame;
@@ -341,6 +366,8 @@ PlayerKeyframeFit PlayerFitterImpl::solveKeyframe(const ScenePlayerKeyframe& kf,
                                : trunk_->fit(camera, kf.keypoints, kf.marked, body);
         // On a fixed branch too: its refinement puts the trunk back where its size alone says.
         detail::standOverContacts(kf, camera, body, rest, trunk);
+        if (std::isfinite(stand_distance))
+            detail::standAtDistance(camera, rest, stand_distance, trunk);
         if (!fixed && params_.adjust_on_rays)
             detail::reachContacts(kf, camera, body, rest, trunk);
         if (chosen)
@@ -664,13 +691,16 @@ detail::WholeBodyOptions PlayerFitterImpl::wholeBodyOptions(const StaturePrior& 
 
 double PlayerFitterImpl::refinedAlone(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                       const BodyDimensions& body, const detail::WholeBodyOptions& options,
-                                      BodyPose& pose, const ScenePlayerKeyframe* told) const
+                                      BodyPose& pose, const ScenePlayerKeyframe* told, double root_anchor_sigma,
+                                      const Vec3d& root_anchor) const
 {
     std::vector<detail::WholeBodyKeyframe> alone(1);
     alone[0].marks = &kf;
     alone[0].told = told;
     alone[0].camera = camera;
     alone[0].pose = pose;
+    alone[0].root_anchor_sigma = root_anchor_sigma;
+    alone[0].root_anchor = root_anchor;
     BodyDimensions held = body;
     const double cost = detail::refineWholeBody(alone, held, limits_, options).final_cost;
     pose = alone[0].pose;
@@ -824,10 +854,11 @@ class BodyFitCallback CV_FINAL : public LMSolver::Callback
 {
 public:
     BodyFitCallback(const PlayerFitterImpl& fitter, const PlayerFitter::Params& params, const ScenePlayer& player,
-                    const std::vector<int>& keyframes, const std::vector<PinholeCamera>& cameras,
-                    const std::vector<KeyframeChoices>& choices, const std::vector<BodyPose>& poses)
-        : fitter_(fitter), params_(params), player_(player), keyframes_(keyframes), cameras_(cameras),
-          choices_(choices), poses_(poses)
+                    const std::vector<int>& keyframes, const std::vector<PinholeCamera>& all_cameras,
+                    const std::vector<PinholeCamera>& cameras, const std::vector<KeyframeChoices>& choices,
+                    const std::vector<BodyPose>& poses)
+        : fitter_(fitter), params_(params), player_(player), keyframes_(keyframes), all_cameras_(all_cameras),
+          cameras_(cameras), choices_(choices), poses_(poses)
     {
         const StaturePrior prior = fitter.staturePrior(player);
         log_stature_prior_ = std::log(prior.stature);
@@ -865,11 +896,12 @@ public:
             return false;
         }
         int row = 0;
+        const std::vector<double> stand = fitter_.standDistances(player_, all_cameras_, body);
         for (size_t i = 0; i < keyframes_.size(); ++i)
         {
             const ScenePlayerKeyframe& kf = player_.keyframes[keyframes_[i]];
-            const PlayerKeyframeFit fit =
-                fitter_.solveKeyframe(kf, cameras_[i], body, poses_[i], &choices_[i], nullptr);
+            const PlayerKeyframeFit fit = fitter_.solveKeyframe(kf, cameras_[i], body, poses_[i], &choices_[i],
+                                                                nullptr, nullptr, stand[keyframes_[i]]);
             if (!fit.ok)
                 return false;
             for (int f = 0; f < FEATURE_COUNT; ++f)
@@ -922,7 +954,8 @@ private:
     PlayerFitter::Params params_;
     const ScenePlayer& player_;
     const std::vector<int>& keyframes_;
-    const std::vector<PinholeCamera>& cameras_;
+    const std::vector<PinholeCamera>& all_cameras_;  // of every key-frame of the player
+    const std::vector<PinholeCamera>& cameras_;      // of the solvable ones (keyframes_)
     const std::vector<KeyframeChoices>& choices_;
     const std::vector<BodyPose>& poses_;
     detail::BodyParameters shape_;
@@ -938,6 +971,7 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
 {
     if (!params_.refine_whole_body || !params_.choose_trunk_by_body)
         return;
+    const std::vector<double> stand = standDistances(player, cameras, body);
     // Enough iterations for a single key-frame's refinement to settle (with 15 the two branches' costs still
     // differ by the start more than by the branch), and a margin (in the cost's units, half a chi-square) that
     // another branch must win by: under weak perspective the whole body has a mirror image too, and where both
@@ -979,7 +1013,7 @@ void PlayerFitterImpl::chooseTrunkBranches(const ScenePlayer& player, const std:
             KeyframeChoices chosen = choices[k];
             const PlayerKeyframeFit f =
                 c == 0 ? fits[k]
-                       : solveKeyframe(kf, cameras[k], body, fits[k].pose, nullptr, &chosen, &candidates[c]);
+                       : solveKeyframe(kf, cameras[k], body, fits[k].pose, nullptr, &chosen, &candidates[c], stand[k]);
             if (!f.ok)
                 continue;
             double cost = std::numeric_limits<double>::infinity();
@@ -1011,6 +1045,7 @@ void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std:
 {
     if (!(params_.root_smoothness > 0))
         return;
+    const std::vector<double> stand = standDistances(player, cameras, body);
     std::vector<size_t> order;
     for (size_t k = 0; k < fits.size(); ++k)
         if (fits[k].ok)
@@ -1045,7 +1080,8 @@ void PlayerFitterImpl::chooseRootsOverTime(const ScenePlayer& player, const std:
         if (!changed[k])
             continue;
         const KeyframeChoices fixed = choices[k];
-        PlayerKeyframeFit f = solveKeyframe(player.keyframes[k], cameras[k], body, fits[k].pose, &fixed, &choices[k]);
+        PlayerKeyframeFit f =
+            solveKeyframe(player.keyframes[k], cameras[k], body, fits[k].pose, &fixed, &choices[k], nullptr, stand[k]);
         choices[k].placements = fixed.placements;
         if (f.ok)
             fits[k] = f;
@@ -1059,6 +1095,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
 {
     if (!params_.refine_whole_body || !(params_.trunk_spike_deg > 0))
         return;
+    const std::vector<double> stand = standDistances(player, cameras, out.body);
     std::vector<size_t> order;
     for (size_t k = 0; k < out.keyframes.size(); ++k)
         if (out.keyframes[k].ok)
@@ -1105,8 +1142,13 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
         const size_t k = order[spike.at];
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         const double sigma = spike.prior_scale * params_.trunk_spike_sigma;
+        // Refined alone, a key-frame without a contact is free to slide along its line of sight, where its size
+        // alone holds it (a first key-frame in the air, a synthetic landing: 7 m nearer, its trunk turned to fit
+        // there): its root is held near where the whole-body refinement, with the root's motion prior, put it.
+        const Vec3d refined_root = out.keyframes[k].pose.root_position;
         auto total = [&](BodyPose& pose) {
-            const double cost = refinedAlone(kf, cameras[k], body, alone_options, pose);
+            const double cost =
+                refinedAlone(kf, cameras[k], body, alone_options, pose, nullptr, kAloneRootSigma, refined_root);
             return cost + detail::trunkSpikePrior(posingFeatures(body, pose), features[spike.before],
                                                   features[spike.after], spike.t, sigma);
         };
@@ -1143,7 +1185,7 @@ void PlayerFitterImpl::repairTrunkSpikes(const ScenePlayer& player, const std::v
             kf, cameras[k], body, starts.size(), own_cost,
             [&](size_t i, PlayerKeyframeFit& f) {
                 KeyframeChoices chosen;
-                f = solveKeyframe(kf, cameras[k], body, own, nullptr, &chosen, &starts[i]);
+                f = solveKeyframe(kf, cameras[k], body, own, nullptr, &chosen, &starts[i], stand[k]);
                 return f.ok;
             },
             total, floor_ik);
@@ -1202,8 +1244,14 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
         // An optional step: whatever fails in it leaves the key-frame as the refinement had it.
         try
         {
+            // Held near where the whole-body refinement put it, as a trunk spike's repair is.
+            const Vec3d refined_root = fit.pose.root_position;
+            auto alone = [&](BodyPose& pose) {
+                return refinedAlone(kf, camera, body, options, pose, told ? &said : nullptr, kAloneRootSigma,
+                                    refined_root);
+            };
             BodyPose own = fit.pose;
-            const double own_cost = refinedAlone(kf, camera, body, options, own, told ? &said : nullptr);
+            const double own_cost = alone(own);
             if (!ik)
                 ik = ConstrainedIKSkeleton::create(body, limits_);
             const PlayerKeyframeFit best = cheapestStart(
@@ -1214,8 +1262,7 @@ void PlayerFitterImpl::chooseLimbSides(const ScenePlayer& player, const std::vec
                     f.pose = ik->solve(starts[i], kf.marked, fit.pose);
                     return true;
                 },
-                [&](BodyPose& pose) { return refinedAlone(kf, camera, body, options, pose, told ? &said : nullptr); },
-                floor_ik);
+                alone, floor_ik);
             // Without a margin, a start that falls back into the own pose's minimum can end a rounding cheaper; it
             // would only swap the jointly refined pose for one refined alone. A winner must have turned a joint
             // (automatic mode, means of seeds 1-3: PA-MPJPE 60.3 mm against 60.4, rr-MPJPE 71.2 against 71.4;
@@ -1315,9 +1362,11 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
     std::vector<KeyframeChoices> choices(player.keyframes.size());
     std::vector<PlayerKeyframeFit> fits;
     BodyPose previous;
+    std::vector<double> stand = standDistances(player, kf_cameras, out.body);
     for (size_t k = 0; k < player.keyframes.size(); ++k)
     {
-        fits.push_back(solveKeyframe(player.keyframes[k], kf_cameras[k], out.body, previous, nullptr, &choices[k]));
+        fits.push_back(
+            solveKeyframe(player.keyframes[k], kf_cameras[k], out.body, previous, nullptr, &choices[k], nullptr, stand[k]));
         if (fits.back().ok)
             previous = fits.back().pose;
     }
@@ -1347,7 +1396,7 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
             lm_poses.push_back(fits[k].pose);
         }
         Ptr<BodyFitCallback> callback =
-            makePtr<BodyFitCallback>(*this, params_, player, solvable, lm_cameras, lm_choices, lm_poses);
+            makePtr<BodyFitCallback>(*this, params_, player, solvable, kf_cameras, lm_cameras, lm_choices, lm_poses);
         Mat param = callback->parametersOf(out.body);
         const Mat start = param.clone();
         const int iterations = LMSolver::create(callback, params_.max_body_iterations, 1e-6)->run(param);
@@ -1371,12 +1420,13 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
     // Final pass with the fitted body: the solvable key-frames keep the trunk branch and roots the body was
     // fitted with; the others are tried afresh.
     previous = BodyPose();
+    stand = standDistances(player, kf_cameras, out.body);
     for (size_t k = 0; k < player.keyframes.size(); ++k)
     {
         const bool was_solved = fits[k].ok;
         PlayerKeyframeFit f = solveKeyframe(player.keyframes[k], kf_cameras[k], out.body,
                                             was_solved ? fits[k].pose : previous, was_solved ? &choices[k] : nullptr,
-                                            nullptr);
+                                            nullptr, nullptr, stand[k]);
         if (f.ok)
             previous = f.pose;
         else

@@ -414,12 +414,22 @@ std::vector<AccelerationTerm> accelerationTerms(const std::vector<WholeBodyKeyfr
 // WholeBodyOptions::root_acceleration_sigma: the root's acceleration at each key-frame between two others (the
 // second divided difference of the root positions over the key-frames' times) under a Gaussian. A linear residual:
 // its Gauss-Newton terms are exact.
+// WholeBodyKeyframe::root_anchor: the root held near a given point; linear as well.
 class RootMotionPrior
 {
 public:
     RootMotionPrior(const std::vector<WholeBodyKeyframe>& kfs, double fps, double sigma)
         : terms_(accelerationTerms(kfs, fps, sigma))
     {
+        for (size_t k = 0; k < kfs.size(); ++k)
+            if (kfs[k].root_anchor_sigma > 0)
+            {
+                CV_Assert(std::isfinite(kfs[k].root_anchor[0]) && std::isfinite(kfs[k].root_anchor[1]) &&
+                          std::isfinite(kfs[k].root_anchor[2]));
+                anchors_.push_back({(int)k, 1 / kfs[k].root_anchor_sigma,
+                                    Eigen::Vector3d(kfs[k].root_anchor[0], kfs[k].root_anchor[1],
+                                                    kfs[k].root_anchor[2])});
+            }
     }
 
     double squaredNorm(const State& s) const
@@ -427,6 +437,8 @@ public:
         double c = 0;
         for (const AccelerationTerm& t : terms_)
             c += residual(s, t).squaredNorm();
+        for (const Anchor& a : anchors_)
+            c += residual(s, a).squaredNorm();
         return c;
     }
 
@@ -443,6 +455,11 @@ public:
                     S.addKeyframes(t.k[a], t.k[b], t.c[a] * t.c[b] * Eigen::MatrixXd::Identity(3, 3));
             }
         }
+        for (const Anchor& a : anchors_)
+        {
+            S.gradient().segment(S.at(a.k), 3) += a.c * residual(s, a);
+            S.addKeyframes(a.k, a.k, a.c * a.c * Eigen::MatrixXd::Identity(3, 3));
+        }
     }
 
 private:
@@ -454,7 +471,20 @@ private:
         return r;
     }
 
+    struct Anchor
+    {
+        int k;
+        double c;  // 1 / spread
+        Eigen::Vector3d at;
+    };
+
+    static Eigen::Vector3d residual(const State& s, const Anchor& a)
+    {
+        return a.c * (s.x[a.k].head<3>() - a.at);
+    }
+
     std::vector<AccelerationTerm> terms_;
+    std::vector<Anchor> anchors_;
 };
 
 class Problem

@@ -25,6 +25,10 @@ struct WholeBodyKeyframe
     const ScenePlayerKeyframe* told = nullptr;
     PinholeCamera camera;                        //!< the key-frame's camera
     BodyPose pose;                               //!< in: the start; out: the refined pose (feasible)
+    /** Where the root is held, under an isotropic Gaussian of this spread in metres (0: not held): what a
+    refinement of the whole sequence, which a key-frame refined alone does not see, has placed it by. */
+    double root_anchor_sigma = 0;
+    Vec3d root_anchor;                           //!< see root_anchor_sigma
 };
 
 //! Options (the PlayerFitter::Params meaning).

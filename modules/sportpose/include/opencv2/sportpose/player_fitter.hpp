@@ -232,7 +232,8 @@ public:
         1 / sqrt(spacing), larger for closer key-frames and smaller for farther ones, as the mean of a white-noise
         acceleration over that time does (a footstrike's acceleration is real over 0.04 s, gone over 0.2 s).
         Under a telephoto lens a key-frame without a floor contact (a jump, a stride) is placed along the line
-        of sight by the apparent size alone, and that is weak: 1 % of size is 40 cm at 40 m. The prior ties it to
+        of sight by the apparent size alone, and that is weak: 1 % of size is 40 cm at 40 m. (fit() starts it as
+        far from the camera as its neighbours' contacts say: doc/multibody_fit.md.) The prior ties it to
         its neighbours: on the motion-capture evaluation the absolute pelvis error went from 289 to 98 mm and the
         rr-MPJPE from 77.2 to 76.0 mm (means of three seeds; doc/accuracy.md, session 8). A steady motion costs
         nothing, however unevenly the key-frames are spaced; a jump's 9.8 m/s^2 costs two sigmas. 0 turns it off. */
