@@ -366,6 +366,10 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
         params.pose_prior = variant == 2 ? misleads : knows;
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
         params.choose_limb_sides = false;  // the term is what is tested
+        // And without the root's motion prior, and with it the start of key-frames in the air that shares its
+        // assumption (session 25): with them the term's gain was 65.2 -> 64.2 mm, the start having taken the
+        // limbs most of the way already (82.6 -> 60.9 before session 25); without them 99.3 -> 69.1.
+        params.root_acceleration_sigma = 0;
         const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
