@@ -20,17 +20,23 @@ struct ContactLeg
     Vec3d hip, ankle;
 };
 
+// Where the ray of @p ankle meets its sole height, if the ankle is marked on the floor and its ray meets it.
+bool ankleOnFloor(const ScenePlayerKeyframe& kf, const PinholeCamera& camera, const BodyDimensions& body, int ankle,
+                  Vec3d& on_floor)
+{
+    return kf.marked[ankle] && kf.contacts[ankle] &&
+           rayAtHeight(camera.position(), camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor);
+}
+
 std::vector<ContactLeg> contactLegs(const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                     const BodyDimensions& body, const std::vector<Vec3d>& rest, const TrunkFit& trunk)
 {
-    const Vec3d eye = camera.position();
     std::vector<ContactLeg> legs;
     for (int side = 0; side < 2; ++side)
     {
         const int ankle = side ? FEATURE_R_ANKLE : FEATURE_L_ANKLE, hip = side ? FEATURE_R_HIP : FEATURE_L_HIP;
         Vec3d on_floor;
-        if (kf.marked[ankle] && kf.contacts[ankle] &&
-            rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+        if (ankleOnFloor(kf, camera, body, ankle, on_floor))
             legs.push_back({trunk.world_R_pelvis * rest[hip] + trunk.world_t_pelvis, on_floor});
     }
     return legs;
@@ -91,8 +97,7 @@ double contactDistance(const ScenePlayerKeyframe& kf, const PinholeCamera& camer
     for (int ankle : {FEATURE_L_ANKLE, FEATURE_R_ANKLE})
     {
         Vec3d on_floor;
-        if (kf.marked[ankle] && kf.contacts[ankle] &&
-            rayAtHeight(eye, camera.rayDirection(kf.keypoints[ankle]), body.ankle_height, on_floor))
+        if (ankleOnFloor(kf, camera, body, ankle, on_floor))
         {
             sum += std::hypot(on_floor[0] - eye[0], on_floor[1] - eye[1]);
             ++n;
