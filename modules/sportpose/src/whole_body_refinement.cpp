@@ -414,22 +414,12 @@ std::vector<AccelerationTerm> accelerationTerms(const std::vector<WholeBodyKeyfr
 // WholeBodyOptions::root_acceleration_sigma: the root's acceleration at each key-frame between two others (the
 // second divided difference of the root positions over the key-frames' times) under a Gaussian. A linear residual:
 // its Gauss-Newton terms are exact.
-// WholeBodyKeyframe::root_anchor: the root held near a given point; linear as well.
 class RootMotionPrior
 {
 public:
     RootMotionPrior(const std::vector<WholeBodyKeyframe>& kfs, double fps, double sigma)
         : terms_(accelerationTerms(kfs, fps, sigma))
     {
-        for (size_t k = 0; k < kfs.size(); ++k)
-            if (kfs[k].root_anchor_sigma > 0)
-            {
-                CV_Assert(std::isfinite(kfs[k].root_anchor[0]) && std::isfinite(kfs[k].root_anchor[1]) &&
-                          std::isfinite(kfs[k].root_anchor[2]));
-                anchors_.push_back({(int)k, 1 / kfs[k].root_anchor_sigma,
-                                    Eigen::Vector3d(kfs[k].root_anchor[0], kfs[k].root_anchor[1],
-                                                    kfs[k].root_anchor[2])});
-            }
     }
 
     double squaredNorm(const State& s) const
@@ -437,8 +427,6 @@ public:
         double c = 0;
         for (const AccelerationTerm& t : terms_)
             c += residual(s, t).squaredNorm();
-        for (const Anchor& a : anchors_)
-            c += residual(s, a).squaredNorm();
         return c;
     }
 
@@ -455,11 +443,6 @@ public:
                     S.addKeyframes(t.k[a], t.k[b], t.c[a] * t.c[b] * Eigen::MatrixXd::Identity(3, 3));
             }
         }
-        for (const Anchor& a : anchors_)
-        {
-            S.gradient().segment(S.at(a.k), 3) += a.c * residual(s, a);
-            S.addKeyframes(a.k, a.k, a.c * a.c * Eigen::MatrixXd::Identity(3, 3));
-        }
     }
 
 private:
@@ -471,6 +454,44 @@ private:
         return r;
     }
 
+    std::vector<AccelerationTerm> terms_;
+};
+
+// WholeBodyKeyframe::root_anchor: each held key-frame's root near a given point, under an isotropic Gaussian.
+// Linear too, and it touches only its own key-frame's root position.
+class RootAnchors
+{
+public:
+    explicit RootAnchors(const std::vector<WholeBodyKeyframe>& kfs)
+    {
+        for (size_t k = 0; k < kfs.size(); ++k)
+            if (kfs[k].root_anchor_sigma > 0)
+            {
+                const Vec3d& at = kfs[k].root_anchor;
+                CV_Assert(std::isfinite(at[0]) && std::isfinite(at[1]) && std::isfinite(at[2]));
+                anchors_.push_back({(int)k, 1 / kfs[k].root_anchor_sigma, Eigen::Vector3d(at[0], at[1], at[2])});
+            }
+    }
+
+    double squaredNorm(const State& s) const
+    {
+        double c = 0;
+        for (const Anchor& a : anchors_)
+            c += residual(s, a).squaredNorm();
+        return c;
+    }
+
+    // Adds J^T J and J^T r to the reduced system, as RootMotionPrior does.
+    void addNormalEquations(const State& s, ReducedSystem& S) const
+    {
+        for (const Anchor& a : anchors_)
+        {
+            S.gradient().segment(S.at(a.k), 3) += a.c * residual(s, a);
+            S.addKeyframes(a.k, a.k, a.c * a.c * Eigen::MatrixXd::Identity(3, 3));
+        }
+    }
+
+private:
     struct Anchor
     {
         int k;
@@ -483,7 +504,6 @@ private:
         return a.c * (s.x[a.k].head<3>() - a.at);
     }
 
-    std::vector<AccelerationTerm> terms_;
     std::vector<Anchor> anchors_;
 };
 
@@ -492,7 +512,7 @@ class Problem
 public:
     Problem(std::vector<WholeBodyKeyframe>& kfs, const BodyDimensions& body, const JointLimits& limits,
             const WholeBodyOptions& o)
-        : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma),
+        : kfs_(kfs), options_(o), fixed_body_(body), motion_(kfs, o.fps, o.root_acceleration_sigma), anchors_(kfs),
           trunk_terms_(accelerationTerms(kfs, o.fps, o.trunk_acceleration_sigma))
     {
         for (const WholeBodyKeyframe& kf : kfs)
@@ -585,6 +605,7 @@ public:
             c += r.squaredNorm();
         }
         c += motion_.squaredNorm(s);
+        c += anchors_.squaredNorm(s);
         if (!trunk_terms_.empty())
         {
             std::vector<Eigen::VectorXd> points;
@@ -713,6 +734,7 @@ public:
             g.segment(S.at(k), m) = L.g[k].head(m);
         }
         motion_.addNormalEquations(s, S);
+        anchors_.addNormalEquations(s, S);
         for (const AccelerationTerm& t : trunk_terms_)
         {
             // J = [J_body, c_a D_a for the term's three key-frames]: its normal equations block by block.
@@ -795,6 +817,7 @@ private:
     std::vector<KeyframeModel> models_;
     BodyPrior prior_;
     RootMotionPrior motion_;
+    RootAnchors anchors_;
     std::vector<AccelerationTerm> trunk_terms_;
     int stride_ = 3;
 };

@@ -56,7 +56,9 @@ public:
     /** @brief The cost of one limb's pose, nats, in [0, cap].
     @param end_feature the limb's end: FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE or FEATURE_R_ANKLE
     @param features FEATURE_COUNT positions; used are the pelvis, the shoulders, the hips and the limb's three
-           joints (e.g. the right shoulder, elbow and wrist) */
+           joints (e.g. the right shoulder, elbow and wrist)
+    @return the cost; 0 where the pose gives no direction to judge (coincident shoulders or hips, a trunk with no
+            height above the pelvis, or a limb segment of zero length), so that such a pose is never charged */
     virtual double limbCost(int end_feature, const std::vector<Vec3d>& features) const = 0;
 
     //! Gaussians in each mixture.
