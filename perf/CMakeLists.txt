@@ -5,3 +5,7 @@ add_executable(sportpose_perf ${sportpose_perf_sources})
 target_link_libraries(sportpose_perf PRIVATE opencv_sportpose benchmark::benchmark benchmark::benchmark_main
                                              Eigen3::Eigen PkgConfig::NLOPT)
 target_include_directories(sportpose_perf PRIVATE ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
+# The benchmark scenes' folder goes to perf_fit.cpp alone, so that the other files hit the compiler cache in a new
+# clone.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/perf_fit.cpp PROPERTIES COMPILE_DEFINITIONS
+  "SPORTPOSE_PERF_DATA_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/data\"")

@@ -7,6 +7,7 @@
 #include <opencv2/sportpose/player_fitter.hpp>
 
 #include "../test/synthetic_players.hpp"
+#include "perf_tuning.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;
@@ -58,14 +59,17 @@ PlayerFitter::Params params(bool refine, double root_acceleration_sigma = Player
     return p;
 }
 
+// `off`: a setting beyond Params turned off (0), or empty.
 void fitPlayer(benchmark::State& state, const PlayerFitter::Params& params, bool same_depth = false,
-               bool no_contacts = false)
+               bool no_contacts = false, const std::string& off = "")
 {
     Player p = makePlayer(6, 0.03, same_depth);
     if (no_contacts)
         for (ScenePlayerKeyframe& k : p.marks.keyframes)
             k.contacts.assign(FEATURE_COUNT, 0);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    if (!off.empty())
+        fitter = withTuning(fitter, off, 0);
     for (auto _ : state)
     {
         const PlayerFit fit = fitter->fit(p.marks, p.cameras);
@@ -106,16 +110,13 @@ void BM_PlayerFitter_Fit_6Keyframes(benchmark::State& state) { fitPlayer(state, 
 void BM_PlayerFitter_Fit_6Keyframes_NoMotionPrior(benchmark::State& state) { fitPlayer(state, params(true, 0)); }
 void BM_PlayerFitter_Fit_6Keyframes_NoTrunkMotionPrior(benchmark::State& state)
 {
-    PlayerFitter::Params p = params(true);
-    p.trunk_acceleration_sigma = 0;
-    fitPlayer(state, p);
+    fitPlayer(state, params(true), false, false, "trunk_acceleration_sigma");
 }
 void BM_PlayerFitter_Fit_6Keyframes_SequenceOnly(benchmark::State& state) { fitPlayer(state, params(false)); }
+// Each key-frame's trunk the most upright, not the whole body's choice.
 void BM_PlayerFitter_Fit_6Keyframes_NoTrunkChoice(benchmark::State& state)
 {
-    PlayerFitter::Params p = params(true);
-    p.choose_trunk_by_body = false;  // each key-frame's trunk the most upright, not the whole body's choice
-    fitPlayer(state, p);
+    fitPlayer(state, params(true), false, false, "choose_trunk_by_body");
 }
 // The same marks with every unhinted limb joint also marked at its parent's depth (the scene's same_depth).
 void BM_PlayerFitter_Fit_6Keyframes_SameDepth(benchmark::State& state) { fitPlayer(state, params(true), true); }

@@ -7,6 +7,7 @@
 #include <opencv2/sportpose/pose_prior.hpp>
 
 #include "../test/synthetic_players.hpp"
+#include "perf_tuning.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;
@@ -105,8 +106,7 @@ void fitPlayerWithPrior(benchmark::State& state, bool choose_limb_sides)
     cameras.cameras.push_back(kc);
     PlayerFitter::Params params;
     params.pose_prior = trainedPrior();
-    params.choose_limb_sides = choose_limb_sides;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    const Ptr<PlayerFitter> fitter = withTuning(PlayerFitter::create(params), "choose_limb_sides", choose_limb_sides);
     for (auto _ : state)
     {
         const PlayerFit fit = fitter->fit(player, cameras);

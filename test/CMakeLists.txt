@@ -4,15 +4,9 @@ find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-# Internal pieces without a public interface are compiled in with their tests (the library hides its symbols).
-add_executable(sportpose_test ${sportpose_test_sources}
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/contact_stance.cpp
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/limb_placement_path.cpp
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/limb_rays.cpp
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/limb_sides.cpp
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/player_guesses.cpp
-               ${PROJECT_SOURCE_DIR}/modules/sportpose/src/trunk_spikes.cpp)
-target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest::gtest_main Eigen3::Eigen
+# Built from the library's objects rather than linked to it: the tests reach the internal pieces it hides.
+add_executable(sportpose_test ${sportpose_test_sources})
+target_link_libraries(sportpose_test PRIVATE sportpose_objects GTest::gtest GTest::gtest_main Eigen3::Eigen
                                              PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)

@@ -11,6 +11,7 @@
 #include <opencv2/sportpose/scene.hpp>
 #include <opencv2/sportpose/skeleton.hpp>
 
+#include "fit/fit_tuning.hpp"
 #include "synthetic_views.hpp"
 
 namespace sportpose_test {
@@ -144,12 +145,25 @@ inline void markSameDepth(cv::sportpose::ScenePlayerKeyframe& k)
         k.same_depth[f] = depthHintParent(f) >= 0 && k.marked[f] && k.depth_hints[f] == 0;
 }
 
+//! Every setting of the player fit in one struct: the public Params and the fit's tuning (fit/fit_tuning.hpp).
+struct FitterSettings : cv::sportpose::PlayerFitter::Params, cv::sportpose::detail::FitTuning
+{
+};
+
+//! The fitter of @p settings.
+inline cv::Ptr<cv::sportpose::PlayerFitter> createFitter(const FitterSettings& settings = FitterSettings(),
+                                                         const cv::sportpose::JointLimits& limits =
+                                                             cv::sportpose::JointLimits())
+{
+    return cv::sportpose::detail::createPlayerFitter(settings, settings, limits);
+}
+
 //! The fitter's options for marks that are exact: the priors on the pose that bias them (the trunk upright, the
 //! hips' and shoulders' rotation near neutral) off, and no floor contacts guessed for a player marked without any
 //! (the synthetic players stand on their lowest point, toe or heel, not on their soles).
-inline cv::sportpose::PlayerFitter::Params exactMarksParams()
+inline FitterSettings exactMarksParams()
 {
-    cv::sportpose::PlayerFitter::Params p;
+    FitterSettings p;
     p.upright_sigma_deg = 0;
     p.hip_rotation_sigma_deg = 0;
     p.shoulder_rotation_sigma_deg = 0;

@@ -84,7 +84,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
 }
 
 /* Automatic mode on the same excerpt (no hints, no contacts): the solver takes each key-frame's lower ankle as
-on the floor (PlayerFitter::Params::infer_contacts), which pins the player's depth. Measured (session 16): pelvis
+on the floor (FitterSettings::infer_contacts), which pins the player's depth. Measured (session 16): pelvis
 183 mm off, rr-MPJPE 144.4 mm, PA 111.9 mm; without the guess (--no-inferred-contacts) 539, 197.8 and 129.1 mm.
 Release suite only: two fits of 5-8 s. */
 TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_depth)

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "contact_stance.hpp"
+#include "fit/contact_stance.hpp"
 #include "synthetic_views.hpp"
 
 using namespace cv;

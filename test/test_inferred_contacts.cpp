@@ -1,5 +1,5 @@
 // This file is part of sportpose. Tests of the floor contacts the fitter infers for a player marked without any
-// (PlayerFitter::Params::infer_contacts) on synthetic truth: players who stand on the floor, seen from far off.
+// (FitterSettings::infer_contacts) on synthetic truth: players who stand on the floor, seen from far off.
 #include <gtest/gtest.h>
 
 #include <iostream>
@@ -72,11 +72,11 @@ TEST(Sportpose_PlayerFitter, inferredContactsPinTheDepthOfAPlayerMarkedWithoutTh
     if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(81);
-    PlayerFitter::Params on;
+    FitterSettings on;
     ASSERT_TRUE(on.infer_contacts);  // the default
-    PlayerFitter::Params off = on;
+    FitterSettings off = on;
     off.infer_contacts = false;
-    const Ptr<PlayerFitter> with = PlayerFitter::create(on), without = PlayerFitter::create(off);
+    const Ptr<PlayerFitter> with = createFitter(on), without = createFitter(off);
     double error[2] = {0, 0};
     const int trials = 3;
     for (int trial = 0; trial < trials; ++trial)
@@ -100,12 +100,12 @@ TEST(Sportpose_PlayerFitter, markedContactsAreNotSecondGuessed)
     std::mt19937 rng(82);
     Standing st = standingPlayer(rng, 3);
     st.s.player.keyframes[1].contacts[FEATURE_L_ANKLE] = 1;
-    PlayerFitter::Params on, off;
+    FitterSettings on, off;
     on.refine_whole_body = off.refine_whole_body = false;
     on.fit_body = off.fit_body = false;
     off.infer_contacts = false;
-    const PlayerFit a = PlayerFitter::create(on)->fit(st.s.player, st.s.cameras);
-    const PlayerFit b = PlayerFitter::create(off)->fit(st.s.player, st.s.cameras);
+    const PlayerFit a = createFitter(on)->fit(st.s.player, st.s.cameras);
+    const PlayerFit b = createFitter(off)->fit(st.s.player, st.s.cameras);
     ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
     for (size_t k = 0; k < a.keyframes.size(); ++k)
         for (int f = 0; f < FEATURE_COUNT; ++f)

@@ -4,7 +4,7 @@
 #include <limits>
 #include <random>
 
-#include "limb_placement_path.hpp"
+#include "fit/limb_placement_path.hpp"
 
 using namespace cv;
 using namespace cv::sportpose::detail;

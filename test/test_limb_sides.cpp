@@ -1,11 +1,11 @@
 // This file is part of sportpose. Tests of the limbs' mirror images used as starts by the fitter's choice of limb
 // sides, and of what tells two fits' sides apart (detail::mirroredLimbTargets, detail::changesASide,
-// PlayerFitter::Params::choose_limb_sides).
+// FitterSettings::choose_limb_sides).
 #include <gtest/gtest.h>
 
 #include <random>
 
-#include "limb_sides.hpp"
+#include "fit/limb_sides.hpp"
 #include "opencv2/sportpose/body_model.hpp"
 
 using namespace cv;

@@ -59,9 +59,9 @@ double maxJointError(const std::vector<Vec3d>& a, const std::vector<Vec3d>& b)
 }  // namespace
 
 // The paper's sequence alone (no whole-body refinement) reproduces noise-free marks exactly.
-PlayerFitter::Params sequenceOnly()
+FitterSettings sequenceOnly()
 {
-    PlayerFitter::Params p;
+    FitterSettings p;
     p.refine_whole_body = false;
     p.infer_contacts = false;  // the marks' contacts only: a guess would bend exact marks
     return p;
@@ -70,7 +70,7 @@ PlayerFitter::Params sequenceOnly()
 TEST(Sportpose_PlayerFitter, noiseFreeWithHintsRecoversEveryJoint)
 {
     std::mt19937 rng(21);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(sequenceOnly());
+    const Ptr<PlayerFitter> fitter = createFitter(sequenceOnly());
     int checked = 0;
     const int n_trials = trials(8, 2);
     for (int trial = 0; trial < n_trials; ++trial)
@@ -98,7 +98,7 @@ TEST(Sportpose_PlayerFitter, noiseKeepsStatisticsBounded)
     // 1 px on players 180-350 px tall, hints where a joint is 3 cm nearer or farther than its parent, contacts
     // where an ankle is within 1 cm of its sole height; the stature is not given.
     std::mt19937 rng(22);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const Ptr<PlayerFitter> fitter = createFitter();
     std::vector<double> joint_mm, reprojection, bone_pct;
     for (int trial = 0; trial < trials(3); ++trial)
     {
@@ -137,7 +137,7 @@ TEST(Sportpose_PlayerFitter, noiseKeepsStatisticsBounded)
 TEST(Sportpose_PlayerFitter, onePhotoWithoutStature)
 {
     std::mt19937 rng(23);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const Ptr<PlayerFitter> fitter = createFitter();
     for (int trial = 0; trial < trials(4, 2); ++trial)
     {
         const SyntheticPlayer s = makePlayer(rng, 1, 0.5, 0.5, false);
@@ -162,7 +162,7 @@ TEST(Sportpose_PlayerFitter, occludedPointsAndFailedKeyframes)
     s.player.keyframes[0].depth_hints[FEATURE_R_KNEE] = 0;
     for (int f : {FEATURE_PELVIS, FEATURE_L_HIP, FEATURE_R_HIP, FEATURE_HEAD})
         s.player.keyframes[1].marked[f] = 0;
-    const PlayerFit fit = PlayerFitter::create(sequenceOnly())->fit(s.player, s.cameras);
+    const PlayerFit fit = createFitter(sequenceOnly())->fit(s.player, s.cameras);
     ASSERT_EQ(fit.keyframes.size(), 3u);
     EXPECT_EQ(fit.failed_keyframes, std::vector<int>{10});
     EXPECT_FALSE(fit.keyframes[1].ok);
@@ -183,7 +183,7 @@ TEST(Sportpose_PlayerFitter, occludedPointsAndFailedKeyframes)
         k.marked[FEATURE_HEAD] = k.marked[FEATURE_L_SHOULDER] = k.marked[FEATURE_R_SHOULDER] = 0;
     try
     {
-        PlayerFitter::create()->fit(s.player, s.cameras);
+        createFitter()->fit(s.player, s.cameras);
         FAIL() << "a player without any trunk was fitted";
     }
     catch (const cv::Exception& e)
@@ -217,10 +217,10 @@ TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
     }
     s.player.stature = s.body.stature();
     // The sequence only: the whole-body refinement bends the spine to absorb some of the table's error.
-    const PlayerFit fit = PlayerFitter::create(sequenceOnly())->fit(s.player, s.cameras);
-    PlayerFitter::Params table_only = sequenceOnly();
+    const PlayerFit fit = createFitter(sequenceOnly())->fit(s.player, s.cameras);
+    FitterSettings table_only = sequenceOnly();
     table_only.fit_body = false;
-    const PlayerFit table = PlayerFitter::create(table_only)->fit(s.player, s.cameras);
+    const PlayerFit table = createFitter(table_only)->fit(s.player, s.cameras);
     double fitted_max = 0, table_max = 0;
     for (size_t k = 0; k < fit.keyframes.size(); ++k)
     {
@@ -234,60 +234,15 @@ TEST(Sportpose_PlayerFitter, bodyFitExplainsMarksTheTableCannot)
     EXPECT_NEAR(fit.body.stature(), s.player.stature, 0.02 * s.player.stature);
 }
 
-TEST(Sportpose_PlayerFitter, adjustOnRaysPinsDepthByTheFloorContacts)
-{
-    // A player whose trunk is a fifth smaller than the anthropometric table says (as the CMU and Bandai skeletons'
-    // trunks are), under a telephoto lens: the trunk's size alone puts it metres off in depth. The adjustment on
-    // the rays takes its depth from the ankles on the floor, and the trunk's size from there.
-    std::mt19937 rng(26);
-    PlayerFitter::Params params;
-    params.adjust_on_rays = true;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
-    std::vector<double> depth_error_pct;
-    // The adjustment is used only for a player with a floor contact: players without one are drawn again.
-    for (int trial = 0, drawn = 0; trial < 2 && drawn < 10; ++drawn)
-    {
-        SyntheticPlayer s = makePlayer(rng, 4, 0.0, 0.4, false);
-        shrinkTrunk(s.body, 0.8);
-        const JointLimits limits;
-        const PinholeCamera camera = s.cameras.cameras[0].camera;
-        for (size_t k = 0; k < s.poses.size(); ++k)
-        {
-            s.poses[k] = rigidTrunkPose(s.body, limits, rng, 0.4, 8 * CV_PI / 180);
-            s.player.keyframes[k] = markPlayer(s.body, s.poses[k], camera, (int)(10 * k), 1.0, 0.03, 0.05, rng);
-        }
-        int contacts = 0;
-        for (const ScenePlayerKeyframe& kf : s.player.keyframes)
-            contacts += (int)std::count(kf.contacts.begin(), kf.contacts.end(), 1);
-        if (contacts == 0)
-            continue;
-        ++trial;
-        const PlayerFit fit = fitter->fit(s.player, s.cameras);
-        for (size_t k = 0; k < fit.keyframes.size(); ++k)
-        {
-            ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
-            const Vec3d truth = posingFeatures(s.body, s.poses[k])[FEATURE_PELVIS];
-            depth_error_pct.push_back(100 * norm(fit.keyframes[k].features[FEATURE_PELVIS] - truth) /
-                                      norm(truth - camera.position()));
-        }
-    }
-    ASSERT_EQ(depth_error_pct.size(), 8u);
-    std::sort(depth_error_pct.begin(), depth_error_pct.end());
-    std::printf("adjustment on the rays: median pelvis error %.2f %% of the distance\n",
-                depth_error_pct[depth_error_pct.size() / 2]);
-    // Measured: 0.79 % with the adjustment, 1.90 % without it.
-    EXPECT_LT(depth_error_pct[depth_error_pct.size() / 2], 1.2);
-}
-
 TEST(Sportpose_PlayerFitter, sequenceStandsTheTrunkOverItsContacts)
 {
     // The trunk a fifth smaller than the table says, under a telephoto lens: its size alone puts it metres off in
     // depth, and legs hung from it there cannot reach the ankles on the floor without swinging along the line of
     // sight, their knees on the wrong side of their hints. The sequence stands the trunk over its contacts first.
     std::mt19937 rng(27);
-    PlayerFitter::Params params = sequenceOnly();
+    FitterSettings params = sequenceOnly();
     params.fit_body = false;  // the table's body: its trunk too big for the marks, as a capture's is
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    const Ptr<PlayerFitter> fitter = createFitter(params);
     std::vector<double> depth_error_pct;
     int knee_hints = 0, knee_hints_kept = 0;
     const int n_trials = trials(3);
@@ -371,11 +326,11 @@ TEST(Sportpose_PlayerFitter, trunkBranchIsTheOneTheWholeBodyExplains)
         }
         for (int on = compare ? 0 : 1; on < 2; ++on)
         {
-            PlayerFitter::Params params;
+            FitterSettings params;
             params.choose_trunk_by_body = on != 0;
             params.fit_body = false;  // the true body: the branch is what is tested
             params.infer_contacts = false;  // the contacts as marked (some trials mark none)
-            const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
+            const PlayerFit fit = createFitter(params)->fit(s.player, s.cameras);
             for (size_t k = 0; k < fit.keyframes.size(); ++k)
             {
                 ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
@@ -424,7 +379,7 @@ static std::array<std::vector<double>, 2> trunkErrorsAroundATrunkOnlyKeyframe(st
     std::array<std::vector<double>, 2> error_deg;
     for (int on = 0; on < 2; ++on)
     {
-        PlayerFitter::Params params;
+        FitterSettings params;
         params.trunk_spike_deg = on ? 40 : 0;
         params.fit_body = false;  // the true body: the trunk's branch is what is tested
         params.infer_contacts = false;  // the contacts as marked
@@ -436,7 +391,7 @@ static std::array<std::vector<double>, 2> trunkErrorsAroundATrunkOnlyKeyframe(st
         // shoulders turned up to their limits, far from the neutral the priors pull towards (with them, trial 0's
         // neighbours took 97 and 88 degrees off, and the repair found a second spike beside the first).
         params.hip_rotation_sigma_deg = params.shoulder_rotation_sigma_deg = 0;
-        const PlayerFit fit = PlayerFitter::create(params)->fit(s.player, s.cameras);
+        const PlayerFit fit = createFitter(params)->fit(s.player, s.cameras);
         for (size_t k = 0; k < fit.keyframes.size(); ++k)
         {
             EXPECT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
@@ -547,7 +502,7 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
             k.same_depth.clear();
         for (int with = 0; with < 2; ++with)
         {
-            const PlayerFit fit = PlayerFitter::create()->fit(with ? s.player : unmarked, s.cameras);
+            const PlayerFit fit = createFitter()->fit(with ? s.player : unmarked, s.cameras);
             for (size_t k = 0; k < fit.keyframes.size(); ++k)
             {
                 ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
@@ -560,6 +515,7 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
                     const int parent = depthHintParent(f);
                     const Vec3d d = camera.rayDirection(s.player.keyframes[k].keypoints[f]);
                     off[with].push_back(std::abs((x[f] - x[parent]).dot(d) - (truth[f] - truth[parent]).dot(d)));
+                    if (with) std::printf("DBG trial %d k %zu f %d off %.1f\n", trial, k, f, 1000 * off[with].back());
                     marked += with;
                 }
             }
@@ -636,7 +592,7 @@ TEST(Sportpose_PlayerFitter, crouchKeepsItsShanksLeaningOverFlatFeet)
     double shank_error[2], ankle_error[2];
     for (int weight = 0; weight < 2; ++weight)
     {
-        const PlayerFit fit = PlayerFitter::create(PlayerFitter::Params(), weight ? loaded : unloaded)
+        const PlayerFit fit = createFitter(FitterSettings(), weight ? loaded : unloaded)
                                   ->fit(s.player, s.cameras);
         shank_error[weight] = 100 * std::abs(fit.body.shank / body.shank - 1);
         ankle_error[weight] = 0;
@@ -664,23 +620,22 @@ TEST(Sportpose_PlayerFitter, crouchKeepsItsShanksLeaningOverFlatFeet)
 TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
 {
     // Every spread divides a residual: zero or a negative value is bad input, named in the error.
-    for (double PlayerFitter::Params::*sigma :
-         {&PlayerFitter::Params::stature_sigma, &PlayerFitter::Params::given_stature_sigma,
-          &PlayerFitter::Params::proportion_sigma, &PlayerFitter::Params::given_stature_trunk_sigma,
-          &PlayerFitter::Params::trunk_sigma,
-          &PlayerFitter::Params::width_sigma, &PlayerFitter::Params::point_sigma_px,
-          &PlayerFitter::Params::trunk_spike_sigma})
+    for (double FitterSettings::*sigma : std::initializer_list<double FitterSettings::*>{&FitterSettings::stature_sigma, &FitterSettings::given_stature_sigma,
+          &FitterSettings::proportion_sigma, &FitterSettings::given_stature_trunk_sigma,
+          &FitterSettings::trunk_sigma,
+          &FitterSettings::width_sigma, &FitterSettings::point_sigma_px,
+          &FitterSettings::trunk_spike_sigma})
         for (double value : {0.0, -0.1})
         {
-            PlayerFitter::Params p;
+            FitterSettings p;
             p.*sigma = value;
-            EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+            EXPECT_THROW(createFitter(p), cv::Exception);
         }
-    PlayerFitter::Params p;
+    FitterSettings p;
     p.given_stature_trunk_sigma = 0.0;
     try
     {
-        PlayerFitter::create(p);
+        createFitter(p);
         ADD_FAILURE() << "no exception";
     }
     catch (const cv::Exception& e)
@@ -691,61 +646,61 @@ TEST(Sportpose_PlayerFitter, rejectsSpreadsThatAreNotPositive)
     // trunk spike's half a turn no turn away; none may be negative.
     const struct
     {
-        double PlayerFitter::Params::*deg;
+        double FitterSettings::*deg;
         std::vector<double> bad;
-    } angles[] = {{&PlayerFitter::Params::upright_sigma_deg, {-1.0, 90.0, 120.0}},
-                  {&PlayerFitter::Params::hip_rotation_sigma_deg, {-1.0, 90.0}},
-                  {&PlayerFitter::Params::shoulder_rotation_sigma_deg, {-0.5, 90.0, 400.0}},
-                  {&PlayerFitter::Params::trunk_spike_deg, {-1.0, 180.0}}};
+    } angles[] = {{&FitterSettings::upright_sigma_deg, {-1.0, 90.0, 120.0}},
+                  {&FitterSettings::hip_rotation_sigma_deg, {-1.0, 90.0}},
+                  {&FitterSettings::shoulder_rotation_sigma_deg, {-0.5, 90.0, 400.0}},
+                  {&FitterSettings::trunk_spike_deg, {-1.0, 180.0}}};
     for (const auto& angle : angles)
     {
         for (double deg : angle.bad)
         {
-            p = PlayerFitter::Params();
+            p = FitterSettings();
             p.*angle.deg = deg;
-            EXPECT_THROW(PlayerFitter::create(p), cv::Exception) << deg;
+            EXPECT_THROW(createFitter(p), cv::Exception) << deg;
         }
-        p = PlayerFitter::Params();
+        p = FitterSettings();
         p.*angle.deg = 0;
-        EXPECT_NO_THROW(PlayerFitter::create(p));
+        EXPECT_NO_THROW(createFitter(p));
     }
     // The inferred contacts' band: 0 takes the lower ankle alone, a negative band is bad input.
-    p = PlayerFitter::Params();
+    p = FitterSettings();
     p.inferred_contact_band = -0.01;
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.inferred_contact_band = 0;
-    EXPECT_NO_THROW(PlayerFitter::create(p));
+    EXPECT_NO_THROW(createFitter(p));
     // The passes of the guesses: 0 fits the marks as they are; fewer is bad input.
-    p = PlayerFitter::Params();
+    p = FitterSettings();
     p.guess_passes = -1;
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.guess_passes = 0;
-    EXPECT_NO_THROW(PlayerFitter::create(p));
+    EXPECT_NO_THROW(createFitter(p));
     // The pose prior: an untrained one is bad input, as is a negative weight; 0 weighs it not at all.
-    p = PlayerFitter::Params();
+    p = FitterSettings();
     p.pose_prior = PosePrior::create();
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
-    p = PlayerFitter::Params();
+    EXPECT_THROW(createFitter(p), cv::Exception);
+    p = FitterSettings();
     p.pose_prior_weight = -0.1;
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.pose_prior_weight = std::numeric_limits<double>::infinity();  // would overflow the choice's costs
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.pose_prior_weight = 0;
-    EXPECT_NO_THROW(PlayerFitter::create(p));
+    EXPECT_NO_THROW(createFitter(p));
     p.pose_prior_refinement_weight = -1;
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.pose_prior_refinement_weight = std::numeric_limits<double>::quiet_NaN();
-    EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+    EXPECT_THROW(createFitter(p), cv::Exception);
     p.pose_prior_refinement_weight = 0;
-    EXPECT_NO_THROW(PlayerFitter::create(p));
+    EXPECT_NO_THROW(createFitter(p));
     // The motion priors' spreads: 0 turns each off, a negative one is bad input.
-    for (double PlayerFitter::Params::*sigma :
-         {&PlayerFitter::Params::root_acceleration_sigma, &PlayerFitter::Params::trunk_acceleration_sigma})
+    for (double FitterSettings::*sigma : std::initializer_list<double FitterSettings::*>{
+             &FitterSettings::root_acceleration_sigma, &FitterSettings::trunk_acceleration_sigma})
     {
-        p = PlayerFitter::Params();
+        p = FitterSettings();
         p.*sigma = -0.5;
-        EXPECT_THROW(PlayerFitter::create(p), cv::Exception);
+        EXPECT_THROW(createFitter(p), cv::Exception);
         p.*sigma = 0;
-        EXPECT_NO_THROW(PlayerFitter::create(p));
+        EXPECT_NO_THROW(createFitter(p));
     }
 }

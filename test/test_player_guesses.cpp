@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "player_guesses.hpp"
+#include "fit/player_guesses.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;

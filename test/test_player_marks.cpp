@@ -49,9 +49,9 @@ Marked twoKeyframes()
 TEST(Sportpose_PlayerFitter, refusesMarksItCannotRead)
 {
     const Marked good = twoKeyframes();
-    PlayerFitter::Params params;
+    FitterSettings params;
     params.refine_whole_body = false;  // what is tested is the check before any solving
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+    const Ptr<PlayerFitter> fitter = createFitter(params);
     const std::vector<std::pair<std::function<void(ScenePlayer&)>, std::string>> corruptions = {
         {[](ScenePlayer& p) { p.keyframes[1].keypoints.resize(3); }, "keypoints has 3 entries"},
         {[](ScenePlayer& p) { p.keyframes[1].marked.pop_back(); }, "marked has 13 entries"},

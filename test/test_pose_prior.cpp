@@ -284,9 +284,9 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     double error[3] = {0, 0, 0};  // no prior, the true poses' prior, the mirror images'
     for (int variant = 0; variant < 3; ++variant)
     {
-        PlayerFitter::Params params = exactMarksParams();
+        FitterSettings params = exactMarksParams();
         params.pose_prior = variant == 1 ? knows : variant == 2 ? misleads : Ptr<PosePrior>();
-        const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
+        const Ptr<PlayerFitter> fitter = createFitter(params);
         for (const BodyPose& pose : poses)
         {
             const ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.5, 1e9, -1.0, rng);
@@ -320,12 +320,12 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
     double error[4] = {0, 0, 0, 0};  // no prior; the true poses' prior, with and without its hints; the mirrors'
     for (int variant = 0; variant < 4; ++variant)
     {
-        PlayerFitter::Params params;
+        FitterSettings params;
         params.infer_contacts = false;
         params.pose_prior = variant == 0 ? Ptr<PosePrior>() : variant == 3 ? misleads : knows;
         params.pose_prior_hints = variant != 2;
         params.choose_limb_sides = false;  // the hints are what is tested (theChoiceOfLimbSides... tests that)
-        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
@@ -362,7 +362,7 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     double error[3] = {0, 0, 0};  // the true poses' prior without its term, with it; the mirror images' with it
     for (int variant = 0; variant < 3; ++variant)
     {
-        PlayerFitter::Params params;
+        FitterSettings params;
         params.pose_prior = variant == 2 ? misleads : knows;
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
         params.choose_limb_sides = false;  // the term is what is tested
@@ -370,7 +370,7 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
         // assumption (session 25): with them the term's gain was 65.2 -> 64.2 mm, the start having taken the
         // limbs most of the way already (82.6 -> 60.9 before session 25); without them 99.3 -> 69.1.
         params.root_acceleration_sigma = 0;
-        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;
@@ -405,12 +405,12 @@ TEST(Sportpose_PosePrior, theChoiceOfLimbSidesFreesLimbsTheChoiceOfRootsLeftOnTh
     double error[4] = {0, 0, 0, 0};  // [the true poses' prior, the mirror images'][without the choice, with it]
     for (int variant = 0; variant < 4; ++variant)
     {
-        PlayerFitter::Params params;
+        FitterSettings params;
         params.infer_contacts = false;
         params.pose_prior_hints = false;  // the sides are left to the choice of roots and to this choice
         params.pose_prior = variant < 2 ? knows : misleads;
         params.choose_limb_sides = variant % 2 == 1;
-        const PlayerFit fit = PlayerFitter::create(params)->fit(g.player, g.cameras);
+        const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
         {
             ASSERT_TRUE(fit.keyframes[k].ok) << fit.keyframes[k].failure;

@@ -4,7 +4,8 @@
 
 #include <random>
 
-#include "reduced_system.hpp"
+#include "refinement/normal_equations.hpp"
+#include "refinement/reduced_system.hpp"
 
 using cv::sportpose::detail::ReducedSystem;
 
@@ -83,4 +84,35 @@ TEST(Sportpose_ReducedSystem, refusesASystemThatIsNotPositiveDefinite)
     S.addKeyframes(1, 1, -Eigen::Matrix2d::Identity());
     Eigen::VectorXd x;
     EXPECT_FALSE(S.solve(x));
+}
+
+TEST(Sportpose_ReducedSystem, normalEquationsAreTheDenseProducts)
+{
+    // Rows of every kind: zero (an inactive bound), one coordinate (a prior), several, some touching the body.
+    std::mt19937 rng(82);
+    std::normal_distribution<double> n01(0, 1);
+    const int rows = 40, n = 12, nb = 5;
+    Eigen::MatrixXd J = Eigen::MatrixXd::Zero(rows, n), Jb = Eigen::MatrixXd::Zero(rows, nb);
+    Eigen::VectorXd r(rows);
+    for (int i = 0; i < rows; ++i)
+    {
+        r[i] = n01(rng);
+        const int kind = i % 4;
+        if (kind == 1)
+            J(i, i % n) = n01(rng);
+        else if (kind >= 2)
+            for (int c = 0; c < n; ++c)
+                J(i, c) = n01(rng);
+        if (kind == 3)
+            for (int c = 0; c < nb; ++c)
+                Jb(i, c) = n01(rng);
+    }
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n), C = Eigen::MatrixXd::Identity(nb, nb), E;
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(n), g_body = Eigen::VectorXd::Ones(nb);
+    cv::sportpose::detail::normalEquations(r, J, Jb, B, g, C, g_body, E);
+    EXPECT_LT((B - J.transpose() * J).norm(), 1e-12 * B.norm());
+    EXPECT_LT((g - J.transpose() * r).norm(), 1e-12 * g.norm());
+    EXPECT_LT((E - J.transpose() * Jb).norm(), 1e-12 * E.norm());
+    EXPECT_LT((C - Eigen::MatrixXd::Identity(nb, nb) - Jb.transpose() * Jb).norm(), 1e-12 * C.norm());
+    EXPECT_LT((g_body - Eigen::VectorXd::Ones(nb) - Jb.transpose() * r).norm(), 1e-12 * g_body.norm());
 }

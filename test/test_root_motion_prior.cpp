@@ -1,5 +1,5 @@
 // This file is part of sportpose. Tests of the whole-body refinement's prior on the root's motion between
-// key-frames (PlayerFitter::Params::root_acceleration_sigma) on synthetic truth: it leaves a steady motion alone,
+// key-frames (FitterSettings::root_acceleration_sigma) on synthetic truth: it leaves a steady motion alone,
 // however unevenly the key-frames are spaced, and it holds key-frames without floor contacts (a jump) in line.
 #include <gtest/gtest.h>
 
@@ -71,10 +71,10 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorLeavesASteadyMotionAlone)
     // the fit as exact as none does, on key-frames spaced 3, 8 and 1 frames apart (the divided differences weigh
     // the spacing; weighed as if even, this motion would read as 125 m/s^2 and be pulled off by decimetres).
     std::mt19937 rng(61);
-    PlayerFitter::Params strict = exactMarksParams(), none = strict;
+    FitterSettings strict = exactMarksParams(), none = strict;
     strict.root_acceleration_sigma = 1.0;
     none.root_acceleration_sigma = 0;
-    const Ptr<PlayerFitter> fit_strict = PlayerFitter::create(strict), fit_none = PlayerFitter::create(none);
+    const Ptr<PlayerFitter> fit_strict = createFitter(strict), fit_none = createFitter(none);
     const JointLimits limits;
     const std::vector<int> frames = {0, 3, 11, 12};
     for (int trial = 0; trial < trials(2); ++trial)
@@ -109,10 +109,10 @@ TEST(Sportpose_PlayerFitter, rootMotionPriorHoldsAJumpInLine)
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(62);
     const JointLimits limits;
-    PlayerFitter::Params with = PlayerFitter::Params(), without = with;
+    FitterSettings with = FitterSettings(), without = with;
     without.root_acceleration_sigma = 0;
     ASSERT_GT(with.root_acceleration_sigma, 0);  // on by default
-    const Ptr<PlayerFitter> fit_with = PlayerFitter::create(with), fit_without = PlayerFitter::create(without);
+    const Ptr<PlayerFitter> fit_with = createFitter(with), fit_without = createFitter(without);
     const double g = 9.81, peak = 0.45;
     std::vector<double> lifts;
     for (int k = 0; k < 5; ++k)
@@ -154,7 +154,7 @@ TEST(Sportpose_PlayerFitter, aKeyframeInTheAirStartsWhereItsNeighboursOnTheFloor
         GTEST_SKIP() << "an accuracy figure; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(63);
     const JointLimits limits;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const Ptr<PlayerFitter> fitter = createFitter();
     const std::vector<double> lifts = {0.3, 0, 0, 0, 0};
     const int n = 4;
     double error = 0, worst = 0;

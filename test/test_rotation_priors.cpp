@@ -1,5 +1,5 @@
 // This file is part of sportpose. Tests of the whole-body refinement's priors on the hips' and shoulders' rotation
-// (PlayerFitter::Params::hip_rotation_sigma_deg, shoulder_rotation_sigma_deg) on synthetic truth: a small, noisy
+// (FitterSettings::hip_rotation_sigma_deg, shoulder_rotation_sigma_deg) on synthetic truth: a small, noisy
 // player whose knees and elbows point about where the trunk faces has the trunk's turn told better with them.
 #include <gtest/gtest.h>
 
@@ -48,16 +48,16 @@ TEST(Sportpose_PlayerFitter, rotationPriorsTurnThePelvisWithItsKnees)
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(74);
     const JointLimits limits;
-    PlayerFitter::Params with;
+    FitterSettings with;
     with.root_acceleration_sigma = with.trunk_acceleration_sigma = 0;
     // Some trials mark no contact: guessing them (8.0 against 10.3 degrees, 64.1 against 73.4 mm) costs 2-3 times
     // the time and is not what is tested.
     with.infer_contacts = false;
     ASSERT_GT(with.hip_rotation_sigma_deg, 0);  // on by default
     ASSERT_GT(with.shoulder_rotation_sigma_deg, 0);
-    PlayerFitter::Params without = with;
+    FitterSettings without = with;
     without.hip_rotation_sigma_deg = without.shoulder_rotation_sigma_deg = 0;
-    const Ptr<PlayerFitter> fit_with = PlayerFitter::create(with), fit_without = PlayerFitter::create(without);
+    const Ptr<PlayerFitter> fit_with = createFitter(with), fit_without = createFitter(without);
     double turn[2] = {0, 0}, joints[2] = {0, 0};
     int n = 0;
     for (int trial = 0; trial < 10; ++trial)

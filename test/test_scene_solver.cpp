@@ -131,7 +131,7 @@ TEST(Sportpose_SceneSolver, noiseFreeSceneRecoversCamerasPlayersAndBall)
     std::mt19937 rng(41);
     Truth truth;
     const Scene scene = makeScene(rng, {{0, 10}, {5}}, truth);
-    const Reconstruction r = reconstructScene(scene, exactMarksParams());
+    const Reconstruction r = reconstructScene(scene, createFitter(exactMarksParams()));
 
     EXPECT_EQ(r.image_size, scene.image_size);
     EXPECT_EQ(r.fps, scene.fps);
@@ -217,7 +217,7 @@ TEST(Sportpose_SceneSolver, playersAreSolvedIndependently)
     Scene alone = both;
     alone.players.pop_back();
     // Noise-free marks: the priors on the pose, which bias them, off.
-    const Reconstruction a = reconstructScene(alone, exactMarksParams()), b = reconstructScene(both, exactMarksParams());
+    const Reconstruction a = reconstructScene(alone, createFitter(exactMarksParams())), b = reconstructScene(both, createFitter(exactMarksParams()));
     ASSERT_EQ(a.players.size(), 1u);
     ASSERT_EQ(b.players.size(), 2u);
     ASSERT_EQ(a.players[0].frames.size(), 21u);
@@ -237,7 +237,7 @@ TEST(Sportpose_SceneSolver, unsolvableKeyframeIsListedAndTheRestSolved)
     Scene scene = makeScene(rng, {{0, 12}}, truth, {0});
     useGivenCamera(scene, truth);
     removeTrunk(scene.players[0].keyframes[1]);
-    const Reconstruction r = reconstructScene(scene, exactMarksParams());
+    const Reconstruction r = reconstructScene(scene, createFitter(exactMarksParams()));
     EXPECT_TRUE(r.world_corners.empty());  // no floor rectangle in this scene
     ASSERT_EQ(r.players.size(), 1u);
     const ReconstructionPlayer& p = r.players[0];
@@ -326,7 +326,7 @@ TEST(Sportpose_SceneSolver, keyframesOutsideTheFrameRangeAreUsedButNotListed)
     Scene scene = makeScene(rng, {{0, 10}}, truth, {0, 20});
     removeTrunk(scene.players[0].keyframes[0]);  // its failure is outside the range too
     scene.frame_range = Vec2i(5, 15);
-    const Reconstruction r = reconstructScene(scene, exactMarksParams());  // noise-free marks
+    const Reconstruction r = reconstructScene(scene, createFitter(exactMarksParams()));  // noise-free marks
     // Both floor key-frames lie outside: the cameras in the range are interpolated between them.
     ASSERT_EQ(r.cameras.size(), 11u);
     for (size_t i = 0; i < r.cameras.size(); ++i)
@@ -364,7 +364,7 @@ TEST(Sportpose_SceneSolver, smoothInterpolationKeepsTheKeyframesAndCurvesBetween
     useGivenCamera(scene, truth);
     // The marks hold no contacts: without this, each solve would guess them and fit the player three times, which
     // is not what is tested.
-    PlayerFitter::Params params;
+    FitterSettings params;
     params.infer_contacts = false;
     const Reconstruction linear = reconstructScene(scene, params);
     scene.interpolation = Scene::INTERPOLATION_SMOOTH;

@@ -1,5 +1,5 @@
 // This file is part of sportpose. Tests of the whole-body refinement's prior on the trunk's motion between
-// key-frames (PlayerFitter::Params::trunk_acceleration_sigma) on synthetic truth: a steady turn is left nearly
+// key-frames (FitterSettings::trunk_acceleration_sigma) on synthetic truth: a steady turn is left nearly
 // alone, and the turn of a small player's noisy trunk is held in line with its neighbours'.
 #include <gtest/gtest.h>
 
@@ -76,9 +76,9 @@ TEST(Sportpose_PlayerFitter, trunkMotionPriorLeavesASteadyTurnNearlyAlone)
     // the default spread): on exact marks the prior may pull the fit by a millimetre or two, not more, and not at
     // all without the turn.
     std::mt19937 rng(71);
-    PlayerFitter::Params strict = exactMarksParams(), none = strict;
+    FitterSettings strict = exactMarksParams(), none = strict;
     none.trunk_acceleration_sigma = 0;
-    const Ptr<PlayerFitter> fit_strict = PlayerFitter::create(strict), fit_none = PlayerFitter::create(none);
+    const Ptr<PlayerFitter> fit_strict = createFitter(strict), fit_none = createFitter(none);
     const JointLimits limits;
     for (int trial = 0; trial < trials(2); ++trial)
     {
@@ -109,13 +109,13 @@ TEST(Sportpose_PlayerFitter, trunkMotionPriorHoldsANoisyTurnInLine)
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(72);
     const JointLimits limits;
-    PlayerFitter::Params with = PlayerFitter::Params();
+    FitterSettings with = FitterSettings();
     ASSERT_GT(with.trunk_acceleration_sigma, 0);  // on by default
     // The clip marks no contacts; guessing them (30.5 against 39.8 mm) doubles the time and is not what is tested.
     with.infer_contacts = false;
-    PlayerFitter::Params without = with;
+    FitterSettings without = with;
     without.trunk_acceleration_sigma = 0;
-    const Ptr<PlayerFitter> fit_with = PlayerFitter::create(with), fit_without = PlayerFitter::create(without);
+    const Ptr<PlayerFitter> fit_with = createFitter(with), fit_without = createFitter(without);
     double error_with = 0, error_without = 0;
     const int n = 4;
     for (int trial = 0; trial < n; ++trial)

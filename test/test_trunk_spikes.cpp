@@ -1,4 +1,4 @@
-// This file is part of sportpose. Property tests of the trunk spikes (PlayerFitter::Params::trunk_spike_deg): the
+// This file is part of sportpose. Property tests of the trunk spikes (FitterSettings::trunk_spike_deg): the
 // trunk frame, which key-frames are spikes (a turn away and back while the neighbours agree; never a steady turn),
 // and the prior that weighs a spike's candidates.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <opencv2/sportpose/interpolation.hpp>
 
 #include "synthetic_players.hpp"
-#include "trunk_spikes.hpp"
+#include "fit/trunk_spikes.hpp"
 
 using namespace cv;
 using namespace cv::sportpose;

@@ -1,11 +1,11 @@
 // This file is part of sportpose. Property tests of the upright prior of the whole-body refinement
-// (PlayerFitter::Params::upright_sigma_deg): zero at upright, a Cauchy density of the tilt, the same whichever way
+// (FitterSettings::upright_sigma_deg): zero at upright, a Cauchy density of the tilt, the same whichever way
 // the trunk leans.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "upright_prior.hpp"
+#include "refinement/upright_prior.hpp"
 
 using namespace cv;
 using cv::sportpose::detail::uprightResiduals;

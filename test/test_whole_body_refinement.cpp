@@ -73,7 +73,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsANoiseFreeFitNearlyExact)
     // pulls towards that start, so the pose stays there up to the LM's tolerance. The upright prior, which biases
     // exact marks of a tilted trunk, is off (its own test below).
     std::mt19937 rng(41);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(exactMarksParams());
+    const Ptr<PlayerFitter> fitter = createFitter(exactMarksParams());
     for (int trial = 0; trial < 3; ++trial)
     {
         SyntheticPlayer s = makeScene(rng, 3, 1.0, 0.0, 1e-6, 1e-6);
@@ -101,9 +101,9 @@ TEST(Sportpose_PlayerFitter, uprightPriorOnlyStraightensWhatTheMarksHardlySee)
     // prior's bias, where the marks hardly see the lean), not further from it (within half a degree: the whole
     // body moves with the trunk), and the marks stay explained.
     std::mt19937 rng(46);
-    PlayerFitter::Params p = exactMarksParams();  // the upright prior alone
+    FitterSettings p = exactMarksParams();  // the upright prior alone
     p.upright_sigma_deg = 25;
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(p);
+    const Ptr<PlayerFitter> fitter = createFitter(p);
     auto tilt = [](const BodyDimensions& body, const BodyPose& pose) {
         const BodyKinematics kin = forwardKinematics(body, pose);
         const Vec3d up = normalize(kin.positions[JOINT_NECK] - kin.positions[JOINT_PELVIS]);
@@ -128,7 +128,7 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementKeepsLimitsAndFloor)
 {
     // Property: whatever the marks, the refined poses are feasible and nothing is below the floor.
     std::mt19937 rng(42);
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create();
+    const Ptr<PlayerFitter> fitter = createFitter();
     const JointLimits limits;
     int checked = 0;
     const int n_trials = trials(2);
@@ -161,8 +161,8 @@ TEST(Sportpose_PlayerFitter, wholeBodyRefinementHelpsATrunkUnlikeTheTable)
     if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(43);
-    const Ptr<PlayerFitter> refined = PlayerFitter::create(), sequence = PlayerFitter::create([] {
-        PlayerFitter::Params p;
+    const Ptr<PlayerFitter> refined = createFitter(), sequence = createFitter([] {
+        FitterSettings p;
         p.refine_whole_body = false;
         return p;
     }());
@@ -201,9 +201,9 @@ TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
     if (!longTests())
         GTEST_SKIP() << "an accuracy comparison; set SPORTPOSE_LONG_TESTS=1 to run it";
     std::mt19937 rng(47);
-    PlayerFitter::Params tight;
+    FitterSettings tight;
     tight.width_sigma = tight.proportion_sigma;
-    const Ptr<PlayerFitter> loose = PlayerFitter::create(), held = PlayerFitter::create(tight);
+    const Ptr<PlayerFitter> loose = createFitter(), held = createFitter(tight);
     std::vector<double> loose_mm, held_mm, loose_deg, held_deg;
     for (int trial = 0; trial < 2; ++trial)
     {

@@ -17,25 +17,35 @@ find_package(nlohmann_json 3 REQUIRED)
 # libyaml reads YAML scenes: an event parser that survives any input (OpenCV 4.6's YAML reader hangs on some).
 pkg_check_modules(YAML REQUIRED IMPORTED_TARGET yaml-0.1)
 
-file(GLOB sportpose_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+file(GLOB sportpose_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/fit/*.cpp
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/src/refinement/*.cpp)
 file(GLOB sportpose_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/include/opencv2/sportpose/*.hpp)
 
-add_library(opencv_sportpose SHARED ${sportpose_sources})
+# The objects once, for the shared library and for the unit tests, which reach the internal pieces (terms, stages)
+# that the library hides.
+add_library(sportpose_objects OBJECT ${sportpose_sources})
+set_target_properties(sportpose_objects PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_include_directories(sportpose_objects PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
+target_link_libraries(sportpose_objects PUBLIC opencv_core opencv_imgproc opencv_calib3d opencv_ml Eigen3::Eigen
+                                               PkgConfig::NLOPT PkgConfig::YAML nlohmann_json::nlohmann_json)
+# OpenCV's CV_EXPORTS marks symbols visible only while CVAPI_EXPORTS is defined, as in its own modules.
+target_compile_definitions(sportpose_objects PRIVATE CVAPI_EXPORTS)
+target_compile_options(sportpose_objects PRIVATE -Werror=return-type)
+
+add_library(opencv_sportpose SHARED $<TARGET_OBJECTS:sportpose_objects>)
 add_library(sportpose::opencv_sportpose ALIAS opencv_sportpose)
 set_target_properties(opencv_sportpose PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
-  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 # Hidden by default: CV_EXPORTS (visibility "default" under CVAPI_EXPORTS) exports exactly the public API.
 target_include_directories(opencv_sportpose PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include/opencv4>)
-target_include_directories(opencv_sportpose PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(opencv_sportpose PUBLIC opencv_core opencv_imgproc opencv_calib3d opencv_ml
                                        PRIVATE Eigen3::Eigen PkgConfig::NLOPT PkgConfig::YAML
                                                nlohmann_json::nlohmann_json)
-# OpenCV's CV_EXPORTS marks symbols visible only while CVAPI_EXPORTS is defined, as in its own modules.
-target_compile_definitions(opencv_sportpose PRIVATE CVAPI_EXPORTS)
-target_compile_options(opencv_sportpose PRIVATE -Werror=return-type)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -37,17 +37,18 @@ void addFailures(FitResult& r)
 
 namespace {
 // The quick stage adds hints that only keep the roots of the last solve, also where a joint is level with its
-// parent: those must not push it off that depth (PlayerFitter::Params::hint_margin). The body is held in this
-// stage, and the margin matters for the body fit of the full stage.
-PlayerFitter::Params quickParams()
+// parent: those must not push it off that depth (the fitter's setting hint_margin, `sportpose params`). The body
+// is held in this stage, and the margin matters for the body fit of the full stage.
+cv::Ptr<PlayerFitter> quickFitter()
 {
-    PlayerFitter::Params p;
-    p.hint_margin = 0;
-    return p;
+    cv::Ptr<PlayerFitter> f = PlayerFitter::create();
+    cv::FileStorage in("%YAML:1.0\ntuning: { hint_margin: 0 }\n", cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    f->read(in.root());
+    return f;
 }
 }  // namespace
 
-LiveFit::LiveFit(FullFit mode) : mode_(mode), fitter_(PlayerFitter::create(quickParams()))
+LiveFit::LiveFit(FullFit mode) : mode_(mode), fitter_(quickFitter())
 {
     if (mode_ == FULL_BACKGROUND)
         thread_ = std::thread([this] { worker(); });

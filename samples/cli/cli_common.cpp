@@ -85,58 +85,131 @@ cv::Ptr<cv::sportpose::PosePrior> readPosePrior(const std::string& path)
 
 }  // namespace
 
-bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params)
+bool parseSolverOption(Args& args, const std::string& option, SolverSettings& settings)
 {
-    if (option == "--upright-prior")
-        params.upright_sigma_deg = degreesBelow(args, option, 90, "the upright prior's scale");
+    std::map<std::string, double>& params = settings.params;
+    if (option == "--params")
+        settings.params_file = args.value(option);
+    else if (option == "--upright-prior")
+        params["upright_sigma_deg"] = degreesBelow(args, option, 90, "the upright prior's scale");
     else if (option == "--hip-rotation-prior")
-        params.hip_rotation_sigma_deg = degreesBelow(args, option, 90, "the rotation prior's spread");
+        settings.tuning["hip_rotation_sigma_deg"] = degreesBelow(args, option, 90, "the rotation prior's spread");
     else if (option == "--shoulder-rotation-prior")
-        params.shoulder_rotation_sigma_deg = degreesBelow(args, option, 90, "the rotation prior's spread");
+        settings.tuning["shoulder_rotation_sigma_deg"] = degreesBelow(args, option, 90, "the rotation prior's spread");
     else if (option == "--trunk-spike")
-        params.trunk_spike_deg = degreesBelow(args, option, 180, "the trunk spike's angle");
+        settings.tuning["trunk_spike_deg"] = degreesBelow(args, option, 180, "the trunk spike's angle");
     else if (option == "--motion-prior")
-        params.root_acceleration_sigma = motionPriorSigma(args, option);
+        params["root_acceleration_sigma"] = motionPriorSigma(args, option);
     else if (option == "--trunk-motion-prior")
-        params.trunk_acceleration_sigma = motionPriorSigma(args, option);
+        settings.tuning["trunk_acceleration_sigma"] = motionPriorSigma(args, option);
     else if (option == "--no-inferred-contacts")
-        params.infer_contacts = false;
+        params["infer_contacts"] = 0;
     else if (option == "--guess-passes")
     {
         const double n = args.numbers(option, 1)[0];
         // Bounded so that a slip of the keyboard cannot ask for hours: each pass is a whole fit of the player.
         if (!(n == std::floor(n) && n >= 0 && n <= 10))
             throw CliError(option + ": expects an integer in [0, 10]");
-        params.guess_passes = (int)n;
+        settings.tuning["guess_passes"] = n;
     }
     else if (option == "--pose-prior")
-        params.pose_prior = readPosePrior(args.value(option));
-    else if (option == "--pose-prior-weight")
+        settings.pose_prior = readPosePrior(args.value(option));
+    else if (option == "--pose-prior-weight" || option == "--pose-prior-refinement-weight")
     {
-        params.pose_prior_weight = args.numbers(option, 1)[0];
-        if (!(params.pose_prior_weight >= 0 && params.pose_prior_weight <= 1e6))
-            throw CliError(option + ": the weight must be in [0, 1e6] metres per nat");
-    }
-    else if (option == "--pose-prior-refinement-weight")
-    {
-        params.pose_prior_refinement_weight = args.numbers(option, 1)[0];
-        if (!(params.pose_prior_refinement_weight >= 0 && params.pose_prior_refinement_weight <= 1e6))
-            throw CliError(option + ": the weight must be in [0, 1e6]");
+        const double w = args.numbers(option, 1)[0];
+        if (!(w >= 0 && w <= 1e6))
+            throw CliError(option + ": the weight must be in [0, 1e6]" +
+                           (option == "--pose-prior-weight" ? " metres per nat" : ""));
+        settings.tuning[option == "--pose-prior-weight" ? "pose_prior_weight" : "pose_prior_refinement_weight"] = w;
     }
     else
         return false;
     return true;
 }
 
-void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params)
+void checkSolverOptions(const std::vector<std::string>& given, const SolverSettings& settings)
 {
     for (const std::string& word : given)
     {
-        if (params.pose_prior.empty() && (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight"))
+        if (settings.pose_prior.empty() && (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight"))
             throw CliError(word + ": needs --pose-prior (without a prior the weight has nothing to weigh)");
-        if (!params.infer_contacts && params.pose_prior.empty() && word == "--guess-passes")
+        if (settings.noInferredContacts() && settings.pose_prior.empty() && word == "--guess-passes")
             throw CliError(word + ": with --no-inferred-contacts and no --pose-prior nothing is guessed");
     }
+}
+
+namespace {
+
+// `fitter`'s settings under map `name` set from `values`, through the fitter's own reader (its checks apply).
+void readInto(cv::sportpose::PlayerFitter& fitter, const char* name, const std::map<std::string, double>& values)
+{
+    if (values.empty())
+        return;
+    cv::FileStorage out(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    out << name << "{";
+    for (const auto& kv : values)
+        out << kv.first << kv.second;
+    out << "}";
+    cv::FileStorage in(out.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    fitter.read(in.root());
+}
+
+}  // namespace
+
+bool SolverSettings::noInferredContacts() const
+{
+    const auto it = params.find("infer_contacts");
+    return it != params.end() && it->second == 0;
+}
+
+cv::Ptr<cv::sportpose::PlayerFitter> SolverSettings::fitter() const
+{
+    using cv::FileStorage;
+    cv::Ptr<cv::sportpose::PlayerFitter> f = cv::sportpose::PlayerFitter::create();
+    const std::string what = params_file.empty() ? std::string("the solver's settings") : "--params: " + params_file;
+    try
+    {
+        if (!params_file.empty())
+        {
+            FileStorage fs;
+            try
+            {
+                fs.open(params_file, FileStorage::READ);
+            }
+            catch (const cv::Exception&)
+            {
+            }
+            if (!fs.isOpened())
+                throw CliError(what + ": cannot be read as OpenCV FileStorage (YAML, JSON or XML)");
+            if (!fs["player"].isMap())
+                throw CliError(what + ": no \"player\" map (sportpose params prints one)");
+            f->read(fs["player"]);
+        }
+        readInto(*f, "params", params);
+        readInto(*f, "tuning", tuning);
+        if (!pose_prior.empty())
+        {
+            cv::sportpose::PlayerFitter::Params p = f->getParams();
+            p.pose_prior = pose_prior;
+            f->setParams(p);
+        }
+    }
+    catch (const cv::Exception& e)
+    {
+        throw CliError(what + ": " + e.err);
+    }
+    return f;
+}
+
+double tuningValue(const cv::sportpose::PlayerFitter& fitter, const std::string& name)
+{
+    cv::FileStorage out(".yml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+    out << "player" << "{";
+    fitter.write(out);
+    out << "}";
+    cv::FileStorage in(out.releaseAndGetString(), cv::FileStorage::READ | cv::FileStorage::MEMORY);
+    const cv::FileNode n = in["player"]["tuning"][name];
+    return n.empty() ? std::numeric_limits<double>::quiet_NaN() : (double)n;
 }
 
 void writeFileAtomically(const std::string& path, const std::string& text)

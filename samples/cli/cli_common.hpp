@@ -3,6 +3,7 @@
 #define SPORTPOSE_CLI_COMMON_HPP
 
 #include <stdexcept>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -48,20 +49,39 @@ private:
 //! Parses a finite number or throws CliError naming `what`.
 double parseNumber(const std::string& text, const std::string& what);
 
-/** The solver's options that `fit` and `eval-mocap` share (PlayerFitter::Params): if `option` is one of
+/** The solver's settings a command gathers: PlayerFitter's Params, settings beyond them (the names and values of the
+fitter's `tuning` map, as `sportpose params` prints it) and a `--params` file. */
+struct SolverSettings
+{
+    std::map<std::string, double> params;  //!< PlayerFitter::Params fields set by options (booleans as 0 or 1)
+    std::map<std::string, double> tuning;  //!< fields of the fitter's `tuning` map set by options
+    cv::Ptr<cv::sportpose::PosePrior> pose_prior;  //!< `--pose-prior` (empty: none)
+    std::string params_file;               //!< `--params FILE.yml` (empty: none)
+
+    /** The fitter: its defaults, then the file's settings (the form `sportpose params` prints), then the options
+    given on the command line. Throws CliError for a file that cannot be read or a value out of its range. */
+    cv::Ptr<cv::sportpose::PlayerFitter> fitter() const;
+    //! Whether an option turned the guessed floor contacts off.
+    bool noInferredContacts() const;
+};
+
+/** The solver's options that `fit` and `eval-mocap` share: if `option` is one of `--params FILE.yml`,
 `--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)),
 `--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
-into `params` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N`
-(an integer in [0, 10]) sets Params::guess_passes; `--pose-prior FILE` reads Params::pose_prior,
+into `settings` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N`
+(an integer in [0, 10]) sets how often the guesses are made again; `--pose-prior FILE` reads Params::pose_prior,
 `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws CliError naming the option);
 otherwise returns false. */
-bool parseSolverOption(Args& args, const std::string& option, cv::sportpose::PlayerFitter::Params& params);
+bool parseSolverOption(Args& args, const std::string& option, SolverSettings& settings);
 
 /** Throws CliError where the solver's options parsed from `given` (the command's words) do not go together: a pose
 prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) without `--pose-prior`, or
 `--guess-passes` with `--no-inferred-contacts` and no `--pose-prior` (nothing to guess), either of which would
 otherwise be ignored without a word. */
-void checkSolverOptions(const std::vector<std::string>& given, const cv::sportpose::PlayerFitter::Params& params);
+void checkSolverOptions(const std::vector<std::string>& given, const SolverSettings& settings);
+
+//! The value of setting `name` of `fitter`'s `tuning` map (what its Algorithm::write() writes), NaN without one.
+double tuningValue(const cv::sportpose::PlayerFitter& fitter, const std::string& name);
 
 //! Writes `text` to `path` through a temporary file beside it and a rename, so no half-written file remains.
 void writeFileAtomically(const std::string& path, const std::string& text);

@@ -103,7 +103,7 @@ struct Options
     EvalMocapSetup setup;
     std::string write_scene;
     bool json = false;
-    cv::sportpose::PlayerFitter::Params params;  // the solver's, as `sportpose fit` sets them
+    SolverSettings solver;  // the solver's, as `sportpose fit` sets them
 };
 
 double positive(Args& args, const std::string& option)
@@ -180,7 +180,7 @@ Options parse(Args& args)
             o.write_scene = args.value(a);
         else if (a == "--json")
             o.json = true;
-        else if (parseSolverOption(args, a, o.params))
+        else if (parseSolverOption(args, a, o.solver))
             solver_options.push_back(a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("eval-mocap: unknown option '" + a + "' (see sportpose eval-mocap --help)");
@@ -191,7 +191,7 @@ Options parse(Args& args)
     }
     if (s.clip.empty())
         throw CliError("eval-mocap: the CLIP.bvh file is required (see sportpose eval-mocap --help)");
-    checkSolverOptions(solver_options, o.params);
+    checkSolverOptions(solver_options, o.solver);
     return o;
 }
 
@@ -251,6 +251,8 @@ int runEvalMocap(Args& args)
 {
     const Options o = parse(args);
     using namespace cv::sportpose;
+    const cv::Ptr<PlayerFitter> fitter = o.solver.fitter();
+    const PlayerFitter::Params params = fitter->getParams();
     const MocapScene ms = synthesizeMocapScene(o.setup);
     const std::string text = ms.scene.dump(1);
     if (!o.write_scene.empty())
@@ -259,7 +261,7 @@ int runEvalMocap(Args& args)
     // Only the scene text reaches the solver, through the same two calls as `sportpose fit`.
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = parseScene(text, false, o.write_scene.empty() ? std::string("eval-mocap scene") : o.write_scene);
-    const Reconstruction recon = reconstructScene(scene, o.params);
+    const Reconstruction recon = reconstructScene(scene, fitter);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     for (const ReconstructionPlayer& p : recon.players)
         for (size_t i = 0; i < p.failed_keyframes.size(); ++i)
@@ -285,17 +287,17 @@ int runEvalMocap(Args& args)
                   {"same_depth", s.hints && s.same_depth},
                   {"stature_given", s.give_stature},
                   {"seed", s.seed},
-                  {"upright_prior_deg", o.params.upright_sigma_deg},
-                  {"motion_prior_ms2", o.params.root_acceleration_sigma},
-                  {"trunk_spike_deg", o.params.trunk_spike_deg},
-                  {"trunk_motion_prior_ms2", o.params.trunk_acceleration_sigma},
-                  {"hip_rotation_prior_deg", o.params.hip_rotation_sigma_deg},
-                  {"shoulder_rotation_prior_deg", o.params.shoulder_rotation_sigma_deg},
-                  {"inferred_contacts", o.params.infer_contacts && !s.hints},
-                  {"guess_passes", o.params.guess_passes},
-                  {"pose_prior_poses", o.params.pose_prior ? o.params.pose_prior->getTrainingPoses() : 0},
-                  {"pose_prior_weight", o.params.pose_prior_weight},
-                  {"pose_prior_refinement_weight", o.params.pose_prior_refinement_weight},
+                  {"upright_prior_deg", params.upright_sigma_deg},
+                  {"motion_prior_ms2", params.root_acceleration_sigma},
+                  {"trunk_spike_deg", tuningValue(*fitter, "trunk_spike_deg")},
+                  {"trunk_motion_prior_ms2", tuningValue(*fitter, "trunk_acceleration_sigma")},
+                  {"hip_rotation_prior_deg", tuningValue(*fitter, "hip_rotation_sigma_deg")},
+                  {"shoulder_rotation_prior_deg", tuningValue(*fitter, "shoulder_rotation_sigma_deg")},
+                  {"inferred_contacts", params.infer_contacts && !s.hints},
+                  {"guess_passes", tuningValue(*fitter, "guess_passes")},
+                  {"pose_prior_poses", params.pose_prior ? params.pose_prior->getTrainingPoses() : 0},
+                  {"pose_prior_weight", tuningValue(*fitter, "pose_prior_weight")},
+                  {"pose_prior_refinement_weight", tuningValue(*fitter, "pose_prior_refinement_weight")},
                   {"rectangle", {ms.rectangle.width, ms.rectangle.height}}};
     if (o.json)
         printJson(j);

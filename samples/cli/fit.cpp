@@ -88,7 +88,7 @@ struct FitOptions
 {
     std::string scene, output, bvh_dir;
     bool json = false;
-    cv::sportpose::PlayerFitter::Params params;
+    SolverSettings solver;
 };
 
 FitOptions parse(Args& args)
@@ -109,7 +109,7 @@ FitOptions parse(Args& args)
             o.bvh_dir = args.value(a);
         else if (a == "--json")
             o.json = true;
-        else if (parseSolverOption(args, a, o.params))
+        else if (parseSolverOption(args, a, o.solver))
             solver_options.push_back(a);
         else if (a.size() > 1 && a[0] == '-')
             throw CliError("fit: unknown option '" + a + "' (see sportpose fit --help)");
@@ -120,7 +120,7 @@ FitOptions parse(Args& args)
     }
     if (o.scene.empty())
         throw CliError("fit: the SCENE file is required (see sportpose fit --help)");
-    checkSolverOptions(solver_options, o.params);
+    checkSolverOptions(solver_options, o.solver);
     if (o.output.empty())
         throw CliError("fit: -o RECON is required");
     // Fail before the (slow) solve rather than after it.
@@ -189,9 +189,10 @@ int runFit(Args& args)
 {
     const FitOptions o = parse(args);
     using namespace cv::sportpose;
+    const cv::Ptr<PlayerFitter> fitter = o.solver.fitter();  // a bad --params file fails before the scene is read
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = readScene(o.scene);
-    const Reconstruction recon = reconstructScene(scene, o.params);
+    const Reconstruction recon = reconstructScene(scene, fitter);
     writeReconstruction(o.output, recon);
     const std::vector<std::string> bvh_files = o.bvh_dir.empty() ? std::vector<std::string>()
                                                                  : writeBvhFiles(recon, o.bvh_dir);

@@ -133,6 +133,15 @@ struct TrunkProblem
         return Quat(parent.transpose() * l.world_R_root).normalized();
     }
 
+    //! The summed squared errors of the trunk's features alone (what "far from the targets" means).
+    double featureCost(const Kin& kin) const
+    {
+        double c = 0;
+        for (int f : rows)
+            c += (featurePosition(model.table, kin, f) - targets.p[f]).squaredNorm();
+        return c;
+    }
+
     double residual(const PoseQ& pose, const Kin& kin, Residual& r) const
     {
         r.resize(size());
@@ -496,8 +505,11 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
         body_like = std::abs((targets.p[FEATURE_L_HIP] - targets.p[FEATURE_R_HIP]).norm() - width) < kBodyLike &&
                     (!targets.has[FEATURE_PELVIS] || (targets.p[FEATURE_PELVIS] - mid).norm() < kBodyLike);
     }
+    // Far from the targets means the trunk's features, not the limits' rows: targets the limits keep a body from
+    // (an implied limb that no trunk makes feasible) are not a local minimum another start would escape.
     const double restart_above = model.params.trunk_restart_above;
-    if (best > std::max(tol2, restart_above * restart_above) && (body_like || best < kRestartBelow * kRestartBelow))
+    const double miss = problem.featureCost(k0);
+    if (miss > std::max(tol2, restart_above * restart_above) && (body_like || miss < kRestartBelow * kRestartBelow))
     {
         // The warm start ended close to the targets but not on them: likely a local minimum on a limit. Screen
         // the other starts with a few iterations and finish the most promising one. (Far from the targets they

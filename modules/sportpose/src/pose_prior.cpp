@@ -9,7 +9,8 @@
 #include <opencv2/ml.hpp>
 
 #include "opencv2/sportpose/pose_prior.hpp"
-#include "player_limbs.hpp"
+#include "fit/player_limbs.hpp"
+#include "pose_prior_gradient.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -126,6 +127,32 @@ struct Mixture
         }
         return -(largest + std::log(sum));
     }
+
+    //! The gradient of negLogLikelihood() at @p sample: each component's P_k (x - mu_k) by its responsibility.
+    void negLogLikelihoodGradient(const double* sample, double* gradient) const
+    {
+        const Vec<double, kDims> x(sample);
+        double largest = -std::numeric_limits<double>::infinity();
+        std::vector<double> t(mean_vectors.size());
+        std::vector<Vec<double, kDims> > pulled(mean_vectors.size());
+        for (size_t k = 0; k < mean_vectors.size(); ++k)
+        {
+            const Vec<double, kDims> d = x - mean_vectors[k];
+            pulled[k] = inverse_matrices[k] * d;
+            t[k] = log_normalisers[k] - 0.5 * d.dot(pulled[k]);
+            largest = std::max(largest, t[k]);
+        }
+        double sum = 0;
+        Vec<double, kDims> g;
+        for (size_t k = 0; k < mean_vectors.size(); ++k)
+        {
+            const double w = std::exp(t[k] - largest);
+            sum += w;
+            g += w * pulled[k];
+        }
+        for (int i = 0; i < kDims; ++i)
+            gradient[i] = g[i] / sum;
+    }
 };
 
 class PosePriorImpl CV_FINAL : public PosePrior
@@ -221,6 +248,41 @@ public:
         return std::isfinite(cost) ? std::min(std::max(cost, 0.0), m.cap) : m.cap;
     }
 
+    // limbCost() and its gradient by the limb's two segment vectors (mid - root, end - mid), the trunk's frame held.
+    double limbCostGradient(int end_feature, const std::vector<Vec3d>& features, Vec3d& d_upper, Vec3d& d_lower) const
+    {
+        d_upper = d_lower = Vec3d();
+        const double cost = limbCost(end_feature, features);
+        const auto limb = std::find_if(kPlacedLimbs.begin(), kPlacedLimbs.end(),
+                                       [&](const LimbSpec& l) { return l.end == end_feature; });
+        const Mixture& m = !limb->leg ? arms_ : legs_;
+        double s[kDims];
+        if (!limbSample(features, *limb, s) || !(cost > 0) || !(cost < m.cap))
+            return cost;  // no direction to judge, or clamped: flat
+        double g[kDims];
+        m.negLogLikelihoodGradient(s, g);
+        // The sample is (F u, F l) with F the trunk's frame (x signed for a left limb) and u, l the unit segments.
+        Vec3d x, z;
+        const Vec3d across =
+            !limb->leg ? features[FEATURE_R_SHOULDER] - features[FEATURE_L_SHOULDER] : features[FEATURE_R_HIP] - features[FEATURE_L_HIP];
+        unit(across, x);
+        Vec3d up = 0.5 * (features[FEATURE_L_SHOULDER] + features[FEATURE_R_SHOULDER]) - features[FEATURE_PELVIS];
+        up -= x * x.dot(up);
+        unit(up, z);
+        const Vec3d y = z.cross(x);
+        const double sign = limb->left ? -1.0 : 1.0;
+        const Vec3d segments[2] = {features[limb->mid] - features[limb->root], features[limb->end] - features[limb->mid]};
+        Vec3d* out[2] = {&d_upper, &d_lower};
+        for (int k = 0; k < 2; ++k)
+        {
+            const double length = norm(segments[k]);
+            const Vec3d u = segments[k] / length;
+            const Vec3d d_unit = sign * g[3 * k] * x + g[3 * k + 1] * y + g[3 * k + 2] * z;
+            *out[k] = (d_unit - u * u.dot(d_unit)) / length;
+        }
+        return cost;
+    }
+
     void write(FileStorage& fs) const CV_OVERRIDE
     {
         CV_Assert(isTrained());
@@ -292,6 +354,18 @@ private:
 };
 
 }  // namespace
+
+namespace detail {
+
+double limbCostGradient(const PosePrior& prior, int end_feature, const std::vector<Vec3d>& features, Vec3d& d_upper,
+                        Vec3d& d_lower)
+{
+    const PosePriorImpl* impl = dynamic_cast<const PosePriorImpl*>(&prior);
+    CV_Assert(impl);
+    return impl->limbCostGradient(end_feature, features, d_upper, d_lower);
+}
+
+}  // namespace detail
 
 Ptr<PosePrior> PosePrior::create(int components)
 {

@@ -23,7 +23,7 @@ String oneLine(String s)
 }
 
 ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCameras& cameras,
-                                 const PlayerFitter& fitter, const PlayerFitter::Params& params)
+                                 const PlayerFitter& fitter)
 {
     ReconstructionPlayer out;
     out.id = player.id;
@@ -60,7 +60,7 @@ ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCamera
         // reason, so each key-frame is tried alone with the prior body to name its own.
         out = ReconstructionPlayer();
         out.id = player.id;
-        out.body = BodyDimensions(player.stature > 0 ? player.stature : params.stature_prior);
+        out.body = BodyDimensions(player.stature > 0 ? player.stature : fitter.getParams().stature_prior);
         for (const ScenePlayerKeyframe& kf : player.keyframes)
         {
             String why;
@@ -141,6 +141,12 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
 
 Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& params)
 {
+    return reconstructScene(scene, PlayerFitter::create(params));
+}
+
+Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fitter)
+{
+    CV_Assert(!fitter.empty());
     const KeyframeCameras cameras = solveKeyframeCameras(scene);
     CV_Assert(!cameras.cameras.empty());
 
@@ -162,12 +168,11 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
     for (const String& why : cameras.failures)
         out.camera_failures.push_back(oneLine(why));
 
-    const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);
     size_t solved = 0;
     std::vector<String> reasons;
     for (const ScenePlayer& player : scene.players)
     {
-        out.players.push_back(solvePlayer(player, cameras, *fitter, params));
+        out.players.push_back(solvePlayer(player, cameras, *fitter));
         solved += out.players.back().frames.size();
         if (out.players.back().frames.empty() && !out.players.back().failures.empty())
             reasons.push_back(format("player \"%s\", key-frame %d: %s", player.id.c_str(),

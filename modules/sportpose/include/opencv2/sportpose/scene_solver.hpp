@@ -38,6 +38,11 @@ or when not a single player key-frame nor ball key-frame can be solved; other co
 CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene,
                                              const PlayerFitter::Params& params = PlayerFitter::Params());
 
+/** @overload
+@param scene a validated scene (readScene())
+@param fitter the player fitter, with every setting (PlayerFitter's Algorithm::read()) */
+CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fitter);
+
 //! @}
 
 }  // namespace sportpose

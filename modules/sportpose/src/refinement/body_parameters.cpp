@@ -1,6 +1,6 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
-#include "body_parameters.hpp"
+#include "refinement/body_parameters.hpp"
 
 namespace cv {
 namespace sportpose {

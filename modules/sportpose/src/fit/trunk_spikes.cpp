@@ -1,6 +1,6 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
-#include "trunk_spikes.hpp"
+#include "fit/trunk_spikes.hpp"
 
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/interpolation.hpp"

@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-#include "player_marks.hpp"
+#include "fit/player_marks.hpp"
 
 #include "opencv2/sportpose/body_model.hpp"
 

@@ -1,9 +1,9 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // Internal: the floor contacts and depth hints that automatic mode guesses from a fit (player_guesses.hpp).
 #include "precomp.hpp"
-#include "player_guesses.hpp"
-#include "player_limbs.hpp"
-#include "player_marks.hpp"
+#include "fit/player_guesses.hpp"
+#include "fit/player_limbs.hpp"
+#include "fit/player_marks.hpp"
 
 namespace cv {
 namespace sportpose {

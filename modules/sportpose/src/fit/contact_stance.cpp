@@ -1,8 +1,8 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // Internal: the trunk stood on its floor contacts (contact_stance.hpp).
 #include "precomp.hpp"
-#include "contact_stance.hpp"
-#include "limb_rays.hpp"
+#include "fit/contact_stance.hpp"
+#include "fit/limb_rays.hpp"
 
 #include <algorithm>
 #include <utility>

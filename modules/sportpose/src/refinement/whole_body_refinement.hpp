@@ -42,6 +42,9 @@ struct WholeBodyOptions
     double stature = 1.75;           //!< the stature prior (given or typical), metres
     double stature_sigma = 0.10;     //!< its relative spread
     int max_iterations = 200;        //!< LM iterations at most
+    /** Stop where five iterations lower the cost by less than this share of it: the last ones of a long tail move
+    the pose by millimetres (0: only when an iteration gains nothing). */
+    double tolerance = 0;
     double hint_margin = 0.02;       //!< metres a hinted joint lies on its side of its parent's depth, at least
     double same_depth_tolerance = 0.03;  //!< metres a joint marked at its parent's depth may lie off it, at most
     double upright_sigma = 0;        //!< radians, the scale of the trunk's Cauchy prior about upright (0: none)
@@ -60,6 +63,10 @@ struct WholeBodyOptions
     (and, with `scale_body`, the body scaled by the key-frames' median factor, which keeps the projection). */
     bool start_on_contacts = true;
     bool scale_body = false;         //!< see start_on_contacts (for an unknown stature)
+    /** The weak prior of every posed coordinate towards the start (where the marks do not tell, the pose stays as
+    the sequential fit left it). Off: only what the marks and the other priors say, a cost that compares poses
+    reached from different starts. */
+    bool prior_towards_start = true;
     /** A prior on the limbs' poses (null: none): each limb's PosePrior::limbCost() times `pose_prior_weight` is
     added to the cost (a squared residual of 1 costs a half), as the residual sqrt(2 w (cost + 1)): the constant
     keeps its derivative bounded where the cost reaches 0, and moves no minimum. Only limbs with an open joint (no

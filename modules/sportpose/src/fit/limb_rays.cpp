@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-#include "limb_rays.hpp"
+#include "fit/limb_rays.hpp"
 
 namespace cv {
 namespace sportpose {

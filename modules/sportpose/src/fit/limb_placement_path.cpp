@@ -1,6 +1,6 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
-#include "limb_placement_path.hpp"
+#include "fit/limb_placement_path.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
-#include "limb_sides.hpp"
+#include "fit/limb_sides.hpp"
 
 #include <array>
 
