@@ -103,6 +103,7 @@ int runCalibrate(Args& args);
 int runFit(Args& args);
 int runEvalMocap(Args& args);
 int runTrainPosePrior(Args& args);
+int runParams(Args& args);
 
 }  // namespace sportpose_cli
 

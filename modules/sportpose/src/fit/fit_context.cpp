@@ -17,6 +17,7 @@ Ptr<ConstrainedIKSkeleton> FitContext::ik(const BodyDimensions& body) const
 {
     ConstrainedIKSkeleton::Params p;
     p.trunk_restart_above = 1e9;
+    p.max_trunk_iterations = tuning.ik_trunk_iterations;
     return ConstrainedIKSkeleton::create(body, limits, p);
 }
 

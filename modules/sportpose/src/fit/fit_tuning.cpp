@@ -38,6 +38,7 @@ void visit(T& t, F f)
     f("pose_prior_hint_margin", t.pose_prior_hint_margin);
     f("pose_prior_refinement_weight", t.pose_prior_refinement_weight);
     f("choose_limb_sides", t.choose_limb_sides);
+    f("ik_trunk_iterations", t.ik_trunk_iterations);
     f("refinement_iterations", t.refinement_iterations);
     f("alone_iterations", t.alone_iterations);
     f("refinement_tolerance", t.refinement_tolerance);
@@ -83,6 +84,7 @@ void FitTuning::check() const
     within(pose_prior_weight, 0, 1e6, "pose_prior_weight");
     within(pose_prior_hint_margin, 0, 1e6, "pose_prior_hint_margin");
     within(pose_prior_refinement_weight, 0, 1e6, "pose_prior_refinement_weight");
+    within(ik_trunk_iterations, 1, 10000, "ik_trunk_iterations");
     within(refinement_iterations, 0, 100000, "refinement_iterations");
     within(alone_iterations, 0, 100000, "alone_iterations");
     within(refinement_tolerance, 0, 1, "refinement_tolerance");

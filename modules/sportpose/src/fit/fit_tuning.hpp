@@ -52,6 +52,7 @@ struct FitTuning
     bool choose_limb_sides = true;              //!< try each refined key-frame's open limbs on their other sides
 
     // The least squares.
+    int ik_trunk_iterations = 60;       //!< of each phase of the sequence's trunk solve (ConstrainedIKSkeleton)
     int refinement_iterations = 200;    //!< of the whole sequence at most
     int alone_iterations = 60;          //!< of a key-frame refined alone (branches, spikes, sides)
     double refinement_tolerance = 0;    //!< stop where five iterations lower the cost by less than this share (0: never)
