@@ -131,6 +131,18 @@ TEST(Sportpose_Scene, readsTheInterpolationMode)
     expectError(j, "interpolation", "");
 }
 
+TEST(Sportpose_Scene, readsWhetherAKeyframeWasProposedByATool)
+{
+    json j = contractExample();
+    EXPECT_FALSE(parse(j).players[0].keyframes[0].proposed);  // marks are the user's unless said otherwise
+    j["players"][0]["keyframes"][0]["proposed"] = true;
+    EXPECT_TRUE(parse(j).players[0].keyframes[0].proposed);
+    j["players"][0]["keyframes"][0]["proposed"] = false;
+    EXPECT_FALSE(parse(j).players[0].keyframes[0].proposed);
+    j["players"][0]["keyframes"][0]["proposed"] = 1;
+    expectError(j, "players[0].keyframes[0].proposed", "true or false");
+}
+
 TEST(Sportpose_Scene, yamlReadsLikeJson)
 {
     const std::string yaml =

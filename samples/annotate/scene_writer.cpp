@@ -98,6 +98,8 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
                 kf["contacts"] = contacts;
             if (!same_depth.empty())
                 kf["same_depth"] = same_depth;
+            if (k.proposed)
+                kf["proposed"] = true;
             keyframes.push_back(kf);
         }
         if (keyframes.empty())

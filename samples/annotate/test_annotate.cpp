@@ -341,6 +341,7 @@ TEST(Sportpose_Annotate, the_scene_writer_round_trips_through_the_library_reader
     Scene s = syntheticScene(3);
     s.players[0].keyframes[1].marked[FEATURE_L_WRIST] = 0;
     s.players[0].keyframes[1].depth_hints[FEATURE_R_ELBOW] = -1;
+    s.players[0].keyframes[2].proposed = true;
     s.balls[0].keyframes[0].has_ground = false;
     s.video = "clip.mp4";
     s.fps = 30;
@@ -361,6 +362,7 @@ TEST(Sportpose_Annotate, the_scene_writer_round_trips_through_the_library_reader
         EXPECT_EQ(a.marked, b.marked);
         EXPECT_EQ(a.depth_hints, b.depth_hints);
         EXPECT_EQ(a.contacts, b.contacts);
+        EXPECT_EQ(a.proposed, b.proposed);
         for (int f = 0; f < FEATURE_COUNT; ++f)
             if (a.marked[f]) {
                 EXPECT_EQ(a.keypoints[f], b.keypoints[f]); }

@@ -324,6 +324,8 @@ private:
                     s.fail("\"" + name + "\" is listed twice");
                 kf.same_depth[f] = 1;
             }
+        if (k["proposed"].exists())
+            kf.proposed = k["proposed"].boolean();
         return kf;
     }
 

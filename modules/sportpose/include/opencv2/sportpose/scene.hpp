@@ -45,6 +45,11 @@ struct CV_EXPORTS_W_SIMPLE ScenePlayerKeyframe
     solver holds such a joint within PlayerFitter::Params::same_depth_tolerance of its parent's depth, which
     fixes the bone's length from its image. May be empty (nothing marked so). */
     CV_PROP_RW std::vector<uchar> same_depth;
+    /** True when a tool put these key-points here and no one has confirmed them yet: carried from another
+    key-frame by optical flow (propagateKeypoints(), `sportpose propose`) or read from a 2D detector
+    (`sportpose import-keypoints`). The positions are as good as the tool's: the solver may weigh them as marks
+    with a larger noise. The annotator shows them as proposals and clears the flag when the user accepts them. */
+    CV_PROP_RW bool proposed = false;
 
     //! An empty key-frame: nothing marked.
     ScenePlayerKeyframe();
