@@ -83,6 +83,7 @@ int runCalibrate(Args& args);
 int runFit(Args& args);
 int runEvalMocap(Args& args);
 int runTrainPosePrior(Args& args);
+int runImportKeypoints(Args& args);
 
 }  // namespace sportpose_cli
 

@@ -419,6 +419,11 @@ Scene parseScene(const String& text, bool yaml, const String& name)
     return SceneBuilder(tree, name).build();
 }
 
+String sceneTextAsJson(const String& text, bool yaml, const String& name)
+{
+    return detail::parseSceneTree(text, yaml, name).dump();
+}
+
 Scene readScene(const String& path)
 {
     std::ifstream in(path, std::ios::binary);

@@ -138,6 +138,17 @@ CV_EXPORTS_W Scene readScene(const String& path);
 */
 CV_EXPORTS_W Scene parseScene(const String& text, bool yaml, const String& name = "scene");
 
+/** @brief A scene file's text as JSON, not validated: YAML converted, JSON parsed and written again.
+
+For tools that edit a scene (`sportpose propose`, `sportpose import-keypoints`): they change the tree this gives
+and keep every other field as it was, also the fields this version does not read. Throws a cv::Exception naming
+@p name on a syntax error, as parseScene() does.
+@param text the file contents
+@param yaml true for YAML, false for JSON
+@param name the name to use in error messages (usually the file name)
+*/
+CV_EXPORTS_W String sceneTextAsJson(const String& text, bool yaml, const String& name = "scene");
+
 /** @brief Every frame that is a key-frame of any track of @p scene (floor, given camera, player, ball), sorted,
 each once. */
 CV_EXPORTS_W std::vector<int> sceneKeyframeFrames(const Scene& scene);
