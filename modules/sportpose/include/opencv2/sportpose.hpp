@@ -21,6 +21,7 @@
 #include "opencv2/sportpose/reconstruction_io.hpp"
 #include "opencv2/sportpose/scene_solver.hpp"
 #include "opencv2/sportpose/evaluation.hpp"
+#include "opencv2/sportpose/keypoint_propagation.hpp"
 
 /**
 @defgroup sportpose 3D posing of sports players from uncalibrated monocular footage
@@ -46,6 +47,8 @@ The main classes:
 - cv::sportpose::KeyframeInterpolator — every frame between key-frames: positions linear and rotations SLERP
   (paper section 2) or C1 Catmull–Rom and squad, the kinematic constraints re-applied;
 - cv::sportpose::readBvh() and cv::sportpose::bvhPosingFeatures() — motion capture in, the 14 features out;
+- cv::sportpose::propagateKeypoints() — marks carried from a key-frame to other frames by optical flow, the
+  proposals `sportpose propose` and the annotator offer;
 - cv::sportpose::readScene() — what a user marked, validated; cv::sportpose::reconstructScene() — the whole solve
   of a scene (what `sportpose fit` runs), written and read by cv::sportpose::writeReconstruction() and
   cv::sportpose::readReconstruction().
