@@ -1,6 +1,7 @@
 # GoogleTest suite (Debian ships no opencv_ts): one binary from every test/test_<concept>.cpp.
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)  # the propose test writes its synthetic clip as images
 include(GoogleTest)
 
 file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -12,7 +13,7 @@ add_executable(sportpose_test ${sportpose_test_sources}
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/limb_sides.cpp
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/player_guesses.cpp
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/trunk_spikes.cpp)
-target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest::gtest_main Eigen3::Eigen
+target_link_libraries(sportpose_test PRIVATE opencv_sportpose opencv_imgcodecs GTest::gtest GTest::gtest_main Eigen3::Eigen
                                              PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)

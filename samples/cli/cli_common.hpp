@@ -84,6 +84,7 @@ int runFit(Args& args);
 int runEvalMocap(Args& args);
 int runTrainPosePrior(Args& args);
 int runImportKeypoints(Args& args);
+int runPropose(Args& args);
 
 }  // namespace sportpose_cli
 

@@ -24,6 +24,7 @@ const std::map<std::string, Command>& commands()
         {"fit", {runFit, "scene in, reconstruction of cameras, players and balls out"}},
         {"eval-mocap", {runEvalMocap, "motion capture filmed by a synthetic camera, solved, scored"}},
         {"train-pose-prior", {runTrainPosePrior, "the limbs' pose prior learned from motion capture"}},
+        {"propose", {runPropose, "marks carried by optical flow to other frames, as proposed key-frames"}},
         {"import-keypoints", {runImportKeypoints, "a 2D detector's key-points into a scene, as proposed marks"}},
     };
     return table;
