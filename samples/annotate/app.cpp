@@ -12,8 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <memory>
+
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/scene.hpp>
 
 #include "frame_source.hpp"
@@ -33,7 +36,7 @@ namespace {
 const char* kUsage =
     "usage: sportpose_annotate VIDEO [-s SCENE] [-o OUT] [--recon RECON] [--autosave-seconds N]\n"
     "                          [--full-fit background|sync|save] [--replay EVENTS.json]\n"
-    "                          [--screenshot FILE] [--screenshot-3d FILE]\n"
+    "                          [--screenshot FILE] [--screenshot-3d FILE] [--no-proposals]\n"
     "       sportpose_annotate --measure-fit SCENE|synthetic:N [--repeat R] [--no-full]\n"
     "       sportpose_annotate --synthetic-scene N FILE\n\n"
     "Marks a clip for `sportpose fit` and shows the fit live: the floor rectangle, the players' 14 key-points\n"
@@ -52,6 +55,8 @@ const char* kUsage =
     "                        The current frame is always solved at once.\n"
     "  --replay EVENTS.json  no window: feed the recorded mouse and key events to the editor (see\n"
     "                        doc/annotator.md for the format), then exit\n"
+    "  --no-proposals        do not propose a player's points on frames it is not marked on (by default its\n"
+    "                        nearest marked key-frame is carried there by optical flow: Enter accepts)\n"
     "  --screenshot FILE     after a replay: write the frame view as an image\n"
     "  --screenshot-3d FILE  after a replay: write the 3D view as an image\n"
     "  --measure-fit SCENE   no window: time the live fit of SCENE (or of a synthetic scene of N player\n"
@@ -67,7 +72,7 @@ struct Options
     std::string video, scene, output, recon, replay, screenshot, screenshot_3d, measure;
     double autosave_seconds = 60;
     int repeat = 10;
-    bool recon_given = false, measure_full = true;
+    bool recon_given = false, measure_full = true, no_proposals = false;
     std::string synthetic_out;  // --synthetic-scene N FILE
     int synthetic_keyframes = 0;
     std::string full_fit;  // background, sync or save; empty: background in the window, save in a replay
@@ -137,6 +142,8 @@ Options parseOptions(int argc, char** argv)
         }
         else if (a == "--no-full")
             o.measure_full = false;
+        else if (a == "--no-proposals")
+            o.no_proposals = true;
         else if (a == "--full-fit")
         {
             o.full_fit = value();
@@ -416,7 +423,26 @@ int runAnnotator(int argc, char** argv)
             full_fit = LiveFit::FULL_SYNC;
         else if (o.full_fit == "save")
             full_fit = LiveFit::FULL_ON_SAVE;
-        Session session(scene, frames.frameCount(), paths, o.autosave_seconds, full_fit);
+        // The proposals read the clip through a second reader, so that the frame shown is not decoded again.
+        Proposer::FrameSourceFn proposal_frames;
+        if (!o.no_proposals)
+        {
+            auto source = std::make_shared<std::unique_ptr<FrameSource>>();
+            const std::string video = o.video;
+            proposal_frames = [source, video](int frame) {
+                if (!*source)
+                    *source = std::make_unique<FrameSource>(video);
+                std::string error;
+                const cv::Mat& image = (*source)->frame(frame, &error);
+                cv::Mat grey;
+                if (error.empty() && image.channels() == 3)
+                    cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+                else if (error.empty())
+                    grey = image.clone();
+                return grey;
+            };
+        }
+        Session session(scene, frames.frameCount(), paths, o.autosave_seconds, full_fit, proposal_frames);
         if (!o.scene.empty())
         {
             // Continue where the marks are: the first key-frame.

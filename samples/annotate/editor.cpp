@@ -138,8 +138,19 @@ std::string Editor::prompt() const
           << text_ << "_   (Enter: done, Esc: cancel)";
         break;
     default:
-        o << "f: floor  p/a: mark/add player  b/l: mark/add ball  drag: move  u/y: undo/redo  w: save  ?: help";
+    {
+        const std::vector<Proposal> proposals = currentProposals();
+        bool proposed = !proposals.empty();
+        for (const ScenePlayer& player : s.players)
+            for (const ScenePlayerKeyframe& k : player.keyframes)
+                proposed = proposed || (k.frame == frame_ && k.proposed);
+        if (proposed)
+            o << "proposed (hollow): Enter accepts all, drag one to correct it, ? = lost by the tracker;  "
+                 "p: mark instead";
+        else
+            o << "f: floor  p/a: mark/add player  b/l: mark/add ball  drag: move  u/y: undo/redo  w: save  ?: help";
         break;
+    }
     }
     return o.str();
 }
@@ -157,6 +168,13 @@ void Editor::handleMouse(int event, int x, int y, int flags)
             return;
         }
         selection_ = pointNear(doc_.scene(), frame_, p, pick_radius_);
+        proposal_drag_ = false;
+        int feature = -1;
+        if (!selection_.valid() && proposalNear(p, dragged_, feature))
+        {
+            proposal_drag_ = true;
+            selection_ = {POINT_PLAYER, dragged_.player, feature, frame_};
+        }
         dragging_ = selection_.valid();
         drag_moved_ = false;
         if (selection_.valid())
@@ -167,6 +185,18 @@ void Editor::handleMouse(int event, int x, int y, int flags)
     {
         // The first move of a drag is one undo step; the following ones continue it.
         Scene& scene = drag_moved_ ? doc_.continueEdit() : doc_.beginEdit();
+        if (proposal_drag_ && !drag_moved_)
+        {
+            // Correcting one proposed point: the player's proposal becomes a proposed key-frame, this point moved.
+            ScenePlayerKeyframe& kf = playerKeyframe(scene, dragged_.player, frame_);
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+                if (dragged_.state[f] == PROPOSAL_TRACKED || dragged_.state[f] == PROPOSAL_FITTED)
+                {
+                    kf.keypoints[f] = dragged_.points[f];
+                    kf.marked[f] = 1;
+                }
+            kf.proposed = true;
+        }
         setPointPosition(scene, selection_, p);
         drag_moved_ = true;
         return;
@@ -175,7 +205,10 @@ void Editor::handleMouse(int event, int x, int y, int flags)
     {
         if (drag_moved_)
             setPointPosition(doc_.continueEdit(), selection_, p);
+        else if (proposal_drag_)
+            selection_ = PointRef();  // a click on a proposal selects nothing: it is not a mark yet
         dragging_ = false;
+        proposal_drag_ = false;
     }
 }
 
@@ -211,9 +244,11 @@ void Editor::click(const cv::Point2d& p)
     case MODE_PLAYER:
         selection_ = {POINT_PLAYER, player_, cursor_, frame_};
         setPointPosition(scene, selection_, p);
-        if (++cursor_ >= FEATURE_COUNT)
+        advanceCursor();
+        if (cursor_ >= FEATURE_COUNT)
         {
             mode_ = MODE_NAVIGATE;
+            fill_.clear();
             status_ = "player " + scene.players[player_].id + " marked at frame " + std::to_string(frame_) + ": " +
                       std::to_string(scene.players[player_].keyframes[playerKeyframeIndex(scene, player_, frame_)]
                                          .markedCount()) + " of 14 key-points";
@@ -251,6 +286,7 @@ void Editor::startPlayer(bool add_new)
     }
     if (player_ < 0)
         player_ = 0;
+    fill_.clear();
     // Go on with the first key-point not marked yet at this frame (all 14 marked: start over at pelvis).
     cursor_ = 0;
     const int k = playerKeyframeIndex(doc_.scene(), player_, frame_);
@@ -286,6 +322,110 @@ void Editor::stopMarking()
 {
     mode_ = MODE_NAVIGATE;
     step_ = 0;
+    fill_.clear();
+}
+
+void Editor::advanceCursor()
+{
+    if (fill_.empty())
+    {
+        ++cursor_;
+        return;
+    }
+    // After an accept only the lost points are asked for, in order.
+    auto it = std::upper_bound(fill_.begin(), fill_.end(), cursor_);
+    cursor_ = it == fill_.end() ? static_cast<int>(FEATURE_COUNT) : *it;
+}
+
+std::vector<Proposal> Editor::currentProposals() const
+{
+    std::vector<Proposal> out;
+    if (proposals_)
+        for (const Proposal& p : *proposals_)
+            if (p.frame == frame_ && playerKeyframeIndex(doc_.scene(), p.player, frame_) < 0)
+                out.push_back(p);
+    return out;
+}
+
+bool Editor::proposalNear(const cv::Point2d& p, Proposal& proposal, int& feature) const
+{
+    double best = pick_radius_;
+    bool found = false;
+    for (const Proposal& candidate : currentProposals())
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (candidate.state[f] == PROPOSAL_NONE)
+                continue;
+            const double d = cv::norm(candidate.points[f] - p);
+            if (d <= best)
+            {
+                best = d;
+                proposal = candidate;
+                feature = f;
+                found = true;
+            }
+        }
+    return found;
+}
+
+void Editor::acceptProposals()
+{
+    const std::vector<Proposal> proposals = currentProposals();
+    std::vector<int> proposed_keyframes;
+    for (size_t p = 0; p < doc_.scene().players.size(); ++p)
+    {
+        const int k = playerKeyframeIndex(doc_.scene(), static_cast<int>(p), frame_);
+        if (k >= 0 && doc_.scene().players[p].keyframes[k].proposed)
+            proposed_keyframes.push_back(static_cast<int>(p));
+    }
+    if (proposals.empty() && proposed_keyframes.empty())
+    {
+        status_ = "nothing proposed at this frame (proposals come from a marked key-frame of the player)";
+        return;
+    }
+    Scene& scene = doc_.beginEdit();
+    int first_lost_player = -1;
+    std::vector<int> lost;
+    std::string names;
+    for (const Proposal& proposal : proposals)
+    {
+        ScenePlayerKeyframe& kf = playerKeyframe(scene, proposal.player, frame_);
+        std::vector<int> lost_here;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            if (proposal.state[f] == PROPOSAL_TRACKED || proposal.state[f] == PROPOSAL_FITTED)
+            {
+                kf.keypoints[f] = proposal.points[f];
+                kf.marked[f] = 1;
+            }
+            else if (proposal.state[f] == PROPOSAL_LOST)
+                lost_here.push_back(f);
+        }
+        if (kf.markedCount() == 0)
+            scene.players[proposal.player].keyframes.erase(scene.players[proposal.player].keyframes.begin() +
+                                                           playerKeyframeIndex(scene, proposal.player, frame_));
+        if (!lost_here.empty() && first_lost_player < 0)
+        {
+            first_lost_player = proposal.player;
+            lost = lost_here;
+        }
+        names += (names.empty() ? "" : ", ") + scene.players[proposal.player].id;
+    }
+    for (int p : proposed_keyframes)
+    {
+        scene.players[p].keyframes[playerKeyframeIndex(scene, p, frame_)].proposed = false;
+        names += (names.empty() ? "" : ", ") + scene.players[p].id;
+    }
+    status_ = "accepted the proposals of " + names;
+    if (first_lost_player >= 0)
+    {
+        // The points the tracker lost are asked for at once: a click each, s when it is hidden.
+        player_ = first_lost_player;
+        mode_ = MODE_PLAYER;
+        fill_ = lost;
+        cursor_ = fill_.front();
+        status_ += "; now the " + std::to_string(lost.size()) + " point(s) it lost";
+    }
 }
 
 void Editor::cycleHint()
@@ -545,7 +685,8 @@ void Editor::key(int k)
                 if (pointPosition(doc_.scene(), ref, unused))
                     removePoint(doc_.beginEdit(), ref);
             }
-            if (++cursor_ >= FEATURE_COUNT)
+            advanceCursor();
+            if (cursor_ >= FEATURE_COUNT)
                 stopMarking();
         }
         else if (mode_ == MODE_BALL && step_ == 1)
@@ -557,6 +698,10 @@ void Editor::key(int k)
     case KEY_BACKSPACE:
         if (mode_ == MODE_PLAYER && cursor_ > 0)
             --cursor_;
+        return;
+    case KEY_ENTER:
+        if (mode_ == MODE_NAVIGATE)
+            acceptProposals();
         return;
     case 'h': cycleHint(); return;
     case 'c': toggleContact(); return;

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "document.hpp"
+#include "proposals.hpp"
 
 namespace sportpose_annotate {
 
@@ -84,6 +85,14 @@ public:
     bool quitRequested() const { return quit_; }
     //! True once after a save was asked for (key w or Ctrl+S); the caller saves.
     bool takeSaveRequest();
+    /** The proposals of the current frame (owned by the session, recomputed after every event; may be null).
+    Enter accepts them all (and every proposed key-frame of this frame) as marks, then asks for the points the
+    tracker lost; a drag on one corrects it (the player's proposal becomes a proposed key-frame, Enter accepts). */
+    void setProposals(const std::vector<Proposal>* proposals) { proposals_ = proposals; }
+    //! The proposals of the current frame (empty when there are none or they are of another frame).
+    std::vector<Proposal> currentProposals() const;
+    //! In MODE_PLAYER after accepting proposals: only the points the tracker lost are asked for.
+    bool fillingLostPoints() const { return !fill_.empty(); }
     //! How near (image pixels) a click must be to a point to pick it.
     void setPickRadius(double radius) { pick_radius_ = radius; }
     double pickRadius() const { return pick_radius_; }
@@ -100,6 +109,9 @@ private:
     void cycleHint();
     void toggleContact();
     void jumpKeyframe(int direction);
+    void acceptProposals();
+    void advanceCursor();
+    bool proposalNear(const cv::Point2d& p, Proposal& proposal, int& feature) const;
     cv::Point2d clampToImage(int x, int y) const;
 
     Document& doc_;
@@ -114,6 +126,10 @@ private:
     PointRef selection_;
     bool dragging_ = false, drag_moved_ = false;
     double pick_radius_ = 10;
+    const std::vector<Proposal>* proposals_ = nullptr;
+    bool proposal_drag_ = false;  // the drag began on a proposal, not yet in the document
+    Proposal dragged_;
+    std::vector<int> fill_;       // the features still to mark after an accept (the lost ones), in order
     std::string status_;
     bool help_ = false, quit_ = false, quit_armed_ = false, save_ = false;
 };

@@ -175,6 +175,8 @@ void drawMarks(const Painter& pt, const Editor& editor)
         if (k < 0)
             continue;
         const ScenePlayerKeyframe& kf = scene.players[p].keyframes[k];
+        if (kf.proposed)
+            continue;  // drawn as a proposal
         const cv::Scalar colour = trackColour(static_cast<int>(p));
         for (const auto& bone : skeletonBones())
             if (kf.marked[bone.first] && kf.marked[bone.second])
@@ -214,6 +216,52 @@ void drawMarks(const Painter& pt, const Editor& editor)
         cv::circle(pt.img, px(sel), pt.thick(10), cv::Scalar(255, 255, 255), pt.thick(2), cv::LINE_AA);
 }
 
+// Proposals apart from marks: hollow rings on thin bones; a point placed by the fit a hollow square; a point the
+// tracker lost a red "?" where it was lost. A proposed key-frame of the scene is drawn the same way.
+void drawProposals(const Painter& pt, const Editor& editor)
+{
+    const Scene& scene = editor.document().scene();
+    std::vector<Proposal> shown = editor.currentProposals();
+    for (size_t p = 0; p < scene.players.size(); ++p)
+    {
+        const int k = playerKeyframeIndex(scene, static_cast<int>(p), editor.frame());
+        if (k < 0 || !scene.players[p].keyframes[k].proposed)
+            continue;
+        const ScenePlayerKeyframe& kf = scene.players[p].keyframes[k];
+        Proposal proposal;
+        proposal.player = static_cast<int>(p);
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            if (kf.marked[f])
+            {
+                proposal.points[f] = kf.keypoints[f];
+                proposal.state[f] = PROPOSAL_TRACKED;
+            }
+        shown.push_back(proposal);
+    }
+    for (const Proposal& proposal : shown)
+    {
+        const cv::Scalar colour = trackColour(proposal.player);
+        auto placed = [&](int f) {
+            return proposal.state[f] == PROPOSAL_TRACKED || proposal.state[f] == PROPOSAL_FITTED;
+        };
+        for (const auto& bone : skeletonBones())
+            if (placed(bone.first) && placed(bone.second))
+                cv::line(pt.img, px(proposal.points[bone.first]), px(proposal.points[bone.second]), colour * 0.7,
+                         pt.thick(1), cv::LINE_AA);
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            const cv::Point c = px(proposal.points[f]);
+            if (proposal.state[f] == PROPOSAL_TRACKED)
+                cv::circle(pt.img, c, pt.thick(5), colour, pt.thick(1), cv::LINE_AA);
+            else if (proposal.state[f] == PROPOSAL_FITTED)
+                cv::rectangle(pt.img, c - cv::Point(pt.thick(4), pt.thick(4)), c + cv::Point(pt.thick(4), pt.thick(4)),
+                              colour, pt.thick(1), cv::LINE_AA);
+            else if (proposal.state[f] == PROPOSAL_LOST)
+                pt.text("?", c + cv::Point(-pt.thick(4), pt.thick(5)), cv::Scalar(60, 60, 255), 0.5);
+        }
+    }
+}
+
 // The 14 key-points in the fixed order of CONTRACT §2, the next one to click highlighted.
 void drawOrder(const Painter& pt, const Editor& editor)
 {
@@ -243,6 +291,7 @@ const char* kHelp[] = {
     "b  mark the current ball (l or B: add a ball, n: next ball): the ball, then the floor under it (s: none)",
     "h  depth hint of the selected point: none -> nearer -> farther -> same depth     c  floor contact",
     "drag a point to move it, x/Delete removes it     u/Ctrl+Z undo   y/Ctrl+Y redo",
+    "Enter  accept the proposals (hollow: the nearest marked key-frame carried here), then click the lost ones (?)",
     "w/Ctrl+S  save scene and reconstruction     o  reset the 3D view     q/Esc  quit     ?  this help",
 };
 
@@ -258,6 +307,7 @@ cv::Mat drawFrameView(const cv::Mat& frame, const Editor& editor, const FitResul
     const Painter pt{img, std::max(0.6, img.cols / 1280.0)};
     if (fit.ok)
         drawFit(pt, editor, fit);
+    drawProposals(pt, editor);
     drawMarks(pt, editor);
     if (editor.mode() == MODE_PLAYER)
         drawOrder(pt, editor);

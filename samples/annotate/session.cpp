@@ -9,10 +9,11 @@
 namespace sportpose_annotate {
 
 Session::Session(const cv::sportpose::Scene& scene, int frame_count, const SessionPaths& paths,
-                 double autosave_seconds, LiveFit::FullFit full_fit)
-    : document_(scene), editor_(document_, frame_count, scene.image_size), fit_(full_fit), autosaver_(autosave_seconds),
-      paths_(paths)
+                 double autosave_seconds, LiveFit::FullFit full_fit, Proposer::FrameSourceFn frames)
+    : document_(scene), editor_(document_, frame_count, scene.image_size), fit_(full_fit),
+      proposer_(std::move(frames)), autosaver_(autosave_seconds), paths_(paths)
 {
+    editor_.setProposals(&proposals_);
 }
 
 void Session::update(double now_seconds)
@@ -23,6 +24,17 @@ void Session::update(double now_seconds)
         fit_.update(document_.scene(), editor_.frame());
         fitted_revision_ = document_.revision();
         fitted_frame_ = editor_.frame();
+    }
+    // The proposals of this frame: again when the marks, the frame or the fit (whose projection fills what the
+    // tracker lost) changed.
+    if (document_.revision() != proposed_revision_ || editor_.frame() != proposed_frame_ ||
+        fit_.result().solves != proposed_solves_)
+    {
+        const FitResult& fit = fit_.result();
+        proposals_ = proposer_.propose(document_.scene(), editor_.frame(), fit.ok ? &fit.reconstruction : nullptr);
+        proposed_revision_ = document_.revision();
+        proposed_frame_ = editor_.frame();
+        proposed_solves_ = fit.solves;
     }
     if (editor_.takeSaveRequest())
         save();

@@ -11,6 +11,7 @@
 #include "editor.hpp"
 #include "live_fit.hpp"
 #include "orbit_view.hpp"
+#include "proposals.hpp"
 #include "saving.hpp"
 
 namespace sportpose_annotate {
@@ -26,8 +27,12 @@ struct SessionPaths
 class Session
 {
 public:
+    /** @param frames the clip's frames in grey for the proposals (none without: a session with no video) */
     Session(const cv::sportpose::Scene& scene, int frame_count, const SessionPaths& paths,
-            double autosave_seconds = 60, LiveFit::FullFit full_fit = LiveFit::FULL_ON_SAVE);
+            double autosave_seconds = 60, LiveFit::FullFit full_fit = LiveFit::FULL_ON_SAVE,
+            Proposer::FrameSourceFn frames = Proposer::FrameSourceFn());
+    Session(const Session&) = delete;
+    Session& operator=(const Session&) = delete;
 
     /** After every event: solves again when the scene changed, saves when asked, autosaves when due.
     @param now_seconds the clock of the autosave (monotonic seconds; a replay passes its own clock) */
@@ -41,6 +46,9 @@ public:
     OrbitView& orbit() { return orbit_; }
     const FitResult& fit() const { return fit_.result(); }
     LiveFit& liveFit() { return fit_; }
+    //! The proposals of the current frame (see Proposer), brought up to date by update().
+    const std::vector<Proposal>& proposals() const { return proposals_; }
+    Proposer& proposer() { return proposer_; }
     //! The last error for the screen (a failed save, an unreadable frame); empty when none.
     const std::string& error() const { return error_; }
     void setError(const std::string& message) { error_ = message; }
@@ -53,6 +61,10 @@ private:
     Document document_;
     Editor editor_;
     LiveFit fit_;
+    Proposer proposer_;
+    std::vector<Proposal> proposals_;
+    long proposed_revision_ = -1;
+    int proposed_frame_ = -1, proposed_solves_ = -1;
     OrbitView orbit_;
     Autosaver autosaver_;
     SessionPaths paths_;
