@@ -49,7 +49,8 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND SPORTPOSE_FUZZ)
 endif()
 
 # How well marks are carried by optical flow (doc/annotator.md): synthetic clips with truth, or a scene's marks.
-find_package(OpenCV 4 REQUIRED COMPONENTS videoio)
+find_package(OpenCV 4 REQUIRED COMPONENTS videoio imgcodecs)
 add_executable(sportpose_eval_propagation eval_propagation.cpp)
 target_include_directories(sportpose_eval_propagation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sportpose_eval_propagation PRIVATE opencv_sportpose opencv_videoio opencv_imgproc)
+target_link_libraries(sportpose_eval_propagation PRIVATE opencv_sportpose opencv_videoio opencv_imgcodecs
+                                                         opencv_imgproc)

@@ -2,6 +2,9 @@
 //   sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]
 //     textured figures walking (or jogging) on a panning floor (test/synthetic_video.hpp): every joint carried
 //     N frames (default 5) from the first frame of each clip, against the truth there;
+//   sportpose_eval_propagation --write-clip DIR [--seed S]
+//     a walking clip of 26 frames as DIR/frame_%04d.png and DIR/scene.json marking both figures' true joints on
+//     every fifth frame (for `sportpose_annotate --measure-clicks`);
 //   sportpose_eval_propagation --scene SCENE --video V
 //     each player's marks carried from each of its key-frames to the next, against the marks there.
 // Both with propagateSkeleton() and propagateKeypoints(). The figures of doc/annotator.md come from here.
@@ -13,6 +16,9 @@
 #include <string>
 #include <vector>
 
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/keypoint_propagation.hpp>
 #include <opencv2/sportpose/scene.hpp>
@@ -155,6 +161,37 @@ int sceneMarks(const std::string& scene_path, const std::string& video)
     return 0;
 }
 
+int writeClip(const std::string& dir, uint64_t seed)
+{
+    sportpose_test::SyntheticVideoSpec spec;
+    spec.frames = 26;
+    spec.stride_hz = 0.9, spec.thigh_swing_deg = 22;
+    const sportpose_test::SyntheticVideo v = sportpose_test::renderSyntheticVideo(spec, seed);
+    for (size_t f = 0; f < v.frames.size(); ++f)
+        if (!imwrite(dir + format("/frame_%04d.png", (int)f), v.frames[f]))
+            throw std::runtime_error(dir + ": cannot write the frames there");
+    std::ofstream scene(dir + "/scene.json");
+    scene << "{\"format\": \"sportpose-scene\", \"version\": 1, \"image_size\": [640, 480], \"fps\": 25,\n"
+             " \"video\": \"frame_%04d.png\", \"frame_range\": [0, 25],\n"
+             " \"floor\": {\"rectangle\": [20, 10], \"keyframes\": [{\"frame\": 0, \"corners\": "
+             "[[100, 400], [540, 400], [450, 250], [190, 250]]}]},\n \"players\": [";
+    for (size_t k = 0; k < v.truth[0].size(); ++k)
+    {
+        scene << (k ? ",\n  " : "\n  ") << "{\"id\": \"p" << k + 1 << "\", \"keyframes\": [";
+        for (int f = 0; f < spec.frames; f += 5)
+        {
+            scene << (f ? ",\n    " : "\n    ") << "{\"frame\": " << f << ", \"keypoints\": {";
+            for (int j = 0; j < FEATURE_COUNT; ++j)
+                scene << (j ? ", " : "") << "\"" << posingFeatureName(j) << "\": [" << std::lround(v.truth[f][k][j].x)
+                      << ", " << std::lround(v.truth[f][k][j].y) << "]";
+            scene << "}}";
+        }
+        scene << "]}";
+    }
+    scene << "\n ]\n}\n";
+    return scene ? 0 : 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv)
@@ -180,6 +217,8 @@ int main(int argc, char** argv)
             }
             return synthetic(first, count, frames, jog);
         }
+        if (!a.empty() && a[0] == "--write-clip" && a.size() >= 2)
+            return writeClip(a[1], a.size() == 4 && a[2] == "--seed" ? std::stoull(a[3]) : 4000);
         if (a.size() == 4 && a[0] == "--scene" && a[2] == "--video")
             return sceneMarks(a[1], a[3]);
     }
@@ -189,6 +228,7 @@ int main(int argc, char** argv)
         return 2;
     }
     std::cerr << "usage: sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]\n"
+                 "       sportpose_eval_propagation --write-clip DIR [--seed S]\n"
                  "       sportpose_eval_propagation --scene SCENE --video V\n";
     return 2;
 }

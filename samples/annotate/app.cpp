@@ -18,7 +18,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/scene.hpp>
+#include <nlohmann/json.hpp>
 
+#include "click_count.hpp"
 #include "frame_source.hpp"
 #include "frame_view.hpp"
 #include "live_fit.hpp"
@@ -38,7 +40,8 @@ const char* kUsage =
     "                          [--full-fit background|sync|save] [--replay EVENTS.json]\n"
     "                          [--screenshot FILE] [--screenshot-3d FILE] [--no-proposals]\n"
     "       sportpose_annotate --measure-fit SCENE|synthetic:N [--repeat R] [--no-full]\n"
-    "       sportpose_annotate --synthetic-scene N FILE\n\n"
+    "       sportpose_annotate --synthetic-scene N FILE\n"
+    "       sportpose_annotate VIDEO -s SCENE --measure-clicks [--tolerance PX] [--events-out EVENTS.json]\n\n"
     "Marks a clip for `sportpose fit` and shows the fit live: the floor rectangle, the players' 14 key-points\n"
     "(CONTRACT order, occluded ones skipped), depth hints and floor contacts, balls. After every change the scene\n"
     "is solved again and drawn on the frame (skeleton, residual per point, 1.8 m height-check poles); a second\n"
@@ -62,6 +65,11 @@ const char* kUsage =
     "  --measure-fit SCENE   no window: time the live fit of SCENE (or of a synthetic scene of N player\n"
     "                        key-frames) R times (default 10), each after moving one key-point, then the full\n"
     "                        solve once (not with --no-full), and print the figures\n"
+    "  --measure-clicks      no window: mark SCENE's players again as a user would, without and then with the\n"
+    "                        proposals, and print the clicks per key-frame (a proposed point more than\n"
+    "                        --tolerance PX, default 2, from its mark is dragged there); --events-out writes\n"
+    "                        the events of the run with proposals (a --replay from SCENE without its players'\n"
+    "                        key-frames)\n"
     "  --synthetic-scene N FILE  write the synthetic scene of --measure-fit synthetic:N (1280x720, frames\n"
     "                        0..5N-1, a 20 x 10 m floor, one walking player, a ball) to FILE\n\n"
     "Environment: SPORTPOSE_ANNOTATE_TRACE=1 prints every mouse and key event of the window on stderr.\n\n"
@@ -76,6 +84,9 @@ struct Options
     std::string synthetic_out;  // --synthetic-scene N FILE
     int synthetic_keyframes = 0;
     std::string full_fit;  // background, sync or save; empty: background in the window, save in a replay
+    bool measure_clicks = false;
+    double tolerance = 2;
+    std::string events_out;
 };
 
 struct UsageError : std::runtime_error
@@ -144,6 +155,16 @@ Options parseOptions(int argc, char** argv)
             o.measure_full = false;
         else if (a == "--no-proposals")
             o.no_proposals = true;
+        else if (a == "--measure-clicks")
+            o.measure_clicks = true;
+        else if (a == "--tolerance")
+        {
+            o.tolerance = parseNumber(a, value());
+            if (!(o.tolerance >= 0))
+                throw UsageError("--tolerance must be >= 0 pixels");
+        }
+        else if (a == "--events-out")
+            o.events_out = value();
         else if (a == "--full-fit")
         {
             o.full_fit = value();
@@ -262,6 +283,56 @@ int measureFit(const Options& o)
         std::cout << cv::format("full (every frame, body dimensions fitted): %.1f ms%s\n", full.milliseconds,
                                 full.ok ? "" : (" (" + full.message + ")").c_str());
     }
+    return 0;
+}
+
+// --measure-clicks: the scene's player marks made again, without and with proposals.
+int measureClicks(const Options& o, FrameSource& frames)
+{
+    if (o.scene.empty())
+        throw UsageError("--measure-clicks needs the scene to mark again (-s SCENE)");
+    Scene target;
+    try
+    {
+        target = readScene(o.scene);
+    }
+    catch (const cv::Exception& e)
+    {
+        throw std::runtime_error(e.err);
+    }
+    const std::string video = o.video;
+    auto source = std::make_shared<std::unique_ptr<FrameSource>>();
+    Proposer::FrameSourceFn grey = [source, video](int frame) {
+        if (!*source)
+            *source = std::make_unique<FrameSource>(video);
+        std::string error;
+        const cv::Mat& image = (*source)->frame(frame, &error);
+        cv::Mat g;
+        if (error.empty() && image.channels() == 3)
+            cv::cvtColor(image, g, cv::COLOR_BGR2GRAY);
+        else if (error.empty())
+            g = image.clone();
+        return g;
+    };
+    nlohmann::json events = nlohmann::json::array();
+    const double t0 = seconds();
+    const ClickCount before = countClicks(target, frames.frameCount(), Proposer::FrameSourceFn(), o.tolerance);
+    const double t1 = seconds();
+    const ClickCount after = countClicks(target, frames.frameCount(), grey, o.tolerance, &events);
+    const double t2 = seconds();
+    auto line = [](const char* what, const ClickCount& c, double s) {
+        std::cout << cv::format("%-16s %d key-frames: %d clicks + %d drags = %.2f per key-frame, %d keys; %d proposed "
+                                "points kept; marks within %.2f px of the scene's, %d differences; %.1f s\n",
+                                what, c.keyframes, c.clicks, c.drags, c.perKeyframe(), c.keys, c.accepted, c.max_px,
+                                c.mismatches, s);
+    };
+    std::cout << "marking the players of " << o.scene << " again (tolerance " << o.tolerance << " px):\n";
+    line("no proposals", before, t1 - t0);
+    line("with proposals", after, t2 - t1);
+    std::cout << cv::format("clicks per key-frame: %.2f -> %.2f (%.2fx fewer)\n", before.perKeyframe(),
+                            after.perKeyframe(), after.perKeyframe() > 0 ? before.perKeyframe() / after.perKeyframe() : 0.0);
+    if (!o.events_out.empty())
+        writeTextAtomically(o.events_out, nlohmann::json({{"events", events}}).dump(1) + "\n");
     return 0;
 }
 
@@ -392,6 +463,8 @@ int runAnnotator(int argc, char** argv)
         }
 
         FrameSource frames(o.video);
+        if (o.measure_clicks)
+            return measureClicks(o, frames);
         Scene scene;
         if (!o.scene.empty())
         {

@@ -145,8 +145,8 @@ std::string Editor::prompt() const
             for (const ScenePlayerKeyframe& k : player.keyframes)
                 proposed = proposed || (k.frame == frame_ && k.proposed);
         if (proposed)
-            o << "proposed (hollow): Enter accepts all, drag one to correct it, ? = lost by the tracker;  "
-                 "p: mark instead";
+            o << "proposed (hollow): Enter accepts the current player's, drag one to correct it, ? = lost by the "
+                 "tracker; Tab: next player";
         else
             o << "f: floor  p/a: mark/add player  b/l: mark/add ball  drag: move  u/y: undo/redo  w: save  ?: help";
         break;
@@ -370,17 +370,20 @@ bool Editor::proposalNear(const cv::Point2d& p, Proposal& proposal, int& feature
 
 void Editor::acceptProposals()
 {
-    const std::vector<Proposal> proposals = currentProposals();
+    // The current player's: another player on this frame may be hidden, and is accepted after Tab.
+    std::vector<Proposal> proposals;
+    for (const Proposal& p : currentProposals())
+        if (p.player == player_)
+            proposals.push_back(p);
     std::vector<int> proposed_keyframes;
-    for (size_t p = 0; p < doc_.scene().players.size(); ++p)
-    {
-        const int k = playerKeyframeIndex(doc_.scene(), static_cast<int>(p), frame_);
-        if (k >= 0 && doc_.scene().players[p].keyframes[k].proposed)
-            proposed_keyframes.push_back(static_cast<int>(p));
-    }
+    const int k = playerKeyframeIndex(doc_.scene(), player_, frame_);
+    if (k >= 0 && doc_.scene().players[player_].keyframes[k].proposed)
+        proposed_keyframes.push_back(player_);
     if (proposals.empty() && proposed_keyframes.empty())
     {
-        status_ = "nothing proposed at this frame (proposals come from a marked key-frame of the player)";
+        status_ = player_ < 0 ? std::string("no player yet (a adds one)")
+                              : "nothing proposed for " + doc_.scene().players[player_].id +
+                                    " here (proposals come from its marked key-frames; Tab: next player)";
         return;
     }
     Scene& scene = doc_.beginEdit();
@@ -413,8 +416,21 @@ void Editor::acceptProposals()
     }
     for (int p : proposed_keyframes)
     {
-        scene.players[p].keyframes[playerKeyframeIndex(scene, p, frame_)].proposed = false;
+        ScenePlayerKeyframe& kf = scene.players[p].keyframes[playerKeyframeIndex(scene, p, frame_)];
+        kf.proposed = false;
         names += (names.empty() ? "" : ", ") + scene.players[p].id;
+        // Its unmarked points are asked for: those the tracker lost when a drag made it from a proposal here,
+        // else every one (a key-frame proposed by a tool does not say which it lost).
+        std::vector<int> lost_here;
+        const bool from_drag = dragged_.player == p && dragged_.frame == frame_;
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            if (!kf.marked[f] && (!from_drag || dragged_.state[f] == PROPOSAL_LOST))
+                lost_here.push_back(f);
+        if (!lost_here.empty() && first_lost_player < 0)
+        {
+            first_lost_player = p;
+            lost = lost_here;
+        }
     }
     status_ = "accepted the proposals of " + names;
     if (first_lost_player >= 0)

@@ -86,8 +86,9 @@ public:
     //! True once after a save was asked for (key w or Ctrl+S); the caller saves.
     bool takeSaveRequest();
     /** The proposals of the current frame (owned by the session, recomputed after every event; may be null).
-    Enter accepts them all (and every proposed key-frame of this frame) as marks, then asks for the points the
-    tracker lost; a drag on one corrects it (the player's proposal becomes a proposed key-frame, Enter accepts). */
+    Enter accepts the current player's (all its points, or its proposed key-frame of this frame) as marks, then
+    asks for the points the tracker lost; a drag on one corrects it (the player's proposal becomes a proposed
+    key-frame, which Enter accepts). */
     void setProposals(const std::vector<Proposal>* proposals) { proposals_ = proposals; }
     //! The proposals of the current frame (empty when there are none or they are of another frame).
     std::vector<Proposal> currentProposals() const;

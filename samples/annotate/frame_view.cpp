@@ -291,7 +291,8 @@ const char* kHelp[] = {
     "b  mark the current ball (l or B: add a ball, n: next ball): the ball, then the floor under it (s: none)",
     "h  depth hint of the selected point: none -> nearer -> farther -> same depth     c  floor contact",
     "drag a point to move it, x/Delete removes it     u/Ctrl+Z undo   y/Ctrl+Y redo",
-    "Enter  accept the proposals (hollow: the nearest marked key-frame carried here), then click the lost ones (?)",
+    "Enter  accept the current player's proposal (hollow: its nearest marked key-frame carried here), then click",
+    "       the points it lost (?); drag a proposed point to correct it first",
     "w/Ctrl+S  save scene and reconstruction     o  reset the 3D view     q/Esc  quit     ?  this help",
 };
 

@@ -13,6 +13,7 @@
 
 #include <opencv2/highgui.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/body_model.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
@@ -334,6 +335,110 @@ TEST(Sportpose_Annotate, quitting_with_unsaved_changes_asks_once_more)
     Fixture clean;
     clean.replay(R"([{"key": "Escape"}])");
     EXPECT_TRUE(clean.session.editor().quitRequested());
+}
+
+// A textured clip moving 2 px right per frame, with a plain patch over (100, 100) from frame 2 on; a session on it
+// whose p1 is marked on frame 0 with four points, l_wrist (no bone: its elbow is not marked) under the patch.
+struct ProposalFixture
+{
+    static cv::Mat frame(int i)
+    {
+        cv::RNG rng(5);
+        cv::Mat noise(480, 640, CV_32F);
+        rng.fill(noise, cv::RNG::NORMAL, 0, 1);
+        cv::GaussianBlur(noise, noise, cv::Size(), 1.5);
+        cv::normalize(noise, noise, 30, 225, cv::NORM_MINMAX);
+        cv::Mat grey, shifted;
+        noise.convertTo(grey, CV_8U);
+        const cv::Mat M = (cv::Mat_<double>(2, 3) << 1, 0, 2.0 * i, 0, 1, 0);
+        cv::warpAffine(grey, shifted, M, grey.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+        if (i >= 2)
+            cv::rectangle(shifted, cv::Rect(85, 85, 30, 30), cv::Scalar(128), cv::FILLED);
+        return shifted;
+    }
+    static Scene scene()
+    {
+        Scene s = emptyScene();
+        ScenePlayer p;
+        p.id = "p1";
+        ScenePlayerKeyframe k;
+        k.frame = 0;
+        const int features[] = {FEATURE_PELVIS, FEATURE_HEAD, FEATURE_L_WRIST, FEATURE_R_HIP};
+        const cv::Point2d at[] = {{300, 250}, {300, 180}, {100, 100}, {320, 250}};
+        for (int i = 0; i < 4; ++i)
+        {
+            k.keypoints[features[i]] = at[i];
+            k.marked[features[i]] = 1;
+        }
+        p.keyframes.push_back(k);
+        s.players.push_back(p);
+        return s;
+    }
+    ProposalFixture() : session(scene(), 50, SessionPaths(), 0, LiveFit::FULL_ON_SAVE, &ProposalFixture::frame) {}
+    void replay(const std::string& events) { replayEvents(session, events, "test events"); }
+    const ScenePlayerKeyframe* at(int frame)
+    {
+        const int k = playerKeyframeIndex(session.document().scene(), 0, frame);
+        return k < 0 ? nullptr : &session.document().scene().players[0].keyframes[k];
+    }
+    Session session;
+};
+
+TEST(Sportpose_Annotate, proposals_carry_the_marks_and_enter_accepts_them_then_asks_for_the_lost_ones)
+{
+    ProposalFixture t;
+    t.replay(R"([{"frame": 3}])");
+    ASSERT_EQ(t.session.proposals().size(), 1u);
+    const Proposal& p = t.session.proposals()[0];
+    EXPECT_EQ(p.from, 0);
+    EXPECT_EQ(p.state[FEATURE_PELVIS], PROPOSAL_TRACKED);
+    EXPECT_LT(cv::norm(p.points[FEATURE_PELVIS] - cv::Point2d(306, 250)), 0.2);
+    EXPECT_EQ(p.state[FEATURE_L_WRIST], PROPOSAL_LOST) << "under the plain patch from frame 2";
+    EXPECT_EQ(p.state[FEATURE_L_KNEE], PROPOSAL_NONE) << "not marked at frame 0";
+    EXPECT_EQ(t.at(3), nullptr) << "a proposal is not a mark until accepted";
+    EXPECT_NE(t.session.editor().prompt().find("Enter accepts"), std::string::npos);
+    const cv::Mat view = drawFrameView(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)), t.session.editor(),
+                                       t.session.fit());
+    EXPECT_GT(cv::countNonZero(view.reshape(1)), 0);
+    // One key accepts it; the point the tracker lost is asked for at once.
+    t.replay(R"([{"key": "Return"}])");
+    ASSERT_TRUE(t.at(3));
+    EXPECT_FALSE(t.at(3)->proposed);
+    EXPECT_EQ(t.at(3)->markedCount(), 3);
+    EXPECT_LT(cv::norm(t.at(3)->keypoints[FEATURE_HEAD] - cv::Point2d(306, 180)), 0.2);
+    EXPECT_EQ(t.session.editor().mode(), MODE_PLAYER);
+    EXPECT_TRUE(t.session.editor().fillingLostPoints());
+    EXPECT_EQ(t.session.editor().cursor(), FEATURE_L_WRIST);
+    t.replay(R"([{"mouse": "click", "x": 106, "y": 100}])");
+    EXPECT_EQ(t.at(3)->keypoints[FEATURE_L_WRIST], cv::Point2d(106, 100));
+    EXPECT_EQ(t.session.editor().mode(), MODE_NAVIGATE) << "no other point was lost";
+    EXPECT_EQ(t.at(3)->markedCount(), 4);
+    // The accept and the click are two undo steps.
+    t.replay(R"([{"key": "u"}, {"key": "u"}])");
+    EXPECT_EQ(t.at(3), nullptr);
+}
+
+TEST(Sportpose_Annotate, a_drag_corrects_one_proposed_point_and_the_proposal_waits_for_enter)
+{
+    ProposalFixture t;
+    t.replay(R"([{"frame": 4}, {"mouse": "drag", "x": 308, "y": 180, "to": [311, 175]}])");
+    ASSERT_TRUE(t.at(4));
+    EXPECT_TRUE(t.at(4)->proposed) << "corrected, not yet accepted";
+    EXPECT_EQ(t.at(4)->keypoints[FEATURE_HEAD], cv::Point2d(311, 175));
+    EXPECT_LT(cv::norm(t.at(4)->keypoints[FEATURE_PELVIS] - cv::Point2d(308, 250)), 0.2);
+    EXPECT_FALSE(t.at(4)->marked[FEATURE_L_WRIST]) << "lost: unmarked";
+    EXPECT_NE(formatScene(t.session.document().scene()).find("\"proposed\": true"), std::string::npos);
+    t.replay(R"([{"key": "Return"}, {"key": "s"}])");  // accept; the lost l_wrist is hidden: skip it
+    EXPECT_FALSE(t.at(4)->proposed);
+    EXPECT_EQ(t.session.editor().mode(), MODE_NAVIGATE);
+    EXPECT_EQ(t.at(4)->markedCount(), 3);
+    // A proposed key-frame is never the source of a proposal; nothing to accept where nothing is proposed.
+    t.replay(R"([{"frame": 0}, {"key": "Return"}])");
+    EXPECT_NE(t.session.editor().status().find("nothing proposed"), std::string::npos);
+    // Without the clip's frames (or with --no-proposals) nothing is proposed.
+    Fixture plain(ProposalFixture::scene());
+    plain.replay(R"([{"frame": 3}])");
+    EXPECT_TRUE(plain.session.proposals().empty());
 }
 
 TEST(Sportpose_Annotate, the_scene_writer_round_trips_through_the_library_reader)
