@@ -164,7 +164,9 @@ bool openQuietly(cv::VideoCapture& capture, const std::string& path)
     const int saved = ::dup(2), null = ::open("/dev/null", O_WRONLY);
     if (saved >= 0 && null >= 0)
         ::dup2(null, 2);
-    const bool ok = capture.open(path);
+    // FFmpeg reads videos and image sequences; OpenCV's own image-sequence reader is the fallback. Not every
+    // back-end: some probe cameras (libusb, libdc1394) on a name they cannot open, and never free what they took.
+    const bool ok = capture.open(path, cv::CAP_FFMPEG) || capture.open(path, cv::CAP_IMAGES);
     std::fflush(stderr);
     if (saved >= 0)
     {
