@@ -1,13 +1,14 @@
 # GoogleTest suite (Debian ships no opencv_ts): one binary from every test/test_<concept>.cpp.
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)  # the propose test writes its synthetic clip as images
 include(GoogleTest)
 
 file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Built from the library's objects rather than linked to it: the tests reach the internal pieces it hides.
 add_executable(sportpose_test ${sportpose_test_sources})
-target_link_libraries(sportpose_test PRIVATE sportpose_objects GTest::gtest GTest::gtest_main Eigen3::Eigen
-                                             PkgConfig::NLOPT nlohmann_json::nlohmann_json)
+target_link_libraries(sportpose_test PRIVATE sportpose_objects opencv_imgcodecs GTest::gtest GTest::gtest_main
+                                             Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
 get_filename_component(sportpose_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
@@ -40,3 +41,10 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "Clang" AND SPORTPOSE_FUZZ)
   target_compile_options(sportpose_fuzz_scene PRIVATE -fsanitize=fuzzer)
   target_link_libraries(sportpose_fuzz_scene PRIVATE opencv_sportpose -fsanitize=fuzzer)
 endif()
+
+# How well marks are carried by optical flow (doc/annotator.md): synthetic clips with truth, or a scene's marks.
+find_package(OpenCV 4 REQUIRED COMPONENTS videoio imgcodecs)
+add_executable(sportpose_eval_propagation eval_propagation.cpp)
+target_include_directories(sportpose_eval_propagation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sportpose_eval_propagation PRIVATE opencv_sportpose opencv_videoio opencv_imgcodecs
+                                                         opencv_imgproc)

@@ -6,6 +6,7 @@
 
 #include <opencv2/sportpose/player_fitter.hpp>
 
+#include "refinement/whole_body_refinement.hpp"
 #include "synthetic_players.hpp"
 #include "test_budget.hpp"
 
@@ -223,4 +224,37 @@ TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
     // much for it.
     EXPECT_LT(median(loose_deg), median(held_deg));
     EXPECT_LT(median(loose_mm), 1.15 * median(held_mm));
+}
+
+TEST(Sportpose_WholeBodyRefinement, proposedMarksWeighLessByTheirNoise)
+{
+    // A key-frame's marks a tool proposed (ScenePlayerKeyframe::proposed) are read with a larger noise: every mark 1 px
+    // off the exact pose costs 0.5 (1 / sigma)^2 per mark as the user's, a quarter of it with twice the noise.
+    std::mt19937 rng(61);
+    const BodyDimensions body(1.8);
+    const JointLimits limits;
+    const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 0.1);
+    const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+    ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.0, 1e9, -1, rng);
+    for (Point2d& p : marks.keypoints)
+        p.x += 1.0;
+    cv::sportpose::detail::WholeBodyOptions o;
+    o.fit_body = false;
+    o.max_iterations = 0;
+    o.start_on_contacts = false;
+    o.point_sigma_px = 2.0;
+    o.proposed_sigma_scale = 2.0;
+    double cost[2];
+    for (int proposed = 0; proposed < 2; ++proposed)
+    {
+        marks.proposed = proposed != 0;
+        std::vector<cv::sportpose::detail::WholeBodyKeyframe> kfs(1);
+        kfs[0].marks = &marks;
+        kfs[0].camera = camera;
+        kfs[0].pose = pose;
+        BodyDimensions b = body;
+        cost[proposed] = cv::sportpose::detail::refineWholeBody(kfs, b, limits, o).initial_cost;
+    }
+    EXPECT_NEAR(cost[0], 0.5 * FEATURE_COUNT / 4.0, 1e-3);
+    EXPECT_NEAR(cost[1], 0.5 * FEATURE_COUNT / 16.0, 1e-3);
 }

@@ -104,6 +104,8 @@ int runFit(Args& args);
 int runEvalMocap(Args& args);
 int runTrainPosePrior(Args& args);
 int runParams(Args& args);
+int runImportKeypoints(Args& args);
+int runPropose(Args& args);
 
 }  // namespace sportpose_cli
 

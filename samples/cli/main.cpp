@@ -25,6 +25,8 @@ const std::map<std::string, Command>& commands()
         {"eval-mocap", {runEvalMocap, "motion capture filmed by a synthetic camera, solved, scored"}},
         {"train-pose-prior", {runTrainPosePrior, "the limbs' pose prior learned from motion capture"}},
         {"params", {runParams, "the solver's settings, as fit --params reads them"}},
+        {"propose", {runPropose, "marks carried by optical flow to other frames, as proposed key-frames"}},
+        {"import-keypoints", {runImportKeypoints, "a 2D detector's key-points into a scene, as proposed marks"}},
     };
     return table;
 }

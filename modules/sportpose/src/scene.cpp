@@ -324,6 +324,8 @@ private:
                     s.fail("\"" + name + "\" is listed twice");
                 kf.same_depth[f] = 1;
             }
+        if (k["proposed"].exists())
+            kf.proposed = k["proposed"].boolean();
         return kf;
     }
 
@@ -415,6 +417,11 @@ Scene parseScene(const String& text, bool yaml, const String& name)
 {
     const json tree = detail::parseSceneTree(text, yaml, name);
     return SceneBuilder(tree, name).build();
+}
+
+String sceneTextAsJson(const String& text, bool yaml, const String& name)
+{
+    return detail::parseSceneTree(text, yaml, name).dump();
 }
 
 Scene readScene(const String& path)

@@ -45,6 +45,7 @@ WholeBodyOptions FitContext::refinementOptions(const StaturePrior& prior, bool f
     WholeBodyOptions o;
     o.fit_body = fit_body;
     o.point_sigma_px = params.point_sigma_px;
+    o.proposed_sigma_scale = tuning.proposed_sigma_scale;
     o.proportion_sigma = tuning.proportion_sigma;
     o.trunk_proportion_sigma = prior.trunk_sigma;
     o.width_proportion_sigma = tuning.width_sigma;

@@ -18,6 +18,7 @@ void visit(T& t, F f)
     f("trunk_sigma", t.trunk_sigma);
     f("given_stature_trunk_sigma", t.given_stature_trunk_sigma);
     f("width_sigma", t.width_sigma);
+    f("proposed_sigma_scale", t.proposed_sigma_scale);
     f("hint_margin", t.hint_margin);
     f("same_depth_tolerance", t.same_depth_tolerance);
     f("hip_rotation_sigma_deg", t.hip_rotation_sigma_deg);
@@ -67,6 +68,7 @@ void FitTuning::check() const
     positive(trunk_sigma, "trunk_sigma");
     positive(given_stature_trunk_sigma, "given_stature_trunk_sigma");
     positive(width_sigma, "width_sigma");
+    within(proposed_sigma_scale, 1, 100, "proposed_sigma_scale");
     within(hint_margin, 0, 1, "hint_margin");
     within(same_depth_tolerance, 0, 1, "same_depth_tolerance");
     within(hip_rotation_sigma_deg, 0, 89.9, "hip_rotation_sigma_deg");

@@ -24,6 +24,8 @@ struct FitTuning
     double width_sigma = 0.20;               //!< of the widths (pelvis, shoulders): a width trades off with the trunk's turn
 
     // The marks' readings in the refinement.
+    //! a proposed key-frame's marks (carried by a tracker, imported from a detector) are this many times noisier
+    double proposed_sigma_scale = 2.0;
     double hint_margin = 0.02;           //!< m along the line of sight a hinted joint lies on its side, at least
     double same_depth_tolerance = 0.03;  //!< m a joint marked at its parent's depth may lie off it, at most
 

@@ -52,7 +52,8 @@ WholeBodyProblem::WholeBodyProblem(const std::vector<WholeBodyKeyframe>& kfs, co
         std::unique_ptr<Keyframe> k(new Keyframe(kf));
         k->base = toPoseQ(kf.pose);
         const KeyframeView& v = k->view;
-        k->terms.push_back(makeReprojectionTerm(v, o.point_sigma_px));
+        k->terms.push_back(
+            makeReprojectionTerm(v, o.point_sigma_px * (kf.marks->proposed ? o.proposed_sigma_scale : 1.0)));
         k->terms.push_back(makeDepthHintTerm(v, o.hint_margin));
         k->terms.push_back(makeSameDepthTerm(v, o.same_depth_tolerance));
         k->terms.push_back(makeContactTerm(v));

@@ -36,6 +36,8 @@ struct WholeBodyOptions
 {
     bool fit_body = true;            //!< refine the body dimensions too (else they stay as given)
     double point_sigma_px = 2.0;     //!< key-point noise
+    //! the noise of a proposed key-frame's marks (ScenePlayerKeyframe::proposed) as a multiple of point_sigma_px
+    double proposed_sigma_scale = 2.0;
     double proportion_sigma = 0.08;  //!< relative spread of a limb segment around its share of the stature
     double trunk_proportion_sigma = 0.08;  //!< the same for the trunk's segments (BodyParameters::proportionSigmas)
     double width_proportion_sigma = 0.20;  //!< the same for the pelvis's and the shoulders' widths

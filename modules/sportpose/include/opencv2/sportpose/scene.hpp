@@ -45,6 +45,11 @@ struct CV_EXPORTS_W_SIMPLE ScenePlayerKeyframe
     solver holds such a joint within PlayerFitter::Params::same_depth_tolerance of its parent's depth, which
     fixes the bone's length from its image. May be empty (nothing marked so). */
     CV_PROP_RW std::vector<uchar> same_depth;
+    /** True when a tool put these key-points here and no one has confirmed them yet: carried from another
+    key-frame by optical flow (propagateKeypoints(), `sportpose propose`) or read from a 2D detector
+    (`sportpose import-keypoints`). The positions are as good as the tool's: the solver may weigh them as marks
+    with a larger noise. The annotator shows them as proposals and clears the flag when the user accepts them. */
+    CV_PROP_RW bool proposed = false;
 
     //! An empty key-frame: nothing marked.
     ScenePlayerKeyframe();
@@ -132,6 +137,17 @@ CV_EXPORTS_W Scene readScene(const String& path);
 @param name the name to use in error messages (usually the file name)
 */
 CV_EXPORTS_W Scene parseScene(const String& text, bool yaml, const String& name = "scene");
+
+/** @brief A scene file's text as JSON, not validated: YAML converted, JSON parsed and written again.
+
+For tools that edit a scene (`sportpose propose`, `sportpose import-keypoints`): they change the tree this gives
+and keep every other field as it was, also the fields this version does not read. Throws a cv::Exception naming
+@p name on a syntax error, as parseScene() does.
+@param text the file contents
+@param yaml true for YAML, false for JSON
+@param name the name to use in error messages (usually the file name)
+*/
+CV_EXPORTS_W String sceneTextAsJson(const String& text, bool yaml, const String& name = "scene");
 
 /** @brief Every frame that is a key-frame of any track of @p scene (floor, given camera, player, ball), sorted,
 each once. */
