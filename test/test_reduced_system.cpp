@@ -61,18 +61,20 @@ void fillChain(std::mt19937& rng, int nb, int m, int K, ReducedSystem& S, Eigen:
 TEST(Sportpose_ReducedSystem, solvesWhatTheDenseMatrixSolves)
 {
     std::mt19937 rng(81);
+    // Blocks of any size, and of the sizes factored on fixed-size blocks (the root's 3, the trunk's 24).
+    for (const int m : {4, 3, 24})
     for (const int K : {1, 3, 12})
     {
-        ReducedSystem S(5, 4, K);
+        ReducedSystem S(5, m, K);
         Eigen::MatrixXd A;
-        fillChain(rng, 5, 4, K, S, A);
+        fillChain(rng, 5, m, K, S, A);
         S.damp(0.1);
         for (int i = 0; i < A.rows(); ++i)
             A(i, i) += 0.1 * std::max(A(i, i), 1e-6);
         Eigen::VectorXd x;
         ASSERT_TRUE(S.solve(x)) << K;
         const Eigen::VectorXd dense = A.llt().solve(-S.gradient());
-        EXPECT_LT((x - dense).norm(), 1e-9 * (1 + dense.norm())) << K;
+        EXPECT_LT((x - dense).norm(), 1e-9 * (1 + dense.norm())) << K << " key-frames of " << m;
     }
 }
 

@@ -86,9 +86,10 @@ public:
     {
         checkPlayerMarks(player);
         CV_Assert(!cameras.cameras.empty());
-        return fitWithGuesses(*ctx_, player, cameras, [&](const ScenePlayer& marks, const ScenePlayer* told) {
-            return fitAsMarked(marks, cameras, told);
-        });
+        return fitWithGuesses(*ctx_, player, cameras,
+                              [&](const ScenePlayer& marks, const ScenePlayer* told, bool first) {
+                                  return fitAsMarked(marks, cameras, told, first && ctx_->tuning.quick_first_fit);
+                              });
     }
 
 private:
@@ -99,14 +100,16 @@ private:
         ctx_ = std::make_shared<const FitContext>(params, tuning, limits);
     }
 
-    // The player as marked (with what fitWithGuesses() guessed, @p told the player as the user marked it, or null).
-    PlayerFit fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras, const ScenePlayer* told) const;
+    // The player as marked (with what fitWithGuesses() guessed, @p told the player as the user marked it, or null);
+    // @p quick: without the body's second passes (a fit that only tells which ankle is lower).
+    PlayerFit fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras, const ScenePlayer* told,
+                          bool quick = false) const;
 
     std::shared_ptr<const FitContext> ctx_;
 };
 
 PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const KeyframeCameras& cameras,
-                                        const ScenePlayer* told) const
+                                        const ScenePlayer* told, bool quick) const
 {
     const FitContext& ctx = *ctx_;
     const bool refine = ctx.params.refine_whole_body, fit_body = ctx.params.fit_body;
@@ -144,8 +147,10 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
     {
         const bool again =
             fit_body && ctx.tuning.body_passes > 0 && solvedInTimeOrder(player, out.keyframes).size() > 1;
-        refineSequence(ctx, kfs, kf_cameras, out.keyframes, out.body, prior, fit_body, cameras.fps, told, 0, again);
-        solveAgainWithBody(ctx, player, kf_cameras, choices, out, prior, cameras.fps, told);
+        refineSequence(ctx, kfs, kf_cameras, out.keyframes, out.body, prior, fit_body, cameras.fps, told, 0,
+                       again || quick);
+        if (!quick)
+            solveAgainWithBody(ctx, player, kf_cameras, choices, out, prior, cameras.fps, told);
     }
     else if (fit_body)
     {

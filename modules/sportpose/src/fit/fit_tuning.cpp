@@ -34,16 +34,19 @@ void visit(T& t, F f)
     f("trunk_spike_sigma", t.trunk_spike_sigma);
     f("inferred_contact_band", t.inferred_contact_band);
     f("guess_passes", t.guess_passes);
+    f("quick_first_fit", t.quick_first_fit);
     f("pose_prior_weight", t.pose_prior_weight);
     f("pose_prior_hints", t.pose_prior_hints);
     f("pose_prior_hint_margin", t.pose_prior_hint_margin);
     f("pose_prior_refinement_weight", t.pose_prior_refinement_weight);
     f("choose_limb_sides", t.choose_limb_sides);
+    f("rigid_trunk_for_roots", t.rigid_trunk_for_roots);
     f("ik_trunk_iterations", t.ik_trunk_iterations);
     f("refinement_iterations", t.refinement_iterations);
     f("alone_iterations", t.alone_iterations);
     f("refinement_tolerance", t.refinement_tolerance);
     f("interim_tolerance", t.interim_tolerance);
+    f("alone_tolerance", t.alone_tolerance);
 }
 
 void positive(double v, const char* name)
@@ -91,6 +94,7 @@ void FitTuning::check() const
     within(alone_iterations, 0, 100000, "alone_iterations");
     within(refinement_tolerance, 0, 1, "refinement_tolerance");
     within(interim_tolerance, 0, 1, "interim_tolerance");
+    within(alone_tolerance, 0, 1, "alone_tolerance");
 }
 
 void FitTuning::write(FileStorage& fs) const

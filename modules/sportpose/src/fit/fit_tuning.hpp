@@ -35,7 +35,7 @@ struct FitTuning
     double trunk_acceleration_sigma = 2.0;      //!< m/s^2 of the shoulders and hips relative to the pelvis
 
     // The sequence of stages.
-    int stature_keyframes = 0;         //!< key-frames the stature search solves at most, spread out (0: all)
+    int stature_keyframes = 8;         //!< key-frames the stature search solves at most, spread out (0: all)
     double root_smoothness = 1.0;      //!< weight of the limbs' travel in the choice of limb roots over time
     bool choose_trunk_by_body = true;  //!< each key-frame's trunk branch by the whole body's cost
     double trunk_branch_margin = 30;   //!< cost (half chi-square) another branch must win by
@@ -45,6 +45,7 @@ struct FitTuning
     double trunk_spike_sigma = 0.10;   //!< m: the repaired trunk's spread about its neighbours'
     double inferred_contact_band = 0.10;  //!< m above the lower ankle that the other is a contact too
     int guess_passes = 2;              //!< times the contacts and hints are guessed again from the latest fit
+    bool quick_first_fit = true;       //!< the fit the first guesses come from without the body's second passes
 
     // The pose prior's use, with PlayerFitter::Params::pose_prior.
     double pose_prior_weight = 0.1;             //!< m per nat, in the choice of limb roots
@@ -53,12 +54,14 @@ struct FitTuning
     double pose_prior_refinement_weight = 0.5;  //!< its weight in the refinement (a squared 1-sigma mark costs a half)
     bool choose_limb_sides = true;              //!< try each refined key-frame's open limbs on their other sides
 
+    bool rigid_trunk_for_roots = true;  //!< limb roots compared on the rigid trunk as a pose, not as the IK solves it
     // The least squares.
     int ik_trunk_iterations = 60;       //!< of each phase of the sequence's trunk solve (ConstrainedIKSkeleton)
     int refinement_iterations = 200;    //!< of the whole sequence at most
     int alone_iterations = 60;          //!< of a key-frame refined alone (branches, spikes, sides)
     double refinement_tolerance = 0;    //!< stop where five iterations lower the cost by less than this share (0: never)
     double interim_tolerance = 1e-3;    //!< the same for a refinement the sequence is solved again after
+    double alone_tolerance = 0;         //!< the same for a key-frame refined alone
 
     //! Throws cv::Exception for a value out of its range.
     void check() const;

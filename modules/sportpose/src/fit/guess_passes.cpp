@@ -35,7 +35,7 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
     const bool guess_contacts = ctx.params.infer_contacts && !hasFloorContact(player);
     const bool guess_hints = !ctx.params.pose_prior.empty() && ctx.tuning.pose_prior_hints;
     if (!guess_contacts && !guess_hints)
-        return fit(player, nullptr);
+        return fit(player, nullptr, false);
     const std::vector<PinholeCamera> kf_cameras = keyframeCamerasOf(player, cameras);
     auto guessedFrom = [&](const PlayerFit& f) {
         ScenePlayer guessed = player;
@@ -45,7 +45,7 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
             guessed = withPriorHints(guessed, f, kf_cameras, *ctx.params.pose_prior, ctx.tuning.pose_prior_hint_margin);
         return guessed;
     };
-    PlayerFit kept = fit(player, nullptr);
+    PlayerFit kept = fit(player, nullptr, ctx.tuning.guess_passes > 0);
     ScenePlayer last = player;  // the marks the kept fit was made with
     for (int pass = 0; pass < ctx.tuning.guess_passes; ++pass)
     {
@@ -55,7 +55,7 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
         PlayerFit next;
         try
         {
-            next = fit(guessed, &player);
+            next = fit(guessed, &player, false);
         }
         catch (const cv::Exception&)
         {

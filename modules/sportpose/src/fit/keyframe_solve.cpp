@@ -38,6 +38,22 @@ void scoreReprojection(const ScenePlayerKeyframe& kf, const PinholeCamera& camer
         out.failure = "the fit is not finite";
 }
 
+// The rigid trunk as a pose: the root where the trunk fit put it, the spine, neck and clavicles at rest (which is what
+// makes the rigid trunk's shape), the limbs as in @p start.
+BodyPose rigidTrunkPose(const TrunkFit& trunk, const BodyPose& start)
+{
+    BodyPose pose = start;
+    if (pose.rotations.empty())
+        pose.rotations.assign(JOINT_COUNT, Vec4d(1, 0, 0, 0));
+    pose.root_position = trunk.world_t_pelvis;
+    Vec3d rvec;
+    Rodrigues(trunk.world_R_pelvis, rvec);
+    pose.setRootOrientation(quaternionFromRvec(rvec));
+    for (int j : {JOINT_LUMBAR, JOINT_THORACIC, JOINT_NECK, JOINT_HEAD, JOINT_L_CLAVICLE, JOINT_R_CLAVICLE})
+        pose.setRotation(j, Vec4d(1, 0, 0, 0));
+    return pose;
+}
+
 PlayerKeyframeFit solveKeyframe(const FitContext& ctx, const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                 const BodyDimensions& body, const BodyPose& initial, const KeyframeChoices* fixed,
                                 KeyframeChoices* chosen, const TrunkFit* trunk_branch, double stand_distance,
@@ -50,6 +66,7 @@ PlayerKeyframeFit solveKeyframe(const FitContext& ctx, const ScenePlayerKeyframe
     {
         std::vector<Vec3d> targets(FEATURE_COUNT);
         std::vector<uchar> present(FEATURE_COUNT, 0);
+        TrunkFit rigid;  // the rigid trunk's pose, where it is not held
         if (held_trunk)
         {
             CV_Assert(held_trunk->size() == (size_t)FEATURE_COUNT);
@@ -68,6 +85,7 @@ PlayerKeyframeFit solveKeyframe(const FitContext& ctx, const ScenePlayerKeyframe
                 standAtDistance(camera, rest, stand_distance, trunk);
             if (chosen)
                 chosen->trunk = trunk;
+            rigid = trunk;
             // The rigid trunk fixes pelvis, hips, shoulders and head, marked or not.
             for (int f : trunkFeatures())
             {
@@ -169,7 +187,9 @@ PlayerKeyframeFit solveKeyframe(const FitContext& ctx, const ScenePlayerKeyframe
                     std::vector<uchar> trunk_only(FEATURE_COUNT, 0);
                     for (int f : trunkFeatures())
                         trunk_only[f] = 1;
-                    trunk_pose = ik->solve(targets, trunk_only, start);
+                    // The rigid trunk is the rest spine at the trunk's pose: solved by the IK only where it is held.
+                    trunk_pose = !held_trunk && ctx.tuning.rigid_trunk_for_roots ? rigidTrunkPose(rigid, start)
+                                                                                 : ik->solve(targets, trunk_only, start);
                     trunk_solved = true;
                 }
                 for (int m : mid_options)

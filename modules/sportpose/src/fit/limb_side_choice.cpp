@@ -22,6 +22,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
     // well, so that both sides are judged by the same cost; the least cost wins, without a margin (a margin of a few
     // units almost never switches).
     WholeBodyOptions options = ctx.refinementOptions(prior, false, 0, ctx.tuning.alone_iterations);
+    options.tolerance = ctx.tuning.alone_tolerance;
     options.start_on_contacts = false;  // the fit already stands on them
     const BodyDimensions& body = out.body;
     Ptr<ConstrainedIKSkeleton> ik, floor_ik;

@@ -1,5 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
+#include <cstdio>
+#include <cstdlib>
 #include "fit/sequence_refinement.hpp"
 #include "fit/keyframe_solve.hpp"
 
@@ -68,7 +70,8 @@ void refineSequence(const FitContext& ctx, const std::vector<const ScenePlayerKe
     BodyDimensions new_body = body;
     try
     {
-        refineWholeBody(refined, new_body, ctx.limits, o);
+        const WholeBodySummary sum = refineWholeBody(refined, new_body, ctx.limits, o);
+        if (std::getenv("SP_DBG")) std::printf("DBG WBR n=%zu tol=%g init %.2f final %.2f it %d\n", refined.size(), o.tolerance, sum.initial_cost, sum.final_cost, sum.iterations);
     }
     catch (const cv::Exception&)
     {

@@ -26,6 +26,7 @@ void repairTrunkSpikes(const FitContext& ctx, const ScenePlayer& player, const s
     // As the branch choice refines a key-frame alone (chooseTrunkBranches()), on the fitted body, already standing on
     // its contacts.
     WholeBodyOptions alone_options = ctx.refinementOptions(prior, false, 0, ctx.tuning.alone_iterations);
+    alone_options.tolerance = ctx.tuning.alone_tolerance;
     alone_options.start_on_contacts = false;
     alone_options.pose_prior = nullptr;  // as in the choice of the trunk's branch: the marks and limits decide
     const BodyDimensions& body = out.body;

@@ -20,6 +20,7 @@ void chooseTrunkBranches(const FitContext& ctx, const ScenePlayer& player, const
     // pose prior: it judges the limbs in the trunk's frame, so a limb it finds unusual would charge the branch under
     // it, and the branch is the marks' and the limits' to tell.
     WholeBodyOptions alone = ctx.refinementOptions(prior, false, 0, ctx.tuning.alone_iterations);
+    alone.tolerance = ctx.tuning.alone_tolerance;
     alone.hip_twist_sigma = alone.shoulder_twist_sigma = 0;
     alone.pose_prior = nullptr;
     for (size_t k = 0; k < fits.size(); ++k)

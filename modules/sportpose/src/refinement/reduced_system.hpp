@@ -39,7 +39,8 @@ public:
     Eigen::MatrixXd& keyframe(int k) { return band_[0][k]; }
     /** Adds @p X to the top-left corner of S(a, b) (all of it when @p X is m x m), and so its transpose to S(b, a)
     (once for a pair of key-frames: S is symmetric). */
-    void addKeyframes(int a, int b, const Eigen::MatrixXd& X)
+    template <class Matrix>
+    void addKeyframes(int a, int b, const Matrix& X)
     {
         if (a <= b)
             block(a, b).topLeftCorner(X.rows(), X.cols()) += X;
@@ -67,6 +68,9 @@ public:
     }
 
 private:
+    template <int M>
+    bool solveWith(Eigen::VectorXd& x) const;
+
     // S(a, b) for a <= b: the band's diagonal b - a, grown as terms reach farther.
     Eigen::MatrixXd& block(int a, int b)
     {
@@ -83,37 +87,44 @@ private:
     Eigen::VectorXd g_;
 };
 
-inline bool ReducedSystem::solve(Eigen::VectorXd& x) const
+// The factorisation for key-frame blocks of M unknowns (Eigen::Dynamic: any), so that the common sizes (the root's
+// 3, the trunk's 24) run on fixed-size blocks: no allocation and unrolled products.
+template <int M>
+inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
 {
+    using Block = Eigen::Matrix<double, M, M>;
+    using Vector = Eigen::Matrix<double, M, 1>;
+    using Rows = Eigen::Matrix<double, Eigen::Dynamic, M>;  // body x key-frame
     const int w = (int)band_.size() - 1;  // the band's half width in blocks
     // L L^T of the key-frames' part: L(k, j) for k - w <= j <= k, within the band (no fill outside it).
-    std::vector<std::vector<Eigen::MatrixXd> > L(K_, std::vector<Eigen::MatrixXd>(w + 1));  // L[k][k - j]
-    std::vector<Eigen::LLT<Eigen::MatrixXd> > diagonal(K_);
+    std::vector<Block> L((size_t)K_ * (w + 1), Block(m_, m_));  // L[k (w + 1) + k - j]
+    auto at_L = [&](int k, int j) -> Block& { return L[(size_t)k * (w + 1) + (k - j)]; };
+    std::vector<Eigen::LLT<Block> > diagonal(K_);
     for (int k = 0; k < K_; ++k)
     {
         for (int j = std::max(0, k - w); j < k; ++j)
         {
-            Eigen::MatrixXd s = band_[k - j][j].transpose();  // S(k, j)
+            Block s = band_[k - j][j].transpose();  // S(k, j)
             for (int i = std::max(0, k - w); i < j; ++i)
-                s.noalias() -= L[k][k - i] * L[j][j - i].transpose();
+                s.noalias() -= at_L(k, i) * at_L(j, i).transpose();
             // L(k, j) = s L(j, j)^-T
-            L[k][k - j] = diagonal[j].matrixL().solve(s.transpose()).transpose();
+            at_L(k, j) = diagonal[j].matrixL().solve(s.transpose()).transpose();
         }
-        Eigen::MatrixXd s = band_[0][k];
+        Block s = band_[0][k];
         for (int i = std::max(0, k - w); i < k; ++i)
-            s.noalias() -= L[k][k - i] * L[k][k - i].transpose();
+            s.noalias() -= at_L(k, i) * at_L(k, i).transpose();
         diagonal[k].compute(s);
         if (diagonal[k].info() != Eigen::Success)
             return false;
     }
     // The body's rows of the factor, X = B L^-T (B: the body's coupling), and its Schur complement.
-    std::vector<Eigen::MatrixXd> X(K_);
+    std::vector<Rows> X(K_);
     Eigen::MatrixXd C = body_;
     for (int k = 0; k < K_; ++k)
     {
-        Eigen::MatrixXd b = body_kf_[k];
+        Rows b = body_kf_[k];
         for (int i = std::max(0, k - w); i < k; ++i)
-            b.noalias() -= X[i] * L[k][k - i].transpose();
+            b.noalias() -= X[i] * at_L(k, i).transpose();
         X[k] = diagonal[k].matrixL().solve(b.transpose()).transpose();
         C.noalias() -= X[k] * X[k].transpose();
     }
@@ -121,12 +132,12 @@ inline bool ReducedSystem::solve(Eigen::VectorXd& x) const
     if (nb_ > 0 && body_llt.info() != Eigen::Success)
         return false;
     // Forward: y = L^-1 (-g), key-frames first, then the body.
-    std::vector<Eigen::VectorXd> y(K_);
+    std::vector<Vector> y(K_);
     for (int k = 0; k < K_; ++k)
     {
-        Eigen::VectorXd r = -g_.segment(at(k), m_);
+        Vector r = -g_.segment(at(k), m_);
         for (int i = std::max(0, k - w); i < k; ++i)
-            r.noalias() -= L[k][k - i] * y[i];
+            r.noalias() -= at_L(k, i) * y[i];
         y[k] = diagonal[k].matrixL().solve(r);
     }
     Eigen::VectorXd yb = -g_.head(nb_);
@@ -138,14 +149,23 @@ inline bool ReducedSystem::solve(Eigen::VectorXd& x) const
     // Backward: L^T x = y.
     for (int k = K_ - 1; k >= 0; --k)
     {
-        Eigen::VectorXd r = y[k];
+        Vector r = y[k];
         if (nb_ > 0)
             r.noalias() -= X[k].transpose() * x.head(nb_);
         for (int i = k + 1; i <= std::min(K_ - 1, k + w); ++i)
-            r.noalias() -= L[i][i - k].transpose() * x.segment(at(i), m_);
+            r.noalias() -= at_L(i, k).transpose() * x.segment(at(i), m_);
         x.segment(at(k), m_) = diagonal[k].matrixU().solve(r);
     }
     return x.allFinite();
+}
+
+inline bool ReducedSystem::solve(Eigen::VectorXd& x) const
+{
+    if (m_ == 24)
+        return solveWith<24>(x);
+    if (m_ == 3)
+        return solveWith<3>(x);
+    return solveWith<Eigen::Dynamic>(x);
 }
 
 }  // namespace detail

@@ -56,26 +56,39 @@ double TrunkMotionTerm::squaredNorm(const std::vector<Points>& points) const
 void TrunkMotionTerm::addNormalEquations(const std::vector<Points>& points, const std::vector<Eigen::MatrixXd>& D,
                                          const std::vector<Eigen::MatrixXd>& Db, ReducedSystem& S) const
 {
+    // Fixed-capacity blocks: a term's three key-frames' Jacobians are small, and a heap allocation per product was
+    // most of the term's cost.
+    using PointsByShared = Eigen::Matrix<double, 3 * kPoints, Eigen::Dynamic, 0, 3 * kPoints, kMaxPoseParameters>;
+    using PointsByBody = Eigen::Matrix<double, 3 * kPoints, Eigen::Dynamic, 0, 3 * kPoints, kMaxBodyParameters>;
+    using SharedBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoseParameters, kMaxPoseParameters>;
     for (const AccelerationWeights& t : terms_)
     {
         // J = [J_body, c_a D_a for the term's three key-frames]: its normal equations block by block.
         Points r = Points::Zero();
         for (int a = 0; a < 3; ++a)
             r += t.c[a] * points[t.k[a]];
-        const int nb = (int)Db[t.k[0]].cols();
-        Eigen::MatrixXd J_body = Eigen::MatrixXd::Zero(r.size(), nb);
+        const int nb = (int)Db[t.k[0]].cols(), m = (int)D[t.k[0]].cols();
+        PointsByBody J_body = PointsByBody::Zero(3 * kPoints, nb);
         for (int a = 0; a < 3 && nb > 0; ++a)
             J_body += t.c[a] * Db[t.k[a]];
-        const int m = (int)D[t.k[0]].cols();
-        S.body().noalias() += J_body.transpose() * J_body;
-        S.gradient().head(nb).noalias() += J_body.transpose() * r;
+        if (nb > 0)
+        {
+            S.body().noalias() += J_body.transpose() * J_body;
+            S.gradient().head(nb).noalias() += J_body.transpose() * r;
+        }
+        PointsByShared J[3];
+        for (int a = 0; a < 3; ++a)
+            J[a] = t.c[a] * D[t.k[a]];
         for (int a = 0; a < 3; ++a)
         {
-            const Eigen::MatrixXd J_a = t.c[a] * D[t.k[a]];
-            S.bodyKeyframe(t.k[a]).noalias() += J_body.transpose() * J_a;
-            S.gradient().segment(S.at(t.k[a]), m).noalias() += J_a.transpose() * r;
+            if (nb > 0)
+                S.bodyKeyframe(t.k[a]).noalias() += J_body.transpose() * J[a];
+            S.gradient().segment(S.at(t.k[a]), m).noalias() += J[a].transpose() * r;
             for (int b = a; b < 3; ++b)  // S(b, a) is S(a, b)'s transpose
-                S.addKeyframes(t.k[a], t.k[b], J_a.transpose() * (t.c[b] * D[t.k[b]]));
+            {
+                const SharedBlock X = J[a].transpose() * J[b];
+                S.addKeyframes(t.k[a], t.k[b], X);
+            }
         }
     }
 }
