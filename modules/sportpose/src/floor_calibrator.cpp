@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "floor_extrinsics.hpp"
+#include "floor_feature_calibration.hpp"
 #include "floor_homography.hpp"
 #include "floor_single_view.hpp"
 
@@ -310,6 +311,14 @@ public:
         return solve(views, "image_points");
     }
 
+    FloorCalibration calibrateFeatures(const FloorFeatures& features) const CV_OVERRIDE
+    {
+        return detail::calibrateFeatureView(features, params_, principalPoint(), "features");
+    }
+
+    std::vector<FloorCalibration> calibrateFeatureViews(const std::vector<FloorFeatures>& views,
+                                                        int model) const CV_OVERRIDE;
+
 private:
     Point2d principalPoint() const
     {
@@ -521,6 +530,50 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
                           ("%s: after refinement a floor point lies behind the camera", what.c_str()));
     }
     return results;
+}
+
+std::vector<FloorCalibration> FloorCalibratorImpl::calibrateFeatureViews(const std::vector<FloorFeatures>& views,
+                                                                       int model) const
+{
+    if (views.empty())
+        CV_Error(Error::StsBadArg, "views: no views given");
+    if (model != CAMERA_MODEL_FREE && model != CAMERA_MODEL_PTZ && model != CAMERA_MODEL_STATIC)
+        CV_Error_(Error::StsOutOfRange, ("model: %d is not a CameraModel", model));
+    const Point2d pp = principalPoint();
+    const int n = (int)views.size();
+    std::vector<FloorCalibration> starts(n);
+    std::vector<int> unobserved;
+    std::vector<double> focals;
+    for (int v = 0; v < n; ++v)
+    {
+        const std::string what = format("view %d", v);
+        try
+        {
+            starts[v] = detail::calibrateFeatureView(views[v], params_, pp, what.c_str());
+            focals.push_back(starts[v].camera.fx);
+        }
+        catch (const cv::Exception& e)
+        {
+            // A view whose focal is not observable alone may still be placed with the others' focal.
+            const bool shared = params_.focal == 0 && (!params_.per_view_focal || model == CAMERA_MODEL_STATIC);
+            if (!(shared && n > 1 && e.code == ERROR_UNSOLVABLE_GEOMETRY))
+                throw;
+            unobserved.push_back(v);
+        }
+    }
+    if (focals.empty())
+        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "views: the focal length is observable in none of the views; give it");
+    std::sort(focals.begin(), focals.end());
+    for (int v : unobserved)
+        starts[v] = detail::calibrateFeatureView(views[v], params_, pp, format("view %d", v).c_str(),
+                                                 focals[focals.size() / 2]);
+    for (int v = 1; v < n; ++v)
+        if (starts[v].floor_y_sign != starts[0].floor_y_sign)
+            CV_Error_(Error::StsBadArg, ("view %d: the floor is seen from the other side than in view 0 (its floor "
+                                         "coordinates turn the other way round)", v));
+    if (n == 1 && unobserved.empty())
+        return starts;
+    return detail::refineFeatureViews(views, starts, model, params_, pp, "views");
 }
 
 }  // namespace

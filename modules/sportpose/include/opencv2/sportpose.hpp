@@ -4,6 +4,7 @@
 
 #include "opencv2/sportpose/errors.hpp"
 #include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/floor_features.hpp"
 #include "opencv2/sportpose/floor_calibrator.hpp"
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/joint_limits.hpp"

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 #include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/floor_features.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -34,6 +35,18 @@ struct CV_EXPORTS_W_SIMPLE FloorCalibration
 
     //! The world point (a, floor_y_sign * b, 0) of a floor point in floor coordinates.
     Vec3d floorToWorld(const Point2d& floor_point) const;
+};
+
+/** @brief How the cameras of a clip's key-frames are tied to one another (`camera.model` of a scene). */
+enum CameraModel
+{
+    /** `"free"`: a centre, a rotation and a focal per key-frame (a handheld or rail camera). */
+    CAMERA_MODEL_FREE = 0,
+    /** `"ptz"`: one optical centre for the clip, a rotation and a focal per key-frame: a broadcast camera turning
+    and zooming on a fixed head. */
+    CAMERA_MODEL_PTZ = 1,
+    /** `"static"`: one camera for the whole clip. */
+    CAMERA_MODEL_STATIC = 2
 };
 
 /** @brief Camera calibration from the image of a floor rectangle of known size (paper section 3.2).
@@ -105,6 +118,33 @@ public:
     @return one result per view; every `rms_px` is that view's own, `focal_std_px` the shared focal's */
     CV_WRAP virtual std::vector<FloorCalibration> calibrateViews(InputArrayOfArrays image_points,
                                                                  InputArrayOfArrays floor_points) const = 0;
+
+    /** @brief Calibrates one view from whatever floor features are in view: points of known floor coordinates,
+    points along known straight floor lines, points along known floor circles (see FloorFeatures).
+
+    The start is a normalised DLT of the floor homography in which a point gives two equations and a point along
+    a line one (a circle with five or more points adds the pole-polar correspondences and the intersections with
+    every line); then the closed-form focal, the extrinsics, and Levenberg-Marquardt over the focal, rotation and
+    centre on the image residuals: a point's reprojection error, a line point's distance to the projected line, a
+    circle point's distance to the projected circle. `rms_px` is the root of the summed squared residuals over
+    the number of marked image points.
+    Throws cv::Exception StsBadArg for malformed or too few features (checkFloorFeatures()), and
+    ERROR_UNSOLVABLE_GEOMETRY when they do not fix the floor (parallel lines only) or the focal is not observable.
+    @param features the marks of one view */
+    CV_WRAP virtual FloorCalibration calibrateFeatures(const FloorFeatures& features) const = 0;
+
+    /** @brief Calibrates several views of one floor from their features, tied by a camera model.
+
+    Each view is first calibrated alone (calibrateFeatures(); a view whose focal is not observable alone starts
+    from the others' median focal when the focal is shared), then all are refined together: with
+    CAMERA_MODEL_PTZ the views share one optical centre, with CAMERA_MODEL_STATIC one camera, with
+    CAMERA_MODEL_FREE only the focal unless Params::per_view_focal. All views must see the floor from the same
+    side (the same floor_y_sign); a view that does not is bad input.
+    @param views the features of every view
+    @param model a CameraModel
+    @return one result per view; `rms_px` is that view's own under the joint model */
+    CV_WRAP virtual std::vector<FloorCalibration> calibrateFeatureViews(const std::vector<FloorFeatures>& views,
+                                                                        int model = CAMERA_MODEL_PTZ) const = 0;
 };
 
 /** @brief The floor coordinates (a, b) of a rectangle's corners c1..c4: (0,0), (A,0), (A,B), (0,B). */

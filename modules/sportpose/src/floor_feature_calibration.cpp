@@ -1,0 +1,387 @@
+// This file is part of sportpose, a module in the style of OpenCV contrib.
+#include "floor_feature_calibration.hpp"
+
+#include "floor_extrinsics.hpp"
+#include "floor_feature_homography.hpp"
+#include "floor_homography.hpp"
+#include "floor_single_view.hpp"
+
+#include <Eigen/Dense>
+
+namespace cv {
+namespace sportpose {
+namespace detail {
+
+namespace {
+
+// The camera of a view as the LM moves it: focal (pixels), rotation camera_R_world (Rodrigues) and centre (world).
+struct ViewCamera
+{
+    double focal = 0;
+    Vec3d rvec, centre;
+};
+
+PinholeCamera pinhole(const ViewCamera& v, const Point2d& pp)
+{
+    PinholeCamera c;
+    c.fx = c.fy = v.focal;
+    c.cx = pp.x;
+    c.cy = pp.y;
+    c.rvec = v.rvec;
+    Matx33d R;
+    Rodrigues(v.rvec, R);
+    c.tvec = -(R * v.centre);
+    return c;
+}
+
+ViewCamera viewCamera(const PinholeCamera& c)
+{
+    ViewCamera v;
+    v.focal = c.fx;
+    v.rvec = c.rvec;
+    v.centre = c.position();
+    return v;
+}
+
+void residuals(const FloorFeatures& f, int floor_y_sign, const ViewCamera& v, const Point2d& pp,
+               std::vector<double>& out)
+{
+    out.clear();
+    homographyResiduals(f, cameraFloorHomography(pinhole(v, pp), floor_y_sign), out);
+}
+
+/* The joint problem. Parameters: [focal factors | centres (3 each) | rotations (3 each)]; a focal is
+focal_unit * factor so that its parameter is of order one like the others. Which block a view uses depends on the
+model: one centre for PTZ and STATIC, one rotation for STATIC, one focal unless per-view (none when fixed). Each
+view's Jacobian block is taken by central differences over its 7 camera numbers: the residuals of lines and
+circles have no short closed-form derivative, and a view's block costs 14 evaluations of a few dozen residuals. */
+class FeatureViewsCallback CV_FINAL : public LMSolver::Callback
+{
+public:
+    FeatureViewsCallback(const std::vector<FloorFeatures>& views, const std::vector<int>& signs, const Point2d& pp,
+                         int model, int focal_mode, double focal_unit)
+        : views_(views), signs_(signs), pp_(pp), model_(model), focal_mode_(focal_mode), focal_unit_(focal_unit)
+    {
+        const int n = (int)views.size();
+        n_focals_ = focal_mode == kFixed ? 0 : (focal_mode == kShared ? 1 : n);
+        n_centres_ = model == CAMERA_MODEL_FREE ? n : 1;
+        n_rotations_ = model == CAMERA_MODEL_STATIC ? 1 : n;
+        for (const FloorFeatures& v : views)
+        {
+            offsets_.push_back(n_residuals_);
+            n_residuals_ += featureResidualCount(v);
+        }
+    }
+
+    enum FocalMode
+    {
+        kFixed,
+        kShared,
+        kPerView
+    };
+
+    int paramCount() const { return n_focals_ + 3 * (n_centres_ + n_rotations_); }
+    int residualCount() const { return n_residuals_; }
+    int focalIndex(int v) const { return n_focals_ == 0 ? -1 : (n_focals_ == 1 ? 0 : v); }
+    int centreIndex(int v) const { return n_focals_ + 3 * (n_centres_ == 1 ? 0 : v); }
+    int rotationIndex(int v) const { return n_focals_ + 3 * n_centres_ + 3 * (n_rotations_ == 1 ? 0 : v); }
+    int residualOffset(int v) const { return offsets_[v]; }
+
+    ViewCamera camera(const double* p, int v) const
+    {
+        ViewCamera c;
+        const int fi = focalIndex(v);
+        c.focal = fi >= 0 ? p[fi] * focal_unit_ : focal_unit_;
+        const int ci = centreIndex(v), ri = rotationIndex(v);
+        c.centre = Vec3d(p[ci], p[ci + 1], p[ci + 2]);
+        c.rvec = Vec3d(p[ri], p[ri + 1], p[ri + 2]);
+        return c;
+    }
+
+    void store(const ViewCamera& c, int v, double* p) const
+    {
+        const int fi = focalIndex(v);
+        if (fi >= 0)
+            p[fi] = c.focal / focal_unit_;
+        const int ci = centreIndex(v), ri = rotationIndex(v);
+        for (int k = 0; k < 3; ++k)
+        {
+            p[ci + k] = c.centre[k];
+            p[ri + k] = c.rvec[k];
+        }
+    }
+
+    bool compute(InputArray param_in, OutputArray err_out, OutputArray J_out) const CV_OVERRIDE
+    {
+        const Mat param = param_in.getMat();
+        CV_Assert(param.type() == CV_64F && (int)param.total() == paramCount());
+        const double* p = param.ptr<double>();
+        err_out.create(n_residuals_, 1, CV_64F);
+        Mat err = err_out.getMat();
+        Mat J;
+        if (J_out.needed())
+        {
+            J_out.create(n_residuals_, paramCount(), CV_64F);
+            J = J_out.getMat();
+            J.setTo(0);
+        }
+        std::vector<double> r, r_plus, r_minus;
+        for (int v = 0; v < (int)views_.size(); ++v)
+        {
+            const ViewCamera c = camera(p, v);
+            residuals(views_[v], signs_[v], c, pp_, r);
+            const int row0 = offsets_[v];
+            for (size_t i = 0; i < r.size(); ++i)
+                err.at<double>(row0 + (int)i) = r[i];
+            if (J.empty())
+                continue;
+            // Local numbers: 0 focal (pixels), 1-3 centre, 4-6 rvec; their global columns and d(global)/d(local).
+            const int fi = focalIndex(v), ci = centreIndex(v), ri = rotationIndex(v);
+            for (int k = 0; k < 7; ++k)
+            {
+                if (k == 0 && fi < 0)
+                    continue;
+                ViewCamera plus = c, minus = c;
+                double h;
+                int column;
+                double scale = 1;
+                if (k == 0)
+                {
+                    h = 1e-6 * c.focal;
+                    plus.focal += h;
+                    minus.focal -= h;
+                    column = fi;
+                    scale = focal_unit_;  // d focal / d factor
+                }
+                else if (k <= 3)
+                {
+                    h = 1e-6 * std::max(1.0, norm(c.centre));
+                    plus.centre[k - 1] += h;
+                    minus.centre[k - 1] -= h;
+                    column = ci + k - 1;
+                }
+                else
+                {
+                    h = 1e-7;
+                    plus.rvec[k - 4] += h;
+                    minus.rvec[k - 4] -= h;
+                    column = ri + k - 4;
+                }
+                residuals(views_[v], signs_[v], plus, pp_, r_plus);
+                residuals(views_[v], signs_[v], minus, pp_, r_minus);
+                for (size_t i = 0; i < r.size(); ++i)
+                    J.at<double>(row0 + (int)i, column) += scale * (r_plus[i] - r_minus[i]) / (2 * h);
+            }
+        }
+        return true;
+    }
+
+private:
+    const std::vector<FloorFeatures>& views_;
+    std::vector<int> signs_;
+    Point2d pp_;
+    int model_;
+    int focal_mode_;
+    double focal_unit_;
+    int n_focals_ = 0, n_centres_ = 0, n_rotations_ = 0, n_residuals_ = 0;
+    std::vector<int> offsets_;
+};
+
+// sigma * sqrt([(J'J)^-1]_ii) for the requested columns; infinite where J'J is singular.
+std::vector<double> parameterStd(const Mat& J, const std::vector<int>& columns, double sigma)
+{
+    const int n = J.cols;
+    Eigen::MatrixXd JtJ(n, n);
+    for (int a = 0; a < n; ++a)
+        for (int b = a; b < n; ++b)
+            JtJ(a, b) = JtJ(b, a) = J.col(a).dot(J.col(b));
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(JtJ);
+    std::vector<double> out;
+    for (int c : columns)
+    {
+        double var = std::numeric_limits<double>::infinity();
+        if (ldlt.info() == Eigen::Success && ldlt.isPositive())
+        {
+            Eigen::VectorXd e = Eigen::VectorXd::Zero(n);
+            e(c) = 1;
+            const double v = ldlt.solve(e)(c);
+            if (v > 0 && std::isfinite(v))
+                var = v;
+        }
+        out.push_back(sigma * std::sqrt(var));
+    }
+    return out;
+}
+
+double rms(const std::vector<double>& r, int marks)
+{
+    double s = 0;
+    for (double x : r)
+        s += x * x;
+    return std::sqrt(s / std::max(marks, 1));
+}
+
+}  // namespace
+
+std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures>& views,
+                                                 const std::vector<FloorCalibration>& starts, int model,
+                                                 const FloorCalibrator::Params& params, const Point2d& pp,
+                                                 const char* what)
+{
+    CV_Assert(!views.empty() && views.size() == starts.size());
+    CV_Assert(model == CAMERA_MODEL_FREE || model == CAMERA_MODEL_PTZ || model == CAMERA_MODEL_STATIC);
+    const int n = (int)views.size();
+    const bool fixed = params.focal > 0;
+    const int focal_mode = fixed ? FeatureViewsCallback::kFixed
+                                 : (params.per_view_focal && model != CAMERA_MODEL_STATIC && n > 1
+                                        ? FeatureViewsCallback::kPerView
+                                        : FeatureViewsCallback::kShared);
+    std::vector<int> signs;
+    std::vector<double> log_focals;
+    for (const FloorCalibration& s : starts)
+    {
+        signs.push_back(s.floor_y_sign);
+        log_focals.push_back(std::log(s.camera.fx));
+    }
+    std::sort(log_focals.begin(), log_focals.end());
+    const double focal_unit = fixed ? params.focal : std::exp(log_focals[log_focals.size() / 2]);
+    const Ptr<FeatureViewsCallback> cb =
+        makePtr<FeatureViewsCallback>(views, signs, pp, model, focal_mode, focal_unit);
+
+    // The start: each view's own camera; a shared block takes the views' median (rotations: the first view's).
+    Mat param(cb->paramCount(), 1, CV_64F, Scalar(0));
+    double* p = param.ptr<double>();
+    std::vector<std::vector<double>> centres(3);
+    for (int v = n - 1; v >= 0; --v)
+    {
+        ViewCamera c = viewCamera(starts[v].camera);
+        if (focal_mode == FeatureViewsCallback::kShared)
+            c.focal = focal_unit;
+        cb->store(c, v, p);
+        for (int k = 0; k < 3; ++k)
+            centres[k].push_back(c.centre[k]);
+    }
+    if (model != CAMERA_MODEL_FREE)
+        for (int k = 0; k < 3; ++k)
+        {
+            std::nth_element(centres[k].begin(), centres[k].begin() + n / 2, centres[k].end());
+            p[cb->centreIndex(0) + k] = centres[k][n / 2];
+        }
+
+    const int it = LMSolver::create(cb, params.max_iterations, kFloorStepTolerance)->run(param);
+    if (!checkRange(param))
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY, ("%s: the camera refinement diverged", what));
+    Mat err, J;
+    cb->compute(param, err, J);
+
+    std::vector<int> focal_columns;
+    for (int v = 0; v < n; ++v)
+        if (cb->focalIndex(v) >= 0)
+            focal_columns.push_back(cb->focalIndex(v));
+    std::vector<double> focal_std(n, std::numeric_limits<double>::quiet_NaN());
+    if (!focal_columns.empty())
+    {
+        const std::vector<double> s = parameterStd(J, focal_columns, params.point_noise_px);
+        for (int v = 0; v < n; ++v)
+            focal_std[v] = s[v < (int)s.size() ? v : 0] * focal_unit;
+    }
+
+    std::vector<FloorCalibration> out(n);
+    for (int v = 0; v < n; ++v)
+    {
+        const ViewCamera c = cb->camera(p, v);
+        const std::string view = n > 1 ? format("%s, view %d", what, v) : std::string(what);
+        if (!(c.focal > 0))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                      ("%s: the refined focal length is not positive: the focal cannot be observed; give it",
+                       view.c_str()));
+        FloorCalibration& r = out[v];
+        r.camera = pinhole(c, pp);
+        r.floor_y_sign = signs[v];
+        const int row0 = cb->residualOffset(v), rows = featureResidualCount(views[v]);
+        r.rms_px = rms(std::vector<double>(err.ptr<double>(row0), err.ptr<double>(row0) + rows), views[v].markCount());
+        r.focal_std_px = focal_std[v];
+        r.iterations = std::abs(it);
+        r.converged = it > 0;
+        if (!fixed && !(r.focal_std_px <= params.max_relative_focal_std * c.focal))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                      ("%s: the focal length is not observable from these features (%.0f px +- %.0f px at %g px "
+                       "point noise); give the focal", view.c_str(), c.focal, r.focal_std_px, params.point_noise_px));
+        if (!featuresInFront(views[v], r.camera, r.floor_y_sign))
+            CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                      ("%s: after refinement a marked point lies behind the camera or above the horizon",
+                       view.c_str()));
+    }
+    return out;
+}
+
+FloorCalibration calibrateFeatureView(const FloorFeatures& features, const FloorCalibrator::Params& params,
+                                      const Point2d& pp, const char* what, double focal_hint)
+{
+    checkFloorFeatures(features, what);
+    const Matx33d image_H_floor = featureHomography(features, what);
+    // The floor point of the first mark, which must be in front: it fixes the homography's sign.
+    const Point2d first_image = !features.points.empty()
+                                    ? features.points[0].image
+                                    : (!features.lines.empty() ? features.lines[0].image[0] : features.circles[0].image[0]);
+    const Vec3d q = image_H_floor.inv() * Vec3d(first_image.x, first_image.y, 1.0);
+    const Point2d first_floor(q[0] / q[2], q[1] / q[2]);
+
+    const bool fixed = params.focal > 0;
+    const double pixel_scale = std::max(params.image_size.width, params.image_size.height);
+    std::vector<double> focals;
+    if (fixed)
+        focals.push_back(params.focal);
+    else if (focal_hint > 0)
+        focals.push_back(focal_hint);
+    else
+    {
+        const double f = closedFormFocal(image_H_floor, pp, pixel_scale);
+        if (f > 0)
+            focals.push_back(f);
+        // The closed form can fail, or mislead, on the noise of a few marks where the refinement still observes
+        // the focal: starts over the range of broadcast lenses too, the cheapest end wins.
+        for (double k : {0.7, 1.4, 2.8, 5.6})
+            focals.push_back(k * pixel_scale);
+    }
+
+    FloorCalibration best;
+    double best_cost = std::numeric_limits<double>::infinity();
+    std::string failure;
+    int failure_code = ERROR_UNSOLVABLE_GEOMETRY;
+    for (double f0 : focals)
+    {
+        FloorCalibration start;
+        const Matx33d K(f0, 0, pp.x, 0, f0, pp.y, 0, 0, 1);
+        start.floor_y_sign = extrinsicsFromHomography(image_H_floor, K, first_floor, start.camera.rvec,
+                                                      start.camera.tvec);
+        start.camera.fx = start.camera.fy = f0;
+        start.camera.cx = pp.x;
+        start.camera.cy = pp.y;
+        FloorCalibrator::Params p = params;
+        if (!fixed && focal_hint > 0)
+            p.focal = focal_hint;  // placed at the hint; the joint refinement frees it
+        try
+        {
+            const FloorCalibration c = refineFeatureViews({features}, {start}, CAMERA_MODEL_FREE, p, pp, what)[0];
+            const double cost = c.rms_px;
+            if (cost < best_cost)
+            {
+                best_cost = cost;
+                best = c;
+            }
+        }
+        catch (const cv::Exception& e)
+        {
+            failure = e.err;
+            failure_code = e.code;
+        }
+    }
+    if (!std::isfinite(best_cost))
+        CV_Error(failure_code, failure);
+    return best;
+}
+
+}  // namespace detail
+}  // namespace sportpose
+}  // namespace cv
