@@ -3,11 +3,13 @@
 //   sportpose_eval_calibration DATA_DIR [--json]
 //
 // DATA_DIR is the shared research data folder (../shared/data): its licences keep it out of the project, so the
-// tool reads it from wherever it is. Two measurements:
+// tool reads it from wherever it is. Three measurements:
 //  1. the OpenCV left chessboard views: the 4 outer inner corners of each (an 8 x 5 square rectangle),
 //     undistorted with left_intrinsics.yml, principal point from it, focal compared with its fx;
 //  2. the World Cup 2014 ground-truth homographies: every goal area fully inside the image is calibrated from
-//     its 4 corners, and the whole visible pitch (1 m grid) is reprojected against the ground truth.
+//     its 4 corners, and the whole visible pitch (1 m grid) is reprojected against the ground truth;
+//  3. the same homographies, every view calibrated from the pitch lines and circles in it (points marked along
+//     their visible parts with noise, FloorCalibrator::calibrateFeatures), measured the same way.
 // Exit 0 after printing the figures (whether or not the targets are met), 2 when the data cannot be read.
 #include <algorithm>
 #include <cmath>
@@ -37,7 +39,8 @@ const char* kUsage =
     "usage: sportpose_eval_calibration DATA_DIR [--json]\n\n"
     "Measures FloorCalibrator on real data: DATA_DIR/calib/chessboard (focal error of the 13 OpenCV left views\n"
     "from the 4 outer inner corners) and DATA_DIR/field/worldcup2014 (whole-pitch reprojection error of the\n"
-    "camera calibrated from each fully visible goal area). Prints a table, or one JSON object with --json.\n";
+    "camera calibrated from each fully visible goal area, and of every view calibrated from the pitch lines\n"
+    "in it). Prints a table, or one JSON object with --json.\n";
 
 // Targets of issue 2, item 8.
 const double kChessboardTargetPct = 0.75;  // median |focal error|, percent
@@ -753,6 +756,364 @@ std::vector<NoiseSummary> summariseNoise(const WorldCupResult& r)
 }
 
 // ---------------------------------------------------------------------------------------------------------------
+// 3. World Cup 2014 from the lines in view (FloorCalibrator::calibrateFeatures)
+
+// Points a user marks along a line or circle: at most this many, spread over its visible part, which must span
+// at least kMinMarkedSpanPx pixels (a stub at the image border is not marked), with kLineNoisePx Gaussian noise.
+const int kPointsPerLine = 6;
+const double kMinMarkedSpanPx = 30;
+const double kLineNoisePx = 1.0;
+const double kLinesTargetPx = 4.0;      // whole-pitch median
+const double kLinesRefusalTargetPct = 2.0;
+
+//! The dataset's pitch markings in metres: straight lines (collinear segments joined) and circles fitted to the
+//! polylines of its arcs.
+struct PitchMarkings
+{
+    std::vector<std::pair<cv::Point2d, cv::Point2d>> lines;
+    std::vector<std::pair<cv::Point2d, double>> circles;  // centre, radius
+};
+
+PitchMarkings readMarkings(const std::string& path)
+{
+    const json doc = readJsonFile(path);
+    if (!doc.contains("points") || !doc.contains("line_segment_index"))
+        throw DataError(path + ": no \"points\" or \"line_segment_index\"");
+    std::vector<cv::Point2d> points;
+    for (const json& p : doc["points"])
+        points.push_back(jsonPoint(p, path));
+    std::vector<std::pair<cv::Point2d, cv::Point2d>> straight, arcs;
+    for (const json& s : doc["line_segment_index"])
+    {
+        const cv::Point2d a = points.at(s.at(0).get<size_t>()), b = points.at(s.at(1).get<size_t>());
+        (cv::norm(a - b) > 3.0 ? straight : arcs).push_back({a, b});
+    }
+    PitchMarkings m;
+    // Join collinear straight segments into one line (the touch lines come in four pieces).
+    std::vector<bool> used(straight.size(), false);
+    for (size_t i = 0; i < straight.size(); ++i)
+    {
+        if (used[i])
+            continue;
+        cv::Point2d a = straight[i].first, b = straight[i].second;
+        const cv::Point2d d = (b - a) * (1.0 / cv::norm(b - a));
+        const auto offLine = [&](const cv::Point2d& p) { return std::abs((p - a).cross(d)); };
+        // Only pieces that touch: the two penalty areas' sides are collinear but no line joins them.
+        const auto touches = [&](const std::pair<cv::Point2d, cv::Point2d>& s) {
+            for (const cv::Point2d& p : {s.first, s.second})
+                if (cv::norm(p - a) < 1e-3 || cv::norm(p - b) < 1e-3)
+                    return true;
+            return false;
+        };
+        for (bool grown = true; grown;)
+        {
+            grown = false;
+        for (size_t j = i + 1; j < straight.size(); ++j)
+            if (!used[j] && offLine(straight[j].first) < 1e-3 && offLine(straight[j].second) < 1e-3 &&
+                touches(straight[j]))
+            {
+                grown = true;
+                used[j] = true;
+                for (const cv::Point2d& p : {straight[j].first, straight[j].second})
+                {
+                    if ((p - a).dot(d) < 0)
+                        a = p;
+                    if ((p - b).dot(d) > 0)
+                        b = p;
+                }
+            }
+        }
+        m.lines.push_back({a, b});
+    }
+    // Arcs: chains of short segments, each fitted by a least-squares circle (Kasa).
+    std::vector<bool> arc_used(arcs.size(), false);
+    for (size_t i = 0; i < arcs.size(); ++i)
+    {
+        if (arc_used[i])
+            continue;
+        std::vector<cv::Point2d> chain = {arcs[i].first, arcs[i].second};
+        arc_used[i] = true;
+        for (bool grown = true; grown;)
+        {
+            grown = false;
+            for (size_t j = 0; j < arcs.size(); ++j)
+                if (!arc_used[j] && (cv::norm(arcs[j].first - chain.back()) < 1e-6))
+                {
+                    chain.push_back(arcs[j].second);
+                    arc_used[j] = grown = true;
+                }
+        }
+        cv::Mat A((int)chain.size(), 3, CV_64F), rhs((int)chain.size(), 1, CV_64F);
+        for (int k = 0; k < A.rows; ++k)
+        {
+            A.at<double>(k, 0) = 2 * chain[k].x;
+            A.at<double>(k, 1) = 2 * chain[k].y;
+            A.at<double>(k, 2) = 1;
+            rhs.at<double>(k) = chain[k].dot(chain[k]);
+        }
+        cv::Mat x;
+        cv::solve(A, rhs, x, cv::DECOMP_SVD);
+        const cv::Point2d c(x.at<double>(0), x.at<double>(1));
+        m.circles.push_back({c, std::sqrt(x.at<double>(2) + c.dot(c))});
+    }
+    return m;
+}
+
+struct LinesSample
+{
+    std::string split, frame;
+    int lines = 0, circles = 0, marks = 0;
+    double mean_px = NAN, focal = NAN, focal_std = NAN;
+    double oracle_mean_px = NAN;  // best centred pinhole fitted to the whole visible grid
+    std::string failure;
+};
+
+//! Up to kPointsPerLine image points, evenly spread over the visible part of a floor curve, noisy.
+std::vector<cv::Point2d> markAlong(const cv::Matx33d& H, const std::vector<cv::Point2d>& curve, const cv::Size& size,
+                                   std::mt19937& rng)
+{
+    std::vector<cv::Point2d> visible;
+    for (const cv::Point2d& P : curve)
+    {
+        const cv::Vec3d x = applyHomography(H, P);
+        if (!(x[2] > 0))
+            continue;
+        const cv::Point2d p(x[0] / x[2], x[1] / x[2]);
+        if (insideImage(p, size))
+            visible.push_back(p);
+    }
+    double span = 0;
+    for (const cv::Point2d& p : visible)
+        span = std::max(span, cv::norm(p - visible.front()));
+    std::vector<cv::Point2d> out;
+    if (visible.size() < 2 || span < kMinMarkedSpanPx)
+        return out;
+    std::normal_distribution<double> noise(0.0, kLineNoisePx);
+    const int n = std::min<int>(kPointsPerLine, (int)visible.size());
+    for (int k = 0; k < n; ++k)
+    {
+        const cv::Point2d p = visible[(size_t)std::lround(k * (visible.size() - 1.0) / (n - 1))];
+        out.emplace_back(p.x + noise(rng), p.y + noise(rng));
+    }
+    return out;
+}
+
+LinesSample evalLinesView(const std::string& split, const std::string& frame, cv::Matx33d H,
+                          const PitchMarkings& m, const PitchTemplate& pitch, const sp::FloorCalibrator& calibrator,
+                          const cv::Size& size)
+{
+    LinesSample s;
+    s.split = split;
+    s.frame = frame;
+    if (applyHomography(H, cv::Point2d(pitch.length / 2, pitch.width / 2))[2] < 0 &&
+        applyHomography(H, cv::Point2d(0, 0))[2] < 0)
+        H = -H;
+    std::seed_seq seed{(unsigned)(split == "test"), (unsigned)std::strtoul(frame.c_str(), nullptr, 10), 7u};
+    std::mt19937 rng(seed);
+    sp::FloorFeatures features;
+    for (const auto& l : m.lines)
+    {
+        std::vector<cv::Point2d> curve;
+        for (int k = 0; k <= 1000; ++k)
+            curve.push_back(l.first + (l.second - l.first) * (k / 1000.0));
+        const std::vector<cv::Point2d> image = markAlong(H, curve, size, rng);
+        if (!image.empty())
+            features.lines.push_back(sp::FloorLineFeature{l.first, l.second, image, ""});
+    }
+    for (const auto& c : m.circles)
+    {
+        std::vector<cv::Point2d> curve;
+        for (int k = 0; k < 1440; ++k)
+            curve.push_back(c.first + c.second * cv::Point2d(std::cos(k * CV_PI / 720), std::sin(k * CV_PI / 720)));
+        // Only the drawn part of an arc (the penalty arcs lie outside the penalty area).
+        std::vector<cv::Point2d> drawn;
+        for (const cv::Point2d& P : curve)
+            if (c.first.x > 20 && c.first.x < pitch.length - 20)
+                drawn.push_back(P);
+            else if (std::abs(P.x - (c.first.x < 20 ? 0.0 : pitch.length)) > 16.4592 + 1e-6)
+                drawn.push_back(P);
+        const std::vector<cv::Point2d> image = markAlong(H, drawn, size, rng);
+        if (!image.empty())
+            features.circles.push_back(sp::FloorCircleFeature{c.first, c.second, image, ""});
+    }
+    s.lines = (int)features.lines.size();
+    s.circles = (int)features.circles.size();
+    s.marks = features.markCount();
+
+    // The visible 1 m grid of the pitch and its ground-truth image.
+    std::vector<cv::Point2d> grid_floor, grid_image;
+    for (int i = 0; i <= (int)std::floor(pitch.length + 1e-9); ++i)
+        for (int j = 0; j <= (int)std::floor(pitch.width + 1e-9); ++j)
+        {
+            const cv::Vec3d x = applyHomography(H, cv::Point2d(i, j));
+            if (!(x[2] > 0))
+                continue;
+            const cv::Point2d p(x[0] / x[2], x[1] / x[2]);
+            if (!insideImage(p, size))
+                continue;
+            grid_floor.emplace_back(i, j);
+            grid_image.push_back(p);
+        }
+    int behind = 0, compared = 0;
+    double max_px = 0;
+    try
+    {
+        const sp::FloorCalibration c = calibrator.calibrateFeatures(features);
+        s.focal = c.camera.fx;
+        s.focal_std = c.focal_std_px;
+        s.mean_px = gridError(c, grid_floor, grid_image, behind, max_px, compared);
+        if (behind > 0)
+            s.mean_px = std::numeric_limits<double>::infinity();
+    }
+    catch (const cv::Exception& e)
+    {
+        s.failure = e.err;
+    }
+    if (grid_floor.size() >= 4)
+        try
+        {
+            // The four extreme grid points first: calibrateFloorPoints takes its start from the first four.
+            size_t ext[4] = {0, 0, 0, 0};
+            for (size_t k = 0; k < grid_image.size(); ++k)
+            {
+                const cv::Point2d& p = grid_image[k];
+                const auto key = [&](size_t i, int which) {
+                    const cv::Point2d& q = grid_image[i];
+                    return which == 0 ? q.x + q.y : which == 1 ? q.x - q.y : which == 2 ? -q.x - q.y : q.y - q.x;
+                };
+                for (int w = 0; w < 4; ++w)
+                    if ((w == 0 ? p.x + p.y : w == 1 ? p.x - p.y : w == 2 ? -p.x - p.y : p.y - p.x) > key(ext[w], w))
+                        ext[w] = k;
+            }
+            std::vector<cv::Point2d> fit_image, fit_floor;
+            for (size_t k : ext)
+            {
+                fit_image.push_back(grid_image[k]);
+                fit_floor.push_back(grid_floor[k]);
+            }
+            fit_image.insert(fit_image.end(), grid_image.begin(), grid_image.end());
+            fit_floor.insert(fit_floor.end(), grid_floor.begin(), grid_floor.end());
+            const sp::FloorCalibration oracle = calibrator.calibrateFloorPoints(fit_image, fit_floor);
+            s.oracle_mean_px = gridError(oracle, grid_floor, grid_image, behind, max_px, compared);
+        }
+        catch (const cv::Exception&)
+        {
+        }
+    return s;
+}
+
+struct LinesResult
+{
+    std::vector<LinesSample> samples;
+    int refused = 0;
+    Summary error_px, oracle_px, focal_rel_std_pct;
+    double median_failures_worst_px = NAN;
+};
+
+LinesResult evalWorldCupLines(const std::string& dir)
+{
+    const PitchTemplate pitch = readTemplate(dir + "/DERIVED_worldcup2014_template_meters.json");
+    const PitchMarkings markings = readMarkings(dir + "/DERIVED_worldcup2014_template_meters.json");
+    const std::string path = dir + "/DERIVED_worldcup2014_homographies.json";
+    const json doc = readJsonFile(path);
+    cv::Size size(1280, 720);
+    if (doc.contains("image_size"))
+    {
+        const cv::Point2d s = jsonPoint(doc["image_size"], path + ": image_size");
+        size = cv::Size((int)s.x, (int)s.y);
+    }
+    sp::FloorCalibrator::Params params;
+    params.image_size = size;
+    // The dataset's template coordinates turn clockwise seen from above (its Y axis points from the near touch
+    // line to the far one as image rows do): a user naming template lines knows which way round the template is,
+    // and it tells a midfield view from its mirror image.
+    params.floor_y_sign = -1;
+    const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
+    LinesResult r;
+    std::vector<double> errors, worst, oracle, rel_std;
+    for (const char* split : {"train_val", "test"})
+    {
+        std::vector<std::string> names;
+        for (auto it = doc.at(split).begin(); it != doc.at(split).end(); ++it)
+            names.push_back(it.key());
+        std::sort(names.begin(), names.end(), frameLess);
+        for (const std::string& name : names)
+        {
+            const cv::Matx33d H = jsonMatrix(doc[split][name], path + ": " + split + "/" + name);
+            LinesSample s = evalLinesView(split, name, H, markings, pitch, *calibrator, size);
+            if (std::isfinite(s.oracle_mean_px))
+                oracle.push_back(s.oracle_mean_px);
+            if (!s.failure.empty() || !std::isfinite(s.mean_px))
+            {
+                ++r.refused;
+                worst.push_back(std::numeric_limits<double>::infinity());
+            }
+            else
+            {
+                errors.push_back(s.mean_px);
+                worst.push_back(s.mean_px);
+                rel_std.push_back(100 * s.focal_std / s.focal);
+            }
+            r.samples.push_back(s);
+        }
+    }
+    r.error_px = summarise(errors);
+    r.oracle_px = summarise(oracle);
+    r.focal_rel_std_pct = summarise(rel_std);
+    std::sort(worst.begin(), worst.end());
+    if (!worst.empty())
+        r.median_failures_worst_px = worst[(worst.size() - 1) / 2];
+    return r;
+}
+
+void printLines(const LinesResult& r)
+{
+    const double refused_pct = 100.0 * r.refused / std::max<size_t>(1, r.samples.size());
+    std::cout << "\nWorld Cup 2014 from the pitch lines in view (every view; up to " << kPointsPerLine
+              << " points along each line and circle spanning >= " << kMinMarkedSpanPx << " px, "
+              << kLineNoisePx << " px noise; error = mean over the visible 1 m grid)\n";
+    std::cout << "  views  refused  refused_%  median_px  mean_px  p90_px   max_px  median_px_refused_as_worst  "
+                 "best_pinhole_median_px  focal_std/f_median_%\n";
+    std::cout << std::setw(7) << r.samples.size() << std::setw(9) << r.refused << std::setw(11) << fmt(refused_pct, 2)
+              << std::setw(11) << fmt(r.error_px.median, 2) << std::setw(9) << fmt(r.error_px.mean, 2) << std::setw(8)
+              << fmt(r.error_px.p90, 2) << std::setw(9) << fmt(r.error_px.max, 1) << std::setw(28)
+              << fmt(r.median_failures_worst_px, 2) << std::setw(24) << fmt(r.oracle_px.median, 2) << std::setw(22)
+              << fmt(r.focal_rel_std_pct.median, 1) << "\n";
+    const bool met = r.error_px.median <= kLinesTargetPx && refused_pct <= kLinesRefusalTargetPct;
+    std::cout << "  target median <= " << kLinesTargetPx << " px and refusals <= " << kLinesRefusalTargetPct
+              << " %: " << (met ? "met" : "MISSED") << "\n";
+    for (const LinesSample& s : r.samples)
+        if (!s.failure.empty())
+            std::cout << "  refused " << s.split << "/" << s.frame << " (" << s.lines << " lines, " << s.circles
+                      << " circles): " << s.failure << "\n";
+        else if (!std::isfinite(s.mean_px))
+            std::cout << "  refused " << s.split << "/" << s.frame << ": part of the visible pitch behind the camera\n";
+}
+
+json toJson(const LinesResult& r)
+{
+    json samples = json::array();
+    for (const LinesSample& s : r.samples)
+    {
+        json j = {{"split", s.split}, {"frame", s.frame}, {"lines", s.lines}, {"circles", s.circles},
+                  {"marks", s.marks}, {"mean_px", s.mean_px}, {"focal_px", s.focal}, {"focal_std_px", s.focal_std},
+                  {"best_pinhole_mean_px", s.oracle_mean_px}};
+        if (!s.failure.empty())
+            j["failure"] = s.failure;
+        samples.push_back(j);
+    }
+    const double refused_pct = 100.0 * r.refused / std::max<size_t>(1, r.samples.size());
+    return {{"views", r.samples.size()}, {"refused", r.refused}, {"refused_pct", refused_pct},
+            {"points_per_line", kPointsPerLine}, {"min_marked_span_px", kMinMarkedSpanPx},
+            {"noise_px", kLineNoisePx}, {"error_px", toJson(r.error_px)},
+            {"median_px_refused_as_worst", r.median_failures_worst_px}, {"best_pinhole_px", toJson(r.oracle_px)},
+            {"relative_focal_std_pct", toJson(r.focal_rel_std_pct)}, {"target_median_px", kLinesTargetPx},
+            {"target_refused_pct", kLinesRefusalTargetPct},
+            {"target_met", r.error_px.median <= kLinesTargetPx && refused_pct <= kLinesRefusalTargetPct},
+            {"samples", samples}};
+}
+
+// ---------------------------------------------------------------------------------------------------------------
 // Output
 
 void printTable(const ChessboardResult& cb, const WorldCupResult& wc)
@@ -947,10 +1308,18 @@ int main(int argc, char** argv)
     {
         const ChessboardResult cb = evalChessboard(data_dir + "/calib/chessboard");
         const WorldCupResult wc = evalWorldCup(data_dir + "/field/worldcup2014");
+        const LinesResult lines = evalWorldCupLines(data_dir + "/field/worldcup2014");
         if (as_json)
-            std::cout << toJson(cb, wc).dump(2) << "\n";
+        {
+            json j = toJson(cb, wc);
+            j["worldcup2014_lines"] = toJson(lines);
+            std::cout << j.dump(2) << "\n";
+        }
         else
+        {
             printTable(cb, wc);
+            printLines(lines);
+        }
     }
     catch (const DataError& e)
     {

@@ -195,3 +195,21 @@ TEST(Sportpose_FloorFeatures, ptzViewsRecoverTheSharedCentre)
     EXPECT_LT(worst_ptz, 0.5);
     EXPECT_LT(worst_ptz, worst_free);
 }
+
+TEST(Sportpose_FloorFeatures, floorYSignTellsAMidfieldViewFromItsMirrorImage)
+{
+    const FieldTemplate soccer = shippedField("soccer");
+    const PinholeCamera truth = broadcastCamera(3000, Vec3d(52.5, 30, 0));
+    std::mt19937 rng(9);
+    const FloorFeatures f = fieldFeatures(soccer, truth, kImage, 6, 0.5, rng);
+    FloorCalibrator::Params p;
+    p.image_size = kImage;
+    p.floor_y_sign = 1;  // the templates' floor coordinates turn counter-clockwise seen from above
+    const FloorCalibration c = FloorCalibrator::create(p)->calibrateFeatures(f);
+    EXPECT_EQ(c.floor_y_sign, 1);
+    EXPECT_LT(gridError(truth, c), 2.0);
+    p.floor_y_sign = -1;
+    const FloorCalibration mirrored = FloorCalibrator::create(p)->calibrateFeatures(f);
+    EXPECT_EQ(mirrored.floor_y_sign, -1);
+    EXPECT_LT(mirrored.rms_px, 2 * c.rms_px + 1);  // fits as well: the marks alone cannot tell
+}

@@ -267,6 +267,8 @@ public:
         CV_CheckGT(params.max_iterations, 0, "FloorCalibrator: max_iterations must be positive");
         CV_CheckGT(params.point_noise_px, 0.0, "FloorCalibrator: point_noise_px must be positive");
         CV_CheckGT(params.max_relative_focal_std, 0.0, "FloorCalibrator: max_relative_focal_std must be positive");
+        if (params.floor_y_sign != 0 && params.floor_y_sign != 1 && params.floor_y_sign != -1)
+            CV_Error_(Error::StsOutOfRange, ("FloorCalibrator: floor_y_sign must be 0, +1 or -1, got %d", params.floor_y_sign));
         params_ = params;
     }
 

@@ -319,7 +319,7 @@ FloorCalibration calibrateFeatureView(const FloorFeatures& features, const Floor
                                       const Point2d& pp, const char* what, double focal_hint)
 {
     checkFloorFeatures(features, what);
-    const Matx33d image_H_floor = featureHomography(features, what);
+    const Matx33d image_H_floor = featureHomography(features, what, params.floor_y_sign);
     // The floor point of the first mark, which must be in front: it fixes the homography's sign.
     const Point2d first_image = !features.points.empty()
                                     ? features.points[0].image

@@ -248,12 +248,19 @@ double homographyCost(const FloorFeatures& f, const Matx33d& H)
     return std::isfinite(c) ? c : std::numeric_limits<double>::infinity();
 }
 
+// Whether H may be taken: any orientation when `sign` is 0, else the floor_y_sign it implies at image point `at`.
+bool orientationAllowed(const Matx33d& H, int sign, const Point2d& at)
+{
+    return sign == 0 || homographyFloorYSign(H, at) == sign;
+}
+
 /* Every homography that maps a fitted image conic onto a floor circle: with the circle as the unit circle and
 G0 the map of the conic onto it, they are Q G0 for Q preserving the unit circle: a hyperbolic translation taking
 the image of the circle's centre (a point m inside the conic, the unit disc after G0) to the origin, then a
 rotation and perhaps a reflection. These three numbers are searched on a grid against all the features; the best
 are returned, cheapest first (none when the circle's points make no ellipse). */
-std::vector<Matx33d> circleHomographies(const FloorFeatures& f, const FloorCircleFeature& circle, size_t count)
+std::vector<Matx33d> circleHomographies(const FloorFeatures& f, const FloorCircleFeature& circle, size_t count,
+                                        int sign)
 {
     std::vector<Vec3d> xs;
     const Matx33d Ti = normalisingTransform(circle.image);
@@ -320,6 +327,8 @@ std::vector<Matx33d> circleHomographies(const FloorFeatures& f, const FloorCircl
                     if (!(std::abs(determinant(G)) > 0))
                         continue;
                     const Matx33d H = G.inv();
+                    if (!orientationAllowed(H, sign, circle.image[0]))
+                        continue;
                     const double cost = homographyCost(f, H);
                     if (std::isfinite(cost))
                         found.emplace_back(cost, H);
@@ -348,7 +357,7 @@ std::vector<Matx33d> circleHomographies(const FloorFeatures& f, const FloorCircl
 lines): the homographies in the span of the DLT's three smallest singular vectors, searched on a grid of that
 span's unit sphere against all the features (the circles fix what the lines leave), cheapest few first. */
 std::vector<Matx33d> nullSpaceHomographies(const FloorFeatures& f, const DltRows& dlt, const Matx33d& Tf_inv,
-                                           const Matx33d& Ti, size_t count)
+                                           const Matx33d& Ti, size_t count, int sign, const Point2d& at)
 {
     const Mat vt = dltBasis(dlt);
     std::vector<std::pair<double, Matx33d>> found;
@@ -366,6 +375,8 @@ std::vector<Matx33d> nullSpaceHomographies(const FloorFeatures& f, const DltRows
         if (!(std::abs(determinant(G)) > 1e-300))
             continue;
         const Matx33d H = G.inv();
+        if (!orientationAllowed(H, sign, at))
+            continue;
         const double cost = homographyCost(f, H);
         if (std::isfinite(cost))
             found.emplace_back(cost, H);
@@ -452,8 +463,19 @@ Matx33d polish(const FloorFeatures& f, const Matx33d& H0)
 
 }  // namespace
 
-Matx33d featureHomography(const FloorFeatures& f, const char* what)
+int homographyFloorYSign(const Matx33d& H, const Point2d& image_point)
 {
+    // The Jacobian determinant of (a, b) -> (u, v) is det(H) / w^3: seen from above (Z up) with image v pointing
+    // down, a floor frame that turns counter-clockwise (floor_y_sign +1) comes out mirrored.
+    const Vec3d q = H.inv() * homog(image_point);
+    const Vec3d x = H * Vec3d(q[0] / q[2], q[1] / q[2], 1.0);
+    return determinant(H) / (x[2] * x[2] * x[2]) < 0 ? 1 : -1;
+}
+
+Matx33d featureHomography(const FloorFeatures& f, const char* what, int floor_y_sign)
+{
+    const Point2d at = !f.points.empty() ? f.points[0].image
+                                         : (!f.lines.empty() ? f.lines[0].image[0] : f.circles[0].image[0]);
     std::vector<Point2d> image_all, floor_all;
     for (const FloorPointFeature& p : f.points)
     {
@@ -481,6 +503,8 @@ Matx33d featureHomography(const FloorFeatures& f, const char* what)
     Matx33d best;
     const auto consider = [&](const Matx33d& H) {
         const Matx33d polished = polish(f, H * (1.0 / norm(H, NORM_L2)));
+        if (!orientationAllowed(polished, floor_y_sign, at))
+            return;
         const double cost = homographyCost(f, polished);
         if (cost < best_cost)
         {
@@ -501,7 +525,7 @@ Matx33d featureHomography(const FloorFeatures& f, const char* what)
     }
     const int rank = structuralRank(f, Tf);
     if (rank >= 6 && rank < 8 && !f.circles.empty())
-        for (const Matx33d& H : nullSpaceHomographies(f, dlt, Tf_inv, Ti, 6))
+        for (const Matx33d& H : nullSpaceHomographies(f, dlt, Tf_inv, Ti, 6, floor_y_sign, at))
             consider(H);
     if (rank >= 8)
     {
@@ -516,8 +540,12 @@ Matx33d featureHomography(const FloorFeatures& f, const char* what)
     }
     // Each circle with enough points: the homographies that map it onto its floor circle.
     for (const FloorCircleFeature& c : f.circles)
-        for (const Matx33d& H : circleHomographies(f, c, 6))
+        for (const Matx33d& H : circleHomographies(f, c, 6, floor_y_sign))
             consider(H);
+    if (!std::isfinite(best_cost) && floor_y_sign != 0)
+        CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
+                  ("%s: the features fix no floor of floor_y_sign %+d (floor coordinates turning %s seen from above)",
+                   what, floor_y_sign, floor_y_sign > 0 ? "counter-clockwise" : "clockwise"));
     if (!std::isfinite(best_cost))
         CV_Error_(ERROR_UNSOLVABLE_GEOMETRY,
                   ("%s: the features do not fix the floor (parallel lines only, points on one line, or too few of "

@@ -14,12 +14,19 @@ namespace detail {
 
 /** The homography image_H_floor (floor (a, b, 1) -> image) that the features determine, by a normalised DLT on
 floor_H_image in which a point gives two linear equations and each point along a line one (its floor point lies on
-the floor line). A circle with five or more points is fitted as an image conic and gives, with every line in view,
-the pole-polar correspondence (the pole of the image line is the image of the floor line's pole) and the line's
-two intersections with the circle, whose pairing is chosen by the residual of all features. Throws
+the floor line). When points and lines leave one or two degrees of freedom, the homographies of the DLT's three smallest
+singular vectors are searched against all features; a circle with five or more points, fitted as an image conic,
+gives the homographies that map it onto its floor circle (a three-parameter family, searched on a grid). The best
+start, polished by LM, is returned. With @p floor_y_sign
++1 or -1 only homographies of that orientation are taken (a view symmetric about a line, such as a midfield view
+of the halfway line, the centre circle and a touch line, fits its mirror image as well). Throws
 ERROR_UNSOLVABLE_GEOMETRY, naming @p what, when the features do not determine a homography (parallel lines only,
 collinear points...). */
-Matx33d featureHomography(const FloorFeatures& features, const char* what);
+Matx33d featureHomography(const FloorFeatures& features, const char* what, int floor_y_sign = 0);
+
+/** The floor_y_sign (see FloorCalibration) of a floor -> image homography, at a floor point seen at
+@p image_point in front of the camera. */
+int homographyFloorYSign(const Matx33d& image_H_floor, const Point2d& image_point);
 
 /** The features' image residuals under a floor -> image homography: a point's two coordinates, each point along a
 line its distance to the projected line, each point along a circle its distance to the image of the circle's point

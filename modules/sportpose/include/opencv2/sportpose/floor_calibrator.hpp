@@ -86,6 +86,11 @@ public:
         CV_PROP_RW double point_noise_px = 1.0;       //!< point noise used for `focal_std_px`
         /** A view whose focal uncertainty exceeds this fraction of the focal is reported as unobservable. */
         CV_PROP_RW double max_relative_focal_std = 0.5;
+        /** calibrateFeatures(): 0 takes the floor either way round; +1 or -1 only the floor of that
+        FloorCalibration::floor_y_sign. The field templates' floor coordinates turn counter-clockwise seen from
+        above (+1); a view symmetric about one of its lines (the halfway line, the centre circle and a touch line)
+        fits the mirrored floor as well as the true one, and only this tells them apart. */
+        CV_PROP_RW int floor_y_sign = 0;
     };
 
     /** @brief Creates a calibrator.
