@@ -334,4 +334,78 @@ TEST(Sportpose_CliCalibrate, unsolvableGeometryExits3)
     }
 }
 
+
+namespace {
+
+// A features file in a temporary folder; removed with the test's folder by the caller.
+std::string writeFeatures(const std::string& name, const nlohmann::json& j)
+{
+    const std::string path = ::testing::TempDir() + "/" + name;
+    std::ofstream(path) << j.dump();
+    return path;
+}
+
+nlohmann::json jp(const Point2d& p)
+{
+    return {p.x, p.y};
+}
+
+// The court of courtView() seen as a user marks it: its four sides as lines (three points each, none a corner)
+// and one corner as a point.
+nlohmann::json courtFeatures(const SyntheticView& v)
+{
+    nlohmann::json lines = nlohmann::json::array();
+    for (int s = 0; s < 4; ++s)
+    {
+        const Point2d a = v.floor_corners[s], b = v.floor_corners[(s + 1) % 4];
+        nlohmann::json image = nlohmann::json::array();
+        for (double t : {0.2, 0.5, 0.7})
+            image.push_back(jp(v.project({a + (b - a) * t})[0]));
+        lines.push_back({{"floor", {jp(a), jp(b)}}, {"image", image}});
+    }
+    return {{"points", {{{"floor", jp(v.floor_corners[0])}, {"image", jp(v.image_corners[0])}}}}, {"lines", lines}};
+}
+
+}  // namespace
+
+TEST(Sportpose_CliCalibrate, featuresGiveTheCameraWithFloorYSignAndNoCorners)
+{
+    const SyntheticView v = courtView();
+    const std::string file = writeFeatures("court_features.json", courtFeatures(v));
+    const nlohmann::json j = runJson({"calibrate", "--image-size", "1920", "1080", "--features", file});
+    std::set<std::string> keys;
+    for (auto it = j.begin(); it != j.end(); ++it)
+        keys.insert(it.key());
+    EXPECT_EQ(keys, (std::set<std::string>{"fx", "fy", "cx", "cy", "rvec", "tvec", "R", "camera_position", "rms_px",
+                                           "focal_std_px", "floor_y_sign"}));
+    EXPECT_NEAR(j["fx"].get<double>(), v.camera.fx, 1e-4 * v.camera.fx);
+    EXPECT_LT(norm(vec3(j["camera_position"]) - v.camera.position()), 1e-3);
+    EXPECT_EQ(j["floor_y_sign"].get<int>(), 1);
+    std::remove(file.c_str());
+}
+
+TEST(Sportpose_CliCalibrate, badFeaturesAreExit2AndAnUnobservableFocalExit3)
+{
+    const SyntheticView v = courtView();
+    const std::vector<std::string> base = {"calibrate", "--image-size", "1920", "1080", "--features"};
+    nlohmann::json one_point = courtFeatures(v);
+    one_point["lines"][1]["image"] = {one_point["lines"][1]["image"][0]};
+    expectFailure(base + std::vector<std::string>{writeFeatures("one_point.json", one_point)}, 2, "lines[1]");
+    nlohmann::json too_few = courtFeatures(v);
+    too_few["lines"].erase(0);
+    too_few["lines"].erase(0);
+    expectFailure(base + std::vector<std::string>{writeFeatures("too_few.json", too_few)}, 2, "too few");
+    const std::string nan = ::testing::TempDir() + "/nan.json";
+    std::ofstream(nan) << "{\"points\": [{\"floor\": [0, 0], \"image\": [NaN, 3]}]}";
+    expectFailure(base + std::vector<std::string>{nan}, 2, "nan.json");
+    expectFailure(base + std::vector<std::string>{::testing::TempDir() + "/no_such_file.json"}, 2, "no_such_file");
+    expectFailure({"calibrate", "--image-size", "1920", "1080", "--features", nan, "--rect-size", "1", "1"}, 2);
+
+    // Straight down on the court: the floor parallel to the image, the focal not observable.
+    const SyntheticView top =
+        makeView(lookAtCamera(2100, Point2d(959.5, 539.5), Vec3d(20, 10, 30), Vec3d(20, 10, 0)), Size(1920, 1080),
+                 Size2d(40, 20), 1);
+    expectFailure(base + std::vector<std::string>{writeFeatures("top.json", courtFeatures(top))}, 3, "focal");
+}
+
 #endif  // SPORTPOSE_HAVE_CLI

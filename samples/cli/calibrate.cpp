@@ -1,4 +1,5 @@
-// This file is part of sportpose. `sportpose calibrate`: camera from one image of a floor rectangle (CONTRACT 3.1).
+// This file is part of sportpose. `sportpose calibrate`: camera from one image of a floor rectangle, or of the floor
+// points, lines and circles in view (doc/formats.md, "Floor features").
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -13,15 +14,24 @@ namespace {
 
 const char* kUsage =
     "usage: sportpose calibrate --image-size W H --rect-size A B --corners u1 v1 u2 v2 u3 v3 u4 v4\n"
+    "                           [--principal-point CX CY] [--focal F] [--json]\n"
+    "       sportpose calibrate --image-size W H --features FILE.json\n"
     "                           [--principal-point CX CY] [--focal F] [--json]\n\n"
     "Camera from one image of a floor rectangle of known size. The corners c1..c4 go round the rectangle;\n"
     "A = |c1c2| and B = |c1c4| in metres. The world frame: origin at c1, X along c1->c2, Z up towards the\n"
     "camera. --principal-point defaults to the image centre; --focal fixes the focal length (pixels), which\n"
-    "makes views of a floor parallel to the image solvable. --json prints one JSON object on stdout.\n";
+    "makes views of a floor parallel to the image solvable. --json prints one JSON object on stdout.\n\n"
+    "With --features, the camera comes from whatever is in view: FILE holds {\"points\": [{\"floor\": [a, b],\n"
+    "\"image\": [u, v]}, ...], \"lines\": [{\"floor\": [[a1, b1], [a2, b2]], \"image\": [[u, v], ...]}, ...],\n"
+    "\"circles\": [{\"centre\": [a, b], \"radius\": r, \"image\": [[u, v], ...]}, ...]} (each list optional):\n"
+    "floor points in floor coordinates (metres), two or more image points anywhere along each visible line\n"
+    "(its floor end points given), points along circles. The world point of (a, b) is (a, floor_y_sign * b, 0),\n"
+    "Z up towards the camera; the output says floor_y_sign.\n";
 
 struct CalibrateOptions
 {
     std::vector<double> image_size, rect_size, corners, principal_point;
+    std::string features;
     double focal = 0;
     bool json = false;
 };
@@ -43,6 +53,8 @@ CalibrateOptions parse(Args& args)
             o.rect_size = args.numbers(a, 2);
         else if (a == "--corners")
             o.corners = args.numbers(a, 8);
+        else if (a == "--features")
+            o.features = args.value(a);
         else if (a == "--principal-point")
             o.principal_point = args.numbers(a, 2);
         else if (a == "--focal")
@@ -58,9 +70,11 @@ CalibrateOptions parse(Args& args)
     }
     if (o.image_size.empty())
         throw CliError("calibrate: --image-size W H is required");
-    if (o.rect_size.empty())
+    if (!o.features.empty() && (!o.rect_size.empty() || !o.corners.empty()))
+        throw CliError("calibrate: --features replaces --rect-size and --corners; give one or the other");
+    if (o.rect_size.empty() && o.features.empty())
         throw CliError("calibrate: --rect-size A B is required");
-    if (o.corners.empty())
+    if (o.corners.empty() && o.features.empty())
         throw CliError("calibrate: --corners u1 v1 u2 v2 u3 v3 u4 v4 is required");
     for (double v : o.image_size)
         if (!(v >= 1) || v != std::floor(v) || v > 1e6)
@@ -69,6 +83,57 @@ CalibrateOptions parse(Args& args)
         if (!(v > 0))
             throw CliError("--rect-size: A and B must be positive (metres)");
     return o;
+}
+
+nlohmann::json cameraJson(const cv::sportpose::FloorCalibration& calib)
+{
+    const cv::sportpose::PinholeCamera& cam = calib.camera;
+    const cv::Matx33d R = cam.R();
+    nlohmann::json j;
+    j["fx"] = cam.fx;
+    j["fy"] = cam.fy;
+    j["cx"] = cam.cx;
+    j["cy"] = cam.cy;
+    j["rvec"] = jsonArray(cam.rvec, 3);
+    j["tvec"] = jsonArray(cam.tvec, 3);
+    j["R"] = nlohmann::json::array();
+    for (int r = 0; r < 3; ++r)
+        j["R"].push_back({R(r, 0), R(r, 1), R(r, 2)});
+    j["camera_position"] = jsonArray(cam.position(), 3);
+    return j;
+}
+
+// --features: the JSON of the rectangle's form without world_corners, with floor_y_sign.
+int calibrateFeatures(const cv::sportpose::FloorCalibrator::Params& params, const CalibrateOptions& o)
+{
+    using namespace cv::sportpose;
+    const FloorFeatures features = readFloorFeatures(o.features);
+    const FloorCalibration calib = FloorCalibrator::create(params)->calibrateFeatures(features);
+    const PinholeCamera& cam = calib.camera;
+    if (o.json)
+    {
+        nlohmann::json j = cameraJson(calib);
+        j["rms_px"] = calib.rms_px;
+        j["focal_std_px"] = std::isfinite(calib.focal_std_px) ? nlohmann::json(calib.focal_std_px) : nlohmann::json();
+        j["floor_y_sign"] = calib.floor_y_sign;
+        printJson(j);
+        return EXIT_OK;
+    }
+    const cv::Vec3d position = cam.position();
+    std::cout << std::fixed << std::setprecision(2);
+    std::cout << "focal        " << cam.fx << " px";
+    if (std::isfinite(calib.focal_std_px))
+        std::cout << " +- " << calib.focal_std_px << " px (1 px mark noise)";
+    else
+        std::cout << " (fixed)";
+    std::cout << "\nprincipal    " << cam.cx << ", " << cam.cy << " px\n";
+    std::cout << "camera at    " << position[0] << ", " << position[1] << ", " << position[2] << " m (world, Z up)\n";
+    std::cout << std::setprecision(3) << "rms          " << calib.rms_px << " px over " << features.markCount()
+              << " marks\n";
+    std::cout << "floor        (a, b) is world (a, " << (calib.floor_y_sign > 0 ? "" : "-") << "b, 0): floor "
+              << "coordinates turn " << (calib.floor_y_sign > 0 ? "counter-clockwise" : "clockwise")
+              << " seen from above\n";
+    return EXIT_OK;
 }
 
 }  // namespace
@@ -85,6 +150,8 @@ int runCalibrate(Args& args)
         params.principal_point = cv::Point2d(o.principal_point[0], o.principal_point[1]);
     }
     params.focal = o.focal;
+    if (!o.features.empty())
+        return calibrateFeatures(params, o);
     std::vector<cv::Point2d> corners;
     for (int i = 0; i < 4; ++i)
         corners.emplace_back(o.corners[2 * i], o.corners[2 * i + 1]);

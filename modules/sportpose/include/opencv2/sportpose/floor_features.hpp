@@ -70,6 +70,18 @@ without a positive radius, or fewer constraints than a floor homography has unkn
 line two, a circle up to five). */
 CV_EXPORTS_W void checkFloorFeatures(const FloorFeatures& features, const String& what = "features");
 
+/** @brief Reads floor features from a JSON file `{"points": [{"floor": [a, b], "image": [u, v]}, ...],
+"lines": [{"floor": [[a1, b1], [a2, b2]], "image": [[u, v], ...]}, ...], "circles": [{"centre": [a, b],
+"radius": r, "image": [[u, v], ...]}, ...]}` (each list optional; see doc/formats.md) and checks them with
+checkFloorFeatures(). Throws cv::Exception naming the file and the field.
+@param path the file */
+CV_EXPORTS_W FloorFeatures readFloorFeatures(const String& path);
+
+/** @brief Parses floor features held in memory; see readFloorFeatures().
+@param text the JSON text
+@param name the name to use in error messages */
+CV_EXPORTS_W FloorFeatures parseFloorFeatures(const String& text, const String& name = "features");
+
 //! @}
 
 }  // namespace sportpose
