@@ -110,6 +110,9 @@ ojson cameraJson(const ReconstructionCamera& c, const std::string& field)
     j["cy"] = finite(c.camera.cy, field + ".cy");
     j["rvec"] = numbers(c.camera.rvec, field + ".rvec");
     j["tvec"] = numbers(c.camera.tvec, field + ".tvec");
+    j["source"] = cameraSourceName(c.source);
+    if (c.source == CAMERA_SOURCE_TRACKED)
+        j["tracking_residual_px"] = finite(c.tracking_residual_px, field + ".tracking_residual_px");
     return j;
 }
 
@@ -294,6 +297,20 @@ private:
             rc.camera.cy = c["cy"].number();
             rc.camera.rvec = c["rvec"].vec<3>();
             rc.camera.tvec = c["tvec"].vec<3>();
+            rc.source = rc.keyframe ? CAMERA_SOURCE_MARKED : CAMERA_SOURCE_INTERPOLATED;
+            if (c["source"].exists())
+            {
+                const std::string source = c["source"].string();
+                rc.source = -1;
+                for (int k = CAMERA_SOURCE_MARKED; k <= CAMERA_SOURCE_HELD; ++k)
+                    if (source == cameraSourceName(k))
+                        rc.source = k;
+                if (rc.source < 0)
+                    c["source"].fail("must be \"marked\", \"given\", \"interpolated\", \"tracked\" or \"held\", got \"" +
+                                     source + "\"");
+            }
+            if (c["tracking_residual_px"].exists())
+                rc.tracking_residual_px = c["tracking_residual_px"].number();
             out_.cameras.push_back(rc);
         }
         failures(root_["failed_camera_keyframes"], root_["camera_failures"], out_.failed_camera_keyframes,

@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // The scene file (CONTRACT section 4): from the parsed tree to a validated Scene.
 #include "precomp.hpp"
+#include "floor_features_json.hpp"
 #include "json_node.hpp"
 #include "scene_tree.hpp"
 
@@ -24,6 +25,17 @@ ScenePlayerKeyframe::ScenePlayerKeyframe()
 bool ScenePlayerKeyframe::isSameDepth(int feature) const
 {
     return feature >= 0 && (size_t)feature < same_depth.size() && same_depth[feature] != 0;
+}
+
+FloorFeatures SceneFloorKeyframe::allFeatures(const Size2d& rectangle) const
+{
+    FloorFeatures f;
+    if (!corners.empty())
+        f.addRectangle(corners, rectangle);
+    f.points.insert(f.points.end(), features.points.begin(), features.points.end());
+    f.lines.insert(f.lines.end(), features.lines.begin(), features.lines.end());
+    f.circles.insert(f.circles.end(), features.circles.begin(), features.circles.end());
+    return f;
 }
 
 int ScenePlayerKeyframe::markedCount() const
@@ -77,7 +89,7 @@ public:
 class SceneBuilder
 {
 public:
-    SceneBuilder(const json& root, const std::string& file) : root_(&root, "", file) {}
+    SceneBuilder(const json& root, const std::string& file) : root_(&root, "", file), file_(file) {}
 
     Scene build()
     {
@@ -97,6 +109,12 @@ public:
         }
         if (root_["video"].exists())
             scene_.video = root_["video"].string();
+        if (root_["pixel_aspect"].exists())
+        {
+            scene_.pixel_aspect = root_["pixel_aspect"].positive();
+            if (scene_.pixel_aspect < 0.25 || scene_.pixel_aspect > 4)
+                root_["pixel_aspect"].fail(format("%g is no pixel's width over its height", scene_.pixel_aspect));
+        }
         if (root_["interpolation"].exists())
         {
             const std::string mode = root_["interpolation"].string();
@@ -171,6 +189,18 @@ private:
         }
         if (camera["focal"].exists())
             scene_.focal = camera["focal"].positive();
+        if (camera["model"].exists())
+        {
+            const std::string model = camera["model"].string();
+            if (model == "ptz")
+                scene_.camera_model = CAMERA_MODEL_PTZ;
+            else if (model == "free")
+                scene_.camera_model = CAMERA_MODEL_FREE;
+            else if (model == "static")
+                scene_.camera_model = CAMERA_MODEL_STATIC;
+            else
+                camera["model"].fail("must be \"ptz\", \"free\" or \"static\", got \"" + model + "\"");
+        }
         const Node keyframes = camera["keyframes"];
         if (!keyframes.exists())
             return;
@@ -199,14 +229,34 @@ private:
         if (!floor.exists())
             return;
         floor.object();
+        if (floor["template"].exists())
+        {
+            scene_.floor_template = floor["template"].string();
+            try
+            {
+                scene_.field = readFieldTemplate(resolvePath(scene_.floor_template));
+            }
+            catch (const cv::Exception& e)
+            {
+                floor["template"].fail(e.err);
+            }
+        }
         const Node keyframes = floor["keyframes"];
         if (!keyframes.exists() || keyframes.arraySize() == 0)
             return;
-        const std::vector<double> rect = floor["rectangle"].numbers(2);
-        for (int i = 0; i < 2; ++i)
-            if (!(rect[i] > 0))
-                floor["rectangle"].fail(format("both sides must be positive (metres), got [%g, %g]", rect[0], rect[1]));
-        scene_.rectangle = Size2d(rect[0], rect[1]);
+        bool any_corners = false;
+        for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
+            any_corners = any_corners || keyframes.at(i)["corners"].exists();
+        if (any_corners || floor["rectangle"].exists())
+        {
+            const std::vector<double> rect = floor["rectangle"].numbers(2);
+            for (int i = 0; i < 2; ++i)
+                if (!(rect[i] > 0))
+                    floor["rectangle"].fail(format("both sides must be positive (metres), got [%g, %g]", rect[0],
+                                                   rect[1]));
+            scene_.rectangle = Size2d(rect[0], rect[1]);
+        }
+        const FieldTemplate* field = scene_.floor_template.empty() ? nullptr : &scene_.field;
         std::set<int> seen;
         for (size_t i = 0, n = keyframes.arraySize(); i < n; ++i)
         {
@@ -215,13 +265,44 @@ private:
             SceneFloorKeyframe f;
             f.frame = frame(k, seen);
             const Node corners = k["corners"];
-            if (corners.arraySize() != 4)
-                corners.fail(format("a rectangle has 4 corners, got %d", (int)corners.arraySize()));
-            for (size_t c = 0; c < 4; ++c)
-                f.corners.push_back(imagePoint(corners.at(c)));
+            if (corners.exists())
+            {
+                if (corners.arraySize() != 4)
+                    corners.fail(format("a rectangle has 4 corners, got %d", (int)corners.arraySize()));
+                for (size_t c = 0; c < 4; ++c)
+                    f.corners.push_back(imagePoint(corners.at(c)));
+            }
+            else if (!detail::hasFloorFeatures(k))
+                k.fail("marks nothing: give corners, or points, lines or circles");
+            f.features = detail::floorFeaturesFromJson(k, field);
+            for (size_t p = 0; p < f.features.points.size(); ++p)
+                imagePoint(k["points"].at(p)["image"]);
+            for (size_t l = 0; l < f.features.lines.size(); ++l)
+                for (size_t p = 0; p < f.features.lines[l].image.size(); ++p)
+                    imagePoint(k["lines"].at(l)["image"].at(p));
+            for (size_t c = 0; c < f.features.circles.size(); ++c)
+                for (size_t p = 0; p < f.features.circles[c].image.size(); ++p)
+                    imagePoint(k["circles"].at(c)["image"].at(p));
+            try
+            {
+                checkFloorFeatures(f.allFeatures(scene_.rectangle), k.path());
+            }
+            catch (const cv::Exception& e)
+            {
+                CV_Error(Error::StsBadArg, file_ + ": " + e.err);
+            }
             scene_.floor_keyframes.push_back(f);
         }
         sortByFrame(scene_.floor_keyframes);
+    }
+
+    // A path written in the scene: relative to the scene file's folder.
+    std::string resolvePath(const std::string& path) const
+    {
+        if (path.empty() || path[0] == '/')
+            return path;
+        const size_t slash = file_.find_last_of('/');
+        return slash == std::string::npos ? path : file_.substr(0, slash + 1) + path;
     }
 
     int featureIndex(const Node& where, const std::string& name) const
@@ -397,6 +478,7 @@ private:
     }
 
     Node root_;
+    std::string file_;
     Scene scene_;
 };
 

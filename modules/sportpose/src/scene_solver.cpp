@@ -22,6 +22,19 @@ String oneLine(String s)
     return s;
 }
 
+/* The cameras a player's fit reads: with a camera model, every key-frame of the player gets the camera of its
+own frame on the model (the fitter reads the nearest camera key-frame, which is then that frame's). A scene without
+a model keeps the nearest camera key-frame, as it always had. */
+KeyframeCameras ownFrameCameras(const KeyframeCameras& cameras, const ScenePlayer& player)
+{
+    if (cameras.model < 0)
+        return cameras;
+    std::vector<int> frames;
+    for (const ScenePlayerKeyframe& k : player.keyframes)
+        frames.push_back(k.frame);
+    return cameras.sampledAt(frames);
+}
+
 ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCameras& cameras,
                                  const PlayerFitter& fitter, const PlayerFitter::Params& params)
 {
@@ -91,7 +104,8 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
             ReconstructionBallFrame f;
             f.frame = kf.frame;
             f.keyframe = true;
-            f.position = ballPosition(cameras.nearest(kf.frame), kf.image, kf.has_ground, kf.ground);
+            f.position = ballPosition(cameras.model < 0 ? cameras.nearest(kf.frame) : cameras.at(kf.frame), kf.image,
+                                      kf.has_ground, kf.ground);
             out.frames.push_back(f);
         }
         catch (const cv::Exception& e)
@@ -108,7 +122,7 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
 // A reconstruction covers the scene's frame range only, one entry per frame of it in every list (CONTRACT 5):
 // the key-frames, which may lie outside the range and still shape the frames inside it, are interpolated over the
 // range; failures are listed only for key-frames inside it.
-void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
+void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator, const KeyframeCameras& cameras)
 {
     const auto outside = [&](int frame) { return frame < r.frame_range[0] || frame > r.frame_range[1]; };
     const auto dropFailures = [&](std::vector<int>& frames, std::vector<String>& why) {
@@ -123,7 +137,29 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
         frames.swap(kept_frames);
         why.swap(kept_why);
     };
-    r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
+    if (cameras.model < 0)
+    {
+        // A scene without a camera model: the key-frames interpolated as they always were.
+        r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
+        for (ReconstructionCamera& c : r.cameras)
+            c.source = cameras.sourceAt(c.frame);
+    }
+    else
+    {
+        r.cameras.clear();
+        for (int frame = r.frame_range[0]; frame <= r.frame_range[1]; ++frame)
+        {
+            ReconstructionCamera c;
+            c.frame = frame;
+            c.camera = cameras.at(frame);
+            c.source = cameras.sourceAt(frame);
+            c.keyframe = c.source == CAMERA_SOURCE_MARKED || c.source == CAMERA_SOURCE_GIVEN;
+            for (const TrackedCamera& t : cameras.tracked)
+                if (t.frame == frame)
+                    c.tracking_residual_px = t.residual_px;
+            r.cameras.push_back(c);
+        }
+    }
     dropFailures(r.failed_camera_keyframes, r.camera_failures);
     for (ReconstructionPlayer& p : r.players)
     {
@@ -167,7 +203,7 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
     std::vector<String> reasons;
     for (const ScenePlayer& player : scene.players)
     {
-        out.players.push_back(solvePlayer(player, cameras, *fitter, params));
+        out.players.push_back(solvePlayer(player, ownFrameCameras(cameras, player), *fitter, params));
         solved += out.players.back().frames.size();
         if (out.players.back().frames.empty() && !out.players.back().failures.empty())
             reasons.push_back(format("player \"%s\", key-frame %d: %s", player.id.c_str(),
@@ -193,7 +229,7 @@ Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& 
                                                                            : KeyframeInterpolator::INTERPOLATION_LINEAR;
     // Foot locking belongs to the scene's "smooth" choice: the "linear" default stays the paper's method.
     interpolation.foot_locking = scene.interpolation == Scene::INTERPOLATION_SMOOTH;
-    fillFrameRange(out, *KeyframeInterpolator::create(interpolation));
+    fillFrameRange(out, *KeyframeInterpolator::create(interpolation), cameras);
     return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <limits>
 #include <vector>
 
 #include "opencv2/sportpose/body_model.hpp"
@@ -22,6 +23,11 @@ struct CV_EXPORTS_W_SIMPLE ReconstructionCamera
     CV_PROP_RW int frame = 0;            //!< frame number
     CV_PROP_RW bool keyframe = false;    //!< a camera key-frame (solved or given), not interpolated
     CV_PROP_RW PinholeCamera camera;     //!< the camera
+    /** How the camera was had, a CameraSource (`"source"`: marked, given, interpolated, tracked, held). Read from
+    a file without it: marked at key-frames, interpolated elsewhere. */
+    CV_PROP_RW int source = 2;
+    //! For a tracked camera, the RMS image distance of the tracked floor points under it, pixels; else NaN.
+    CV_PROP_RW double tracking_residual_px = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! @brief One frame of a player in a reconstruction.

@@ -8,6 +8,8 @@
 
 #include "opencv2/sportpose/body_model.hpp"
 #include "opencv2/sportpose/camera.hpp"
+#include "opencv2/sportpose/field_template.hpp"
+#include "opencv2/sportpose/floor_features.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -22,11 +24,17 @@ struct CV_EXPORTS_W_SIMPLE SceneCameraKeyframe
     CV_PROP_RW PinholeCamera camera;     //!< the camera at that frame
 };
 
-//! @brief The four image corners c1..c4 of the floor rectangle marked at a key-frame.
+/** @brief What was marked on the floor at a key-frame: the four image corners c1..c4 of the floor rectangle,
+and/or any floor features in view (points, points along lines and circles, in the rectangle's or the field
+template's floor coordinates). */
 struct CV_EXPORTS_W_SIMPLE SceneFloorKeyframe
 {
     CV_PROP_RW int frame = 0;                 //!< frame number
-    CV_PROP_RW std::vector<Point2d> corners;  //!< c1, c2, c3, c4 in order around the rectangle, pixels
+    CV_PROP_RW std::vector<Point2d> corners;  //!< c1, c2, c3, c4 in order around the rectangle, pixels; or empty
+    CV_PROP_RW FloorFeatures features;        //!< `points`, `lines` and `circles` marked (template names resolved)
+
+    //! All the marks as features: the corners (as points of the rectangle of @p rectangle) and `features`.
+    CV_WRAP FloorFeatures allFeatures(const Size2d& rectangle) const;
 };
 
 /** @brief What a user marked on one player at one key-frame. Every vector has FEATURE_COUNT entries in
@@ -103,12 +111,21 @@ struct CV_EXPORTS_W_SIMPLE Scene
     CV_PROP_RW String video;                       //!< the video file, as written in the scene (may be empty)
     CV_PROP_RW Vec2i frame_range;                  //!< first and last frame, inclusive (see readScene())
     CV_PROP_RW int intrinsics = INTRINSICS_FIXED;  //!< an Intrinsics value
+    /** `camera.model`: a CameraModel, or -1 when the scene gives none: then the key-frames' cameras are solved as
+    before camera models existed (each its own centre, the corners only) and interpolated by
+    KeyframeInterpolator. */
+    CV_PROP_RW int camera_model = -1;
+    /** `pixel_aspect`: the width of a pixel over its height (the stream's sample aspect ratio, 16/15 for PAL
+    720 x 576 at 4:3); the solved cameras have fy = pixel_aspect * fx. 1: square pixels. */
+    CV_PROP_RW double pixel_aspect = 1.0;
     CV_PROP_RW int interpolation = INTERPOLATION_LINEAR;  //!< an Interpolation value
     CV_PROP_RW bool has_principal_point = false;   //!< whether `principal_point` was given
     CV_PROP_RW Point2d principal_point;            //!< pixels; the image centre when not given
     CV_PROP_RW double focal = 0.0;                 //!< > 0: the focal is fixed to this value, pixels
     CV_PROP_RW std::vector<SceneCameraKeyframe> camera_keyframes;  //!< cameras given by the user
     CV_PROP_RW Size2d rectangle;                   //!< floor rectangle |c1c2| x |c1c4|, metres (0 x 0: none)
+    CV_PROP_RW String floor_template;              //!< `floor.template` as written (a field template file)
+    CV_PROP_RW FieldTemplate field;                //!< that template, read (empty when none)
     CV_PROP_RW std::vector<SceneFloorKeyframe> floor_keyframes;    //!< marked floor rectangles
     CV_PROP_RW std::vector<ScenePlayer> players;   //!< the players
     CV_PROP_RW std::vector<SceneBall> balls;       //!< the balls
