@@ -27,7 +27,8 @@ const char* kUsage =
     "                            [--motion-prior M/S2] [--trunk-spike DEG] [--no-same-depth]\n"
     "                            [--trunk-motion-prior M/S2] [--hip-rotation-prior DEG]\n"
     "                            [--shoulder-rotation-prior DEG] [--no-inferred-contacts] [--guess-passes N]\n"
-    "                            [--pose-prior PRIOR] [--pose-prior-weight W]\n"
+    "                            [--pose-prior PRIOR] [--pose-prior-weight W] [--floor-step N]\n"
+    "                            [--follow] [--zoom PCT]\n"
     "                            [--pose-prior-refinement-weight W]\n\n"
     "Places real motion capture on a floor, films it with a synthetic broadcast camera, writes the scene a user\n"
     "would have marked, solves it with the code of `sportpose fit` and scores the result against the capture.\n\n"
@@ -51,6 +52,14 @@ const char* kUsage =
     "  --noise PX            key-point noise, sigma per coordinate, pixels (default 0)\n"
     "  --corner-noise PX     floor-corner noise, sigma per coordinate, pixels (default 1)\n"
     "  --keyframe-step N     a key-frame every N frames (default 5)\n"
+    "  --floor-step N        the floor marked every N frames instead (the clip is then cut after a whole step\n"
+    "                        of both)\n"
+    "  --follow              the camera turns on its head (fixed centre) to keep the player's pelvis, averaged\n"
+    "                        over a second, in the middle of the picture\n"
+    "  --zoom PCT            the focal swings up by PCT percent over 2 s and back over the next 2 s\n"
+    "                        With --follow or --zoom the scene says camera.model \"ptz\" (and, zooming,\n"
+    "                        intrinsics \"per_keyframe\"), and each floor key-frame marks the rectangle's corners\n"
+    "                        in view as points and its sides in view as lines (6 points each)\n"
     "  --hints               mark depth hints and floor contacts (default: automatic mode, none)\n"
     "  --no-same-depth       with --hints, leave the joints within 3 cm of their parent's depth unmarked\n"
     "                        (the hints as sessions 1-10 of doc/accuracy.md marked them)\n"
@@ -156,6 +165,16 @@ Options parse(Args& args)
         }
         else if (a == "--keyframe-step")
             s.keyframe_step = integer(args.numbers(a, 1)[0], a, 1);
+        else if (a == "--floor-step")
+            s.floor_step = integer(args.numbers(a, 1)[0], a, 1);
+        else if (a == "--follow")
+            s.follow = true;
+        else if (a == "--zoom")
+        {
+            s.zoom_pct = args.numbers(a, 1)[0];
+            if (!(s.zoom_pct > -50 && s.zoom_pct <= 200))
+                throw CliError("--zoom: the focal's swing must be in (-50, 200] percent");
+        }
         else if (a == "--hints")
             s.hints = true;
         else if (a == "--no-same-depth")

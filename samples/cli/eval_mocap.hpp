@@ -28,6 +28,9 @@ struct EvalMocapSetup
     double noise_px = 0;              //!< Gaussian sigma of the key-point marks, pixels per coordinate
     double corner_noise_px = 1;       //!< Gaussian sigma of the floor-corner marks
     int keyframe_step = 5;            //!< a player (and floor) key-frame every N frames
+    int floor_step = 0;               //!< a floor key-frame every N frames; 0: every key-frame
+    bool follow = false;              //!< the camera turns on its head to keep the player in the middle
+    double zoom_pct = 0;              //!< the focal swings up by this much over 2 s and back over the next 2 s
     bool hints = false;               //!< depth hints and floor contacts as a user would mark them
     double hint_threshold = 0.03;     //!< metres: a hint only where the depth difference exceeds it
     bool same_depth = true;           //!< with `hints`, mark "same depth" where the difference does not exceed it
@@ -40,8 +43,10 @@ struct EvalMocapSetup
 struct MocapScene
 {
     std::vector<std::vector<cv::Vec3d> > truth;  //!< per scene frame, FEATURE_COUNT world points (metres)
-    std::vector<int> keyframes;                  //!< player and floor key-frames (scene frame numbers)
-    cv::sportpose::PinholeCamera camera;         //!< the true camera (static)
+    std::vector<int> keyframes;                  //!< player key-frames (scene frame numbers)
+    std::vector<int> floor_keyframes;            //!< floor key-frames
+    cv::sportpose::PinholeCamera camera;         //!< the true camera of the first frame (of every frame when static)
+    std::vector<cv::sportpose::PinholeCamera> cameras;  //!< the true camera of every frame
     cv::Size2d rectangle;                        //!< the floor rectangle |c1c2| x |c1c4|, metres
     double stature = 0;                          //!< the capture's stature estimate from its legs, metres
     double standing_height = 0;                  //!< the capture's height standing upright (BodyDimensions::stature())

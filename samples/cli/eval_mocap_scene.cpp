@@ -2,6 +2,7 @@
 // broadcast camera, and the scene a user would have marked on its pictures (only the scene goes to the solver).
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 
 #include <opencv2/calib3d.hpp>
@@ -126,7 +127,11 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
                        fmt(o.fps) + " fps");
     last = std::min(last, available - 1);
     // Whole key-frame steps only: the last scored frame is a key-frame, as a user marks the end of a clip.
-    const int steps = (last - first) / o.keyframe_step;
+    // With a floor step of its own, whole steps of both, so the last frame is a floor key-frame too.
+    const int whole = o.floor_step > 0 ? std::lcm(o.keyframe_step, o.floor_step) : o.keyframe_step;
+    const int steps = (last - first) / whole * (whole / o.keyframe_step);
+    if (steps < 1)
+        throw CliError("--floor-step: the clip is shorter than a step of both key-frames");
     last = first + steps * o.keyframe_step;
     for (int k = 0; k <= steps; ++k)
         ms.keyframes.push_back(k * o.keyframe_step);
@@ -223,30 +228,109 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
         for (Vec3d& v : p)
             v += shift;
 
+    // The camera of every frame: the static one, or on a fixed head turning to follow the player's pelvis (smoothed
+    // over a second, as a camera operator does) and zooming.
+    const Vec3d C = cam.position();
+    const int half_window = (int)std::lround(0.5 * o.fps);
+    for (int f = 0; f < frames; ++f)
+    {
+        PinholeCamera c = cam;
+        if (o.follow)
+        {
+            Vec3d aim(0, 0, 0);
+            int n = 0;
+            for (int g = std::max(0, f - half_window); g <= std::min(frames - 1, f + half_window); ++g, ++n)
+                aim += ms.truth[g][FEATURE_PELVIS];
+            aim *= 1.0 / n;
+            aim[2] = 0.5 * ms.stature;
+            const Matx33d R = lookAt(C, aim);
+            Rodrigues(R, c.rvec);
+            c.tvec = -(R * C);
+        }
+        const double t = f / o.fps;
+        c.fx = c.fy = cam.fx * (1 + 0.01 * o.zoom_pct * 0.5 * (1 - std::cos(CV_PI * t / 2.0)));
+        ms.cameras.push_back(c);
+    }
+
     // The player must be in view on every frame (a user marks what is there).
     for (int f = 0; f < frames; ++f)
         for (int i = 0; i < FEATURE_COUNT; ++i)
-            if (cam.toCamera(ms.truth[f][i])[2] <= 0 || !inImage(cam.project(ms.truth[f][i]), o.image_size, 0))
+            if (ms.cameras[f].toCamera(ms.truth[f][i])[2] <= 0 ||
+                !inImage(ms.cameras[f].project(ms.truth[f][i]), o.image_size, 0))
                 throw CliError(o.clip + ": at frame " + std::to_string(f) + " the " + posingFeatureName(i) +
                                " leaves the picture; use --frames, a smaller --player-height-px or another "
                                "--azimuth");
 
-    // The marks: floor corners (1 px noise) and the 14 key-points (`noise_px`) on every key-frame, seeded.
+    // The marks: the floor (1 px noise) on every floor key-frame, and the 14 key-points (`noise_px`) on every
+    // key-frame, seeded. A static camera sees the floor rectangle's four corners; a moving one its corners and
+    // sides as far as they are in view, marked as points and lines.
     RNG rng((uint64)o.seed);
-    const Vec3d C = cam.position();
+    const bool moving = o.follow || o.zoom_pct != 0;
+    const int floor_step = o.floor_step > 0 ? o.floor_step : o.keyframe_step;
     json floor_kf = json::array(), player_kf = json::array();
     const Vec3d corners[4] = {Vec3d(0, 0, 0), Vec3d(ms.rectangle.width, 0, 0),
                               Vec3d(ms.rectangle.width, ms.rectangle.height, 0), Vec3d(0, ms.rectangle.height, 0)};
-    for (int f : ms.keyframes)
-    {
-        json c = json::array();
-        for (const Vec3d& X : corners)
+    const auto noisy = [&](const Point2d& u) {
+        return jpoint(Point2d(u.x + rng.gaussian(o.corner_noise_px), u.y + rng.gaussian(o.corner_noise_px)));
+    };
+    const auto markFloor = [&](int f) {
+        const PinholeCamera& c = ms.cameras[f];
+        json k = {{"frame", f}};
+        if (!moving)
         {
-            const Point2d u = cam.project(X);
-            c.push_back(jpoint(Point2d(u.x + rng.gaussian(o.corner_noise_px), u.y + rng.gaussian(o.corner_noise_px))));
+            json marks = json::array();
+            for (const Vec3d& X : corners)
+                marks.push_back(noisy(c.project(X)));
+            k["corners"] = marks;
         }
-        floor_kf.push_back({{"frame", f}, {"corners", c}});
-
+        else
+        {
+            json points = json::array(), lines = json::array();
+            int constraints = 0;
+            for (const Vec3d& X : corners)
+                if (c.toCamera(X)[2] > 0 && inImage(c.project(X), o.image_size, edge_px))
+                {
+                    points.push_back({{"floor", json::array({X[0], X[1]})}, {"image", noisy(c.project(X))}});
+                    constraints += 2;
+                }
+            for (int side = 0; side < 4; ++side)
+            {
+                const Vec3d a = corners[side], b = corners[(side + 1) % 4];
+                std::vector<Point2d> seen;
+                for (int s = 0; s <= 200; ++s)
+                {
+                    const Vec3d X = a + (b - a) * (s / 200.0);
+                    if (c.toCamera(X)[2] > 0 && inImage(c.project(X), o.image_size, edge_px))
+                        seen.push_back(c.project(X));
+                }
+                if (seen.size() < 2 || norm(seen.back() - seen.front()) < 30)
+                    continue;
+                json image = json::array();
+                for (int m = 0; m < 6; ++m)
+                    image.push_back(noisy(seen[(size_t)std::lround(m * (seen.size() - 1) / 5.0)]));
+                lines.push_back({{"floor", json::array({json::array({a[0], a[1]}), json::array({b[0], b[1]})})},
+                                 {"image", image}});
+                constraints += 2;
+            }
+            if (constraints < 8)
+                return;  // too little of the floor in view to mark
+            if (!points.empty())
+                k["points"] = points;
+            if (!lines.empty())
+                k["lines"] = lines;
+        }
+        floor_kf.push_back(k);
+        ms.floor_keyframes.push_back(f);
+    };
+    // Frame by frame, the floor's marks before the key-points' (the noise's order of a static camera marked at
+    // every key-frame, as it has always been drawn).
+    for (int f = 0; f < frames; ++f)
+    {
+        if (f % floor_step == 0)
+            markFloor(f);
+        if (f % o.keyframe_step != 0)
+            continue;
+        const PinholeCamera& cam = ms.cameras[f];
         const std::vector<Vec3d>& X = ms.truth[f];
         json kp = json::object(), hints = json::object(), contacts = json::array(), same_depth = json::array();
         for (int i = 0; i < FEATURE_COUNT; ++i)
@@ -293,7 +377,8 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
                 {"image_size", json::array({o.image_size.width, o.image_size.height})},
                 {"fps", o.fps},
                 {"frame_range", json::array({0, frames - 1})},
-                {"camera", {{"intrinsics", "fixed"}}},
+                {"camera", moving ? json{{"intrinsics", o.zoom_pct != 0 ? "per_keyframe" : "fixed"}, {"model", "ptz"}}
+                                  : json{{"intrinsics", "fixed"}}},
                 {"floor", {{"rectangle", json::array({ms.rectangle.width, ms.rectangle.height})},
                            {"keyframes", floor_kf}}},
                 {"players", json::array({player})}};

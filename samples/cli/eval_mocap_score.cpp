@@ -200,14 +200,25 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
         bone_err += e / 9;
     }
 
-    double focal = 0;
-    int focal_n = 0;
+    double focal = 0, focal_rel = 0, frame_rel = 0;
+    int focal_n = 0, frame_n = 0;
+    bool static_camera = true;
+    for (const PinholeCamera& c : ms.cameras)
+        static_camera = static_camera && c.fx == ms.camera.fx && c.rvec == ms.camera.rvec;
     for (const ReconstructionCamera& c : recon.cameras)
+    {
+        if (c.frame < 0 || c.frame >= (int)ms.cameras.size())
+            continue;
+        const double rel = std::abs(c.camera.fx / ms.cameras[c.frame].fx - 1);
+        frame_rel += rel;
+        ++frame_n;
         if (c.keyframe)
         {
             focal += c.camera.fx;
+            focal_rel += rel;
             ++focal_n;
         }
+    }
     focal = focal_n ? focal / focal_n : std::numeric_limits<double>::quiet_NaN();
     const double focal_true = ms.camera.fx;
 
@@ -230,7 +241,10 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["mpjpe_mm"] = nullable(all.mean(all.abs));
     j["root_error_mm"] = nullable(all.mean(all.root));
     j["bone_length_error_pct"] = nullable(bone_err);
-    j["focal_error_pct"] = nullable(100 * std::abs(focal / focal_true - 1));
+    // A static camera: the mean key-frame focal against the truth; a zooming one: each key-frame's against its own.
+    j["focal_error_pct"] = nullable(static_camera ? 100 * std::abs(focal / focal_true - 1)
+                                                  : (focal_n ? 100 * focal_rel / focal_n : NAN));
+    j["focal_error_all_frames_pct"] = nullable(frame_n ? 100 * frame_rel / frame_n : NAN);
     // Diagnostics beyond CONTRACT 3.3: where the error comes from.
     j["keyframe_pa_mpjpe_mm"] = nullable(key.mean(key.pa));
     j["keyframe_mpjpe_mm"] = nullable(key.mean(key.abs));
