@@ -266,12 +266,17 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
     // sides as far as they are in view, marked as points and lines.
     RNG rng((uint64)o.seed);
     const bool moving = o.follow || o.zoom_pct != 0;
+    // With a floor step of its own or a moving camera, the floor's noise comes from a stream of its own, so that
+    // runs that differ only in the camera mark the player with the same noise (a paired comparison); otherwise the
+    // floor's and the key-points' noise interleave as they always have.
+    RNG own_floor_rng((uint64)o.seed * 7919 + 17);
+    RNG& floor_rng = o.floor_step > 0 || moving ? own_floor_rng : rng;
     const int floor_step = o.floor_step > 0 ? o.floor_step : o.keyframe_step;
     json floor_kf = json::array(), player_kf = json::array();
     const Vec3d corners[4] = {Vec3d(0, 0, 0), Vec3d(ms.rectangle.width, 0, 0),
                               Vec3d(ms.rectangle.width, ms.rectangle.height, 0), Vec3d(0, ms.rectangle.height, 0)};
     const auto noisy = [&](const Point2d& u) {
-        return jpoint(Point2d(u.x + rng.gaussian(o.corner_noise_px), u.y + rng.gaussian(o.corner_noise_px)));
+        return jpoint(Point2d(u.x + floor_rng.gaussian(o.corner_noise_px), u.y + floor_rng.gaussian(o.corner_noise_px)));
     };
     const auto markFloor = [&](int f) {
         const PinholeCamera& c = ms.cameras[f];
