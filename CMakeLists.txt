@@ -36,7 +36,8 @@ if(SPORTPOSE_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d ml)
+# video: the floor tracking's optical flow; videoio: reading the scene's video to track it.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc calib3d ml video videoio)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(PkgConfig REQUIRED)
 # Debian ships two NLopt CMake configs and find_package(NLopt) picks the C one: use pkg-config's C++ library.

@@ -12,7 +12,8 @@ add_executable(sportpose_test ${sportpose_test_sources}
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/limb_sides.cpp
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/player_guesses.cpp
                ${PROJECT_SOURCE_DIR}/modules/sportpose/src/trunk_spikes.cpp)
-target_link_libraries(sportpose_test PRIVATE opencv_sportpose GTest::gtest GTest::gtest_main Eigen3::Eigen
+# videoio: the floor tracking's tests write their synthetic clips as MPEG-4.
+target_link_libraries(sportpose_test PRIVATE opencv_sportpose opencv_videoio GTest::gtest GTest::gtest_main Eigen3::Eigen
                                              PkgConfig::NLOPT nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)

@@ -1,7 +1,8 @@
 # Two ways in: as an OpenCV extra module (ocv_define_module exists) or as a plain CMake library.
 if(COMMAND ocv_define_module)
   set(the_description "3D posing of sports players from uncalibrated monocular footage")
-  ocv_define_module(sportpose opencv_core opencv_imgproc opencv_calib3d opencv_ml WRAP python)
+  ocv_define_module(sportpose opencv_core opencv_imgproc opencv_calib3d opencv_ml opencv_video opencv_videoio
+                    WRAP python)
   find_package(Eigen3 3.3 REQUIRED NO_MODULE)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(PkgConfig REQUIRED)
@@ -31,7 +32,7 @@ target_include_directories(opencv_sportpose PUBLIC
   $<INSTALL_INTERFACE:include/opencv4>)
 target_include_directories(opencv_sportpose PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(opencv_sportpose PUBLIC opencv_core opencv_imgproc opencv_calib3d opencv_ml
-                                       PRIVATE Eigen3::Eigen PkgConfig::NLOPT PkgConfig::YAML
+                                       PRIVATE opencv_video opencv_videoio Eigen3::Eigen PkgConfig::NLOPT PkgConfig::YAML
                                                nlohmann_json::nlohmann_json)
 # OpenCV's CV_EXPORTS marks symbols visible only while CVAPI_EXPORTS is defined, as in its own modules.
 target_compile_definitions(opencv_sportpose PRIVATE CVAPI_EXPORTS)

@@ -108,7 +108,10 @@ public:
                 root_["fps"].fail(format("%g frames per second is not a video", scene_.fps));
         }
         if (root_["video"].exists())
+        {
             scene_.video = root_["video"].string();
+            scene_.video_path = resolvePath(scene_.video);
+        }
         if (root_["pixel_aspect"].exists())
         {
             scene_.pixel_aspect = root_["pixel_aspect"].positive();

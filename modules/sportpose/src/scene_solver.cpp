@@ -23,11 +23,12 @@ String oneLine(String s)
 }
 
 /* The cameras a player's fit reads: with a camera model, every key-frame of the player gets the camera of its
-own frame on the model (the fitter reads the nearest camera key-frame, which is then that frame's). A scene without
-a model keeps the nearest camera key-frame, as it always had. */
+own frame on the model (the fitter reads the nearest camera key-frame, which is then that frame's), and so does
+every player key-frame with cameras tracked from the video. A scene without a model or tracking keeps the nearest
+camera key-frame, as it always had. */
 KeyframeCameras ownFrameCameras(const KeyframeCameras& cameras, const ScenePlayer& player)
 {
-    if (cameras.model < 0)
+    if (cameras.model < 0 && cameras.tracked.empty())
         return cameras;
     std::vector<int> frames;
     for (const ScenePlayerKeyframe& k : player.keyframes)
@@ -104,7 +105,8 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
             ReconstructionBallFrame f;
             f.frame = kf.frame;
             f.keyframe = true;
-            f.position = ballPosition(cameras.model < 0 ? cameras.nearest(kf.frame) : cameras.at(kf.frame), kf.image,
+            const bool own_frame = cameras.model >= 0 || !cameras.tracked.empty();
+            f.position = ballPosition(own_frame ? cameras.at(kf.frame) : cameras.nearest(kf.frame), kf.image,
                                       kf.has_ground, kf.ground);
             out.frames.push_back(f);
         }
@@ -142,7 +144,11 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator,
         // A scene without a camera model: the key-frames interpolated as they always were.
         r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
         for (ReconstructionCamera& c : r.cameras)
+        {
             c.source = cameras.sourceAt(c.frame);
+            if (c.source == CAMERA_SOURCE_TRACKED)
+                c.camera = cameras.at(c.frame);
+        }
     }
     else
     {
@@ -154,12 +160,14 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator,
             c.camera = cameras.at(frame);
             c.source = cameras.sourceAt(frame);
             c.keyframe = c.source == CAMERA_SOURCE_MARKED || c.source == CAMERA_SOURCE_GIVEN;
-            for (const TrackedCamera& t : cameras.tracked)
-                if (t.frame == frame)
-                    c.tracking_residual_px = t.residual_px;
             r.cameras.push_back(c);
         }
     }
+    // The tracking's residual at every tracked frame.
+    for (ReconstructionCamera& c : r.cameras)
+        for (const TrackedCamera& t : cameras.tracked)
+            if (t.frame == c.frame)
+                c.tracking_residual_px = t.residual_px;
     dropFailures(r.failed_camera_keyframes, r.camera_failures);
     for (ReconstructionPlayer& p : r.players)
     {
@@ -177,7 +185,11 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator,
 
 Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& params)
 {
-    const KeyframeCameras cameras = solveKeyframeCameras(scene);
+    return reconstructScene(scene, solveKeyframeCameras(scene), params);
+}
+
+Reconstruction reconstructScene(const Scene& scene, const KeyframeCameras& cameras, const PlayerFitter::Params& params)
+{
     CV_Assert(!cameras.cameras.empty());
 
     Reconstruction out;

@@ -109,6 +109,9 @@ struct CV_EXPORTS_W_SIMPLE Scene
     CV_PROP_RW Size image_size;                    //!< pixels
     CV_PROP_RW double fps = 25.0;                  //!< frames per second
     CV_PROP_RW String video;                       //!< the video file, as written in the scene (may be empty)
+    /** `video` as a path to open: relative to the scene file's folder (readScene(), or parseScene() given the
+    file's name), as written when absolute; empty without `video`. */
+    CV_PROP_RW String video_path;
     CV_PROP_RW Vec2i frame_range;                  //!< first and last frame, inclusive (see readScene())
     CV_PROP_RW int intrinsics = INTRINSICS_FIXED;  //!< an Intrinsics value
     /** `camera.model`: a CameraModel, or -1 when the scene gives none: then the key-frames' cameras are solved as

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "opencv2/sportpose/keyframe_cameras.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
 #include "opencv2/sportpose/reconstruction.hpp"
 #include "opencv2/sportpose/scene.hpp"
@@ -37,6 +38,16 @@ or when not a single player key-frame nor ball key-frame can be solved; other co
 */
 CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene,
                                              const PlayerFitter::Params& params = PlayerFitter::Params());
+
+/** @brief Solves a scene with cameras already had: reconstructScene() with @p cameras instead of
+solveKeyframeCameras(), e.g. the cameras trackFloor() tracked from the scene's video. Every frame's camera is
+`cameras.at(frame)`, and the reconstruction says per frame how it was had (CameraSource) and, for a tracked
+camera, the tracking's residual.
+@param scene a validated scene (readScene())
+@param cameras the cameras of the scene (solveKeyframeCameras(), possibly with `tracked` cameras)
+@param params the options of the player fit */
+CV_EXPORTS_AS(reconstructSceneWithCameras) Reconstruction reconstructScene(
+    const Scene& scene, const KeyframeCameras& cameras, const PlayerFitter::Params& params = PlayerFitter::Params());
 
 //! @}
 
