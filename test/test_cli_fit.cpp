@@ -23,6 +23,7 @@
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
 #include "cli_runner.hpp"
+#include "synthetic_pitch_video.hpp"
 #include "synthetic_players.hpp"
 
 using namespace cv;
@@ -192,7 +193,7 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
     std::set<std::string> keys;
     for (auto it = summary.begin(); it != summary.end(); ++it)
         keys.insert(it.key());
-    EXPECT_EQ(keys, (std::set<std::string>{"frames", "keyframes", "players", "seconds"}));
+    EXPECT_EQ(keys, (std::set<std::string>{"frames", "keyframes", "players", "cameras", "seconds"}));
     EXPECT_EQ(summary["frames"], 21);    // frame range 0..20 by default: first to last key-frame
     EXPECT_EQ(summary["keyframes"], 3);  // frames 0 (floor, p1, ball), 5 (p2), 20 (ball)
     EXPECT_GT(summary["seconds"].get<double>(), 0.0);
@@ -537,6 +538,56 @@ TEST(Sportpose_CliFit, guessPassesReachTheSolver)
     const std::string none = fitted("none", {"--guess-passes", "0"});
     EXPECT_EQ(none, fitted("off", {"--no-inferred-contacts"}));
     EXPECT_NE(fitted("one", {"--guess-passes", "1"}), none);
+}
+
+TEST(Sportpose_CliFit, tracksTheFloorThroughTheScenesVideoAndSaysHowEveryCameraWasHad)
+{
+    PitchClip clip;
+    pitchClipCameras(clip);
+    const std::string dir = tempDir("cli_fit_tracking"), scene = dir + "/scene.json", recon = dir + "/recon.json";
+    ASSERT_TRUE(writePitchClip(clip, dir + "/clip.mp4"));
+    // The video relative to the scene's folder; a ball rolling across the floor, placed at its frame's camera.
+    json s = pitchClipScene(clip, {0, clip.frames - 1}, "clip.mp4",
+                            testDataDir() + "/../../samples/data/fields/soccer.json");
+    const Point2d ball = clip.cameras[20].project(Vec3d(50, 30, 0));
+    s["balls"] = json::array({{{"id", "ball"}, {"keyframes", {{{"frame", 20}, {"image", {ball.x, ball.y}}}}}}});
+    s["players"] = json::array();
+    writeFile(scene, s.dump(2));
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const json summary = json::parse(r.out);
+    EXPECT_EQ(summary["cameras"]["marked"], 2);
+    EXPECT_EQ(summary["cameras"]["tracked"], clip.frames - 2);
+    EXPECT_EQ(summary["cameras"]["interpolated"], 0);
+    EXPECT_LT(summary["cameras"]["tracking_residual_px_max"].get<double>(), 0.5);
+    const Reconstruction rec = readReconstruction(recon);
+    ASSERT_EQ(rec.cameras.size(), (size_t)clip.frames);
+    EXPECT_EQ(rec.cameras[20].source, CAMERA_SOURCE_TRACKED);
+    EXPECT_TRUE(std::isfinite(rec.cameras[20].tracking_residual_px));
+    EXPECT_LT(floorGridMaxError(clip.cameras[20], rec.cameras[20].camera, clip.size), 1.0);
+    // The ball is placed by the tracked camera of its own frame.
+    ASSERT_EQ(rec.balls.size(), 1u);
+    EXPECT_LT(norm(rec.balls[0].frames[20].position - Vec3d(50, 30, 0)), 0.2);
+
+    const CliRun off = runCli({"fit", scene, "-o", recon, "--json", "--no-tracking"});
+    ASSERT_EQ(off.exit_code, 0) << off.err;
+    EXPECT_EQ(json::parse(off.out)["cameras"]["interpolated"], clip.frames - 2);
+    EXPECT_TRUE(json::parse(off.out)["cameras"]["tracking_residual_px_max"].is_null());
+
+    // A video the scene names but that is not there: bad input, named, nothing written.
+    s["video"] = "elsewhere.mp4";
+    writeFile(scene, s.dump(2));
+    std::remove(recon.c_str());
+    const CliRun missing = runCli({"fit", scene, "-o", recon});
+    EXPECT_EQ(missing.exit_code, 2);
+    expectOneErrorLine(missing, "missing video");
+    EXPECT_NE(missing.err.find("elsewhere.mp4"), std::string::npos) << missing.err;
+    EXPECT_NE(missing.err.find("--no-tracking"), std::string::npos) << missing.err;
+    EXPECT_FALSE(exists(recon));
+    // --video gives it instead.
+    const CliRun given = runCli({"fit", scene, "-o", recon, "--json", "--video", dir + "/clip.mp4"});
+    ASSERT_EQ(given.exit_code, 0) << given.err;
+    EXPECT_EQ(json::parse(given.out)["cameras"]["tracked"], clip.frames - 2);
 }
 
 TEST(Sportpose_CliFit, helpDescribesTheCommand)

@@ -10,6 +10,7 @@
 
 #include <opencv2/sportpose/bvh.hpp>
 #include <opencv2/sportpose/errors.hpp>
+#include <opencv2/sportpose/floor_tracking.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 #include <opencv2/sportpose/scene.hpp>
 #include <opencv2/sportpose/scene_solver.hpp>
@@ -21,7 +22,8 @@ namespace sportpose_cli {
 namespace {
 
 const char* kUsage =
-    "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json] [--upright-prior DEG] [--motion-prior M/S2]\n"
+    "usage: sportpose fit SCENE -o RECON [--bvh DIR] [--json] [--video FILE] [--no-tracking]\n"
+    "                     [--upright-prior DEG] [--motion-prior M/S2]\n"
     "                     [--trunk-spike DEG] [--trunk-motion-prior M/S2]\n"
     "                     [--hip-rotation-prior DEG] [--shoulder-rotation-prior DEG]\n"
     "                     [--no-inferred-contacts] [--guess-passes N] [--pose-prior PRIOR]\n"
@@ -34,6 +36,12 @@ const char* kUsage =
     "A key-frame that cannot be solved is named on stderr (`warning: player p1, key-frame 12: why`) and in\n"
     "RECON (failed_keyframes); the rest is still solved. Exit 3 only when nothing at all could be solved.\n\n"
     "  -o, --output RECON  the reconstruction file to write (replaced atomically; untouched on failure)\n"
+    "  --video FILE        the scene's video (default: its \"video\", relative to the scene's folder). With a\n"
+    "                      camera.model \"ptz\" or \"free\" the floor is tracked through it from frame to frame\n"
+    "                      and anchored at every camera key-frame: each frame between key-frames gets a\n"
+    "                      measured camera (\"source\": \"tracked\", with its \"tracking_residual_px\") instead of\n"
+    "                      one interpolated on the model\n"
+    "  --no-tracking       do not track the floor: cameras between key-frames are interpolated on the model\n"
     "  --bvh DIR           also write DIR/<player id>.bvh for every player with a solved key-frame: the\n"
     "                      kinematic model's hierarchy, Y up, centimetres (BVH = 100 * world (x, z, -y)),\n"
     "                      one motion line per frame of the range, Frame Time 1/fps (Blender imports it)\n"
@@ -81,13 +89,16 @@ const char* kUsage =
     "                                    given camera, player or ball),\n"
     "                       \"players\": [{\"id\", \"reprojection_px_mean\", \"reprojection_px_max\" (over the\n"
     "                                    solved key-frames; null when none), \"failed_keyframes\": [frames]}],\n"
+    "                       \"cameras\": {\"marked\", \"given\", \"tracked\", \"interpolated\", \"held\": how many\n"
+    "                                   frames of the range had their camera so, \"tracking_residual_px_mean\",\n"
+    "                                   \"tracking_residual_px_max\" (over the tracked frames; null when none)},\n"
     "                       \"seconds\": wall time from reading the scene to writing RECON}\n\n"
     "exit codes: 0 success, 2 bad usage or bad scene, 3 nothing could be solved\n";
 
 struct FitOptions
 {
-    std::string scene, output, bvh_dir;
-    bool json = false;
+    std::string scene, output, bvh_dir, video;
+    bool json = false, tracking = true;
     cv::sportpose::PlayerFitter::Params params;
 };
 
@@ -109,6 +120,10 @@ FitOptions parse(Args& args)
             o.bvh_dir = args.value(a);
         else if (a == "--json")
             o.json = true;
+        else if (a == "--video")
+            o.video = args.value(a);
+        else if (a == "--no-tracking")
+            o.tracking = false;
         else if (parseSolverOption(args, a, o.params))
             solver_options.push_back(a);
         else if (a.size() > 1 && a[0] == '-')
@@ -183,6 +198,52 @@ Reprojection reprojection(const cv::sportpose::ReconstructionPlayer& p)
     return r;
 }
 
+/* The key-frame cameras, and with a moving camera model and a video, the floor tracked through it. A video the
+scene names but that cannot be read is bad input: the user asked for it. */
+cv::sportpose::KeyframeCameras sceneCameras(const cv::sportpose::Scene& scene, const FitOptions& o)
+{
+    using namespace cv::sportpose;
+    const KeyframeCameras cameras = solveKeyframeCameras(scene);
+    const std::string video = o.video.empty() ? scene.video_path : o.video;
+    const bool moving = scene.camera_model == CAMERA_MODEL_PTZ || scene.camera_model == CAMERA_MODEL_FREE;
+    if (!o.tracking || video.empty() || !moving)
+        return cameras;
+    try
+    {
+        return trackFloor(video, scene, cameras);
+    }
+    catch (const cv::Exception& e)
+    {
+        if (isUnsolvableGeometry(e))
+            throw;
+        throw CliError(std::string(e.err) + " (give the video with --video FILE, or solve without it: --no-tracking)");
+    }
+}
+
+// How many frames of the range had their camera each way, and the tracking's residuals.
+nlohmann::json cameraSources(const cv::sportpose::Reconstruction& recon)
+{
+    using namespace cv::sportpose;
+    nlohmann::json j;
+    for (int s = CAMERA_SOURCE_MARKED; s <= CAMERA_SOURCE_HELD; ++s)
+        j[cameraSourceName(s)] = 0;
+    double sum = 0, worst = 0;
+    int tracked = 0;
+    for (const ReconstructionCamera& c : recon.cameras)
+    {
+        j[cameraSourceName(c.source)] = j[cameraSourceName(c.source)].get<int>() + 1;
+        if (c.source == CAMERA_SOURCE_TRACKED && std::isfinite(c.tracking_residual_px))
+        {
+            sum += c.tracking_residual_px;
+            worst = std::max(worst, c.tracking_residual_px);
+            ++tracked;
+        }
+    }
+    j["tracking_residual_px_mean"] = tracked ? nlohmann::json(sum / tracked) : nlohmann::json();
+    j["tracking_residual_px_max"] = tracked ? nlohmann::json(worst) : nlohmann::json();
+    return j;
+}
+
 }  // namespace
 
 int runFit(Args& args)
@@ -191,7 +252,7 @@ int runFit(Args& args)
     using namespace cv::sportpose;
     const auto start = std::chrono::steady_clock::now();
     const Scene scene = readScene(o.scene);
-    const Reconstruction recon = reconstructScene(scene, o.params);
+    const Reconstruction recon = reconstructScene(scene, sceneCameras(scene, o), o.params);
     writeReconstruction(o.output, recon);
     const std::vector<std::string> bvh_files = o.bvh_dir.empty() ? std::vector<std::string>()
                                                                  : writeBvhFiles(recon, o.bvh_dir);
@@ -226,6 +287,7 @@ int runFit(Args& args)
             pj["failed_keyframes"] = p.failed_keyframes;
             j["players"].push_back(pj);
         }
+        j["cameras"] = cameraSources(recon);
         j["seconds"] = seconds;
         printJson(j);
         return EXIT_OK;
@@ -239,6 +301,11 @@ int runFit(Args& args)
     std::cout << "cameras      " << camera_keys << " of " << camera_keys + (long)recon.failed_camera_keyframes.size()
               << " key-frames solved; focal " << recon.cameras[0].camera.fx << " px at frame "
               << recon.cameras[0].frame << "\n";
+    const nlohmann::json sources = cameraSources(recon);
+    if (sources["tracked"].get<int>() > 0)
+        std::cout << "tracked      " << sources["tracked"].get<int>() << " frames from the video, residual mean "
+                  << sources["tracking_residual_px_mean"].get<double>() << " px, max "
+                  << sources["tracking_residual_px_max"].get<double>() << " px\n";
     for (const ReconstructionPlayer& p : recon.players)
     {
         // Key-frames inside the range only: the frames list also holds every interpolated frame.
