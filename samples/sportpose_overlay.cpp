@@ -2,6 +2,7 @@
 // libav directly — decode, draw on the YUV planes, encode H.264, mux MP4 with the audio copied.
 // The pieces live in samples/overlay/: video_input (demuxer, decoder), video_output (encoder, muxer),
 // overlay_painter (what is drawn) on yuv_canvas (how), progress_bar, overlay_options (the command line).
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -44,6 +45,21 @@ bool isBt709(const AVFrame* frame)
     return frame->height >= 720;
 }
 
+/* The stream's pixel shape against the cameras': a PAL stream (16:15 pixels) solved as if its pixels were square
+draws its floor off sideways, which only the scene's "pixel_aspect" (fy = pixel_aspect * fx) puts right. */
+void warnOnPixelAspect(const VideoInput& input, const cv::sportpose::Reconstruction& recon,
+                       const OverlayOptions& options)
+{
+    const AVRational sar = input.sampleAspectRatio();
+    if (sar.num <= 0 || sar.den <= 0 || recon.cameras.empty())
+        return;
+    const double stream = av_q2d(sar), cameras = recon.cameras[0].camera.fy / recon.cameras[0].camera.fx;
+    if (std::abs(stream / cameras - 1) > 0.005)
+        std::cerr << "warning: " << options.input << ": its pixels are " << sar.num << ":" << sar.den
+                  << " (width to height) but the cameras of " << options.reconstruction << " have fy/fx = "
+                  << cameras << ": its scene should say \"pixel_aspect\": " << stream << "\n";
+}
+
 int run(const OverlayOptions& options)
 {
     cv::sportpose::Reconstruction recon;
@@ -70,6 +86,7 @@ int run(const OverlayOptions& options)
                            std::to_string(input.height()) + " but the reconstruction " + options.reconstruction +
                            " is for " + std::to_string(recon.image_size.width) + "x" +
                            std::to_string(recon.image_size.height) + " images");
+    warnOnPixelAspect(input, recon, options);
     const OverlayPainter painter(std::move(recon), scene.get(), options.grid_margin);
 
     VideoOutputSettings settings;

@@ -5,7 +5,7 @@ sportpose_packages=(
   cmake make g++ pkg-config             # build
   libopencv-dev libeigen3-dev           # OpenCV 4.6 (LMSolver, solvePnP, FileStorage), Eigen
   libnlopt-cxx-dev                      # NLopt C++ (constrained refinement, IK peer)
-  libavformat-dev libavcodec-dev libavutil-dev libswscale-dev libswresample-dev ffmpeg  # libav overlay sample
+  libavformat-dev libavcodec-dev libavfilter-dev libavutil-dev libswscale-dev libswresample-dev ffmpeg  # libav overlay sample
   nlohmann-json3-dev libyaml-dev        # scene files (JSON, YAML) and the tools' JSON output
   libgtest-dev libbenchmark-dev         # tests and benchmarks
   doxygen texlive-binaries texlive-base # API docs (bibtex and its texmf for @cite)

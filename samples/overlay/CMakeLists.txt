@@ -1,8 +1,9 @@
 # sportpose_overlay (CONTRACT §6): the libav sample, built from samples/sportpose_overlay.cpp and the pieces here.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(LIBAV IMPORTED_TARGET libavformat libavcodec libavutil libswscale)
+# libavfilter: bwdif deinterlaces interlaced (legacy TV) streams on decode.
+pkg_check_modules(LIBAV IMPORTED_TARGET libavformat libavcodec libavfilter libavutil libswscale)
 if(NOT LIBAV_FOUND)
-  message(WARNING "libavformat/libavcodec/libavutil/libswscale not found: sportpose_overlay is not built")
+  message(WARNING "libavformat/libavcodec/libavfilter/libavutil/libswscale not found: sportpose_overlay is not built")
   return()
 endif()
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -10,6 +11,7 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 add_executable(sportpose_overlay
   ${CMAKE_CURRENT_SOURCE_DIR}/../sportpose_overlay.cpp
   clipped_projection.cpp
+  deinterlacer.cpp
   interrupt.cpp
   overlay_error.cpp
   overlay_options.cpp
@@ -38,9 +40,13 @@ if(SPORTPOSE_BUILD_TESTS)
   endif()
   set(work ${CMAKE_CURRENT_BINARY_DIR}/overlay_test)
   set(script ${CMAKE_CURRENT_SOURCE_DIR}/test/overlay_test.sh)
+  find_program(SPORTPOSE_FFPROBE ffprobe)
   set(env "OVERLAY=$<TARGET_FILE:sportpose_overlay>" "FIXTURE=$<TARGET_FILE:sportpose_overlay_fixture>"
-          "CHECK=$<TARGET_FILE:sportpose_overlay_check>" "FFMPEG=${SPORTPOSE_FFMPEG}" "WORK=${work}")
-  foreach(name IN ITEMS setup drawsAndKeepsFramesAudioAndTimestamps clipsTheGridBehindTheCamera drawsSceneMarks missingVideoIsAnError sizeMismatchIsAnError corruptVideoIsAnError
+          "CHECK=$<TARGET_FILE:sportpose_overlay_check>" "FFMPEG=${SPORTPOSE_FFMPEG}" "FFPROBE=${SPORTPOSE_FFPROBE}"
+          "WORK=${work}")
+  foreach(name IN ITEMS setup drawsAndKeepsFramesAudioAndTimestamps clipsTheGridBehindTheCamera drawsSceneMarks
+                        deinterlacesAnInterlacedStream warnsWhenThePixelsAreNotTheCameras
+                        missingVideoIsAnError sizeMismatchIsAnError corruptVideoIsAnError
                         badReconstructionIsAnError badUsageIsAnError truncatedVideoGivesAShorterValidFile
                         interruptGivesAShorterValidFile)
     add_test(NAME Sportpose_Overlay.${name} COMMAND sh ${script} ${name})

@@ -108,6 +108,11 @@ AVRational VideoInput::frameRate() const
     return av_guess_frame_rate(format_, format_->streams[video_index_], nullptr);
 }
 
+AVRational VideoInput::sampleAspectRatio() const
+{
+    return av_guess_sample_aspect_ratio(format_, format_->streams[video_index_], nullptr);
+}
+
 long VideoInput::expectedFrames() const
 {
     const AVStream* st = videoStream();
@@ -189,6 +194,16 @@ VideoInput::Item VideoInput::read(AVFrame* frame, AVPacket* packet)
                 pts = last_pts_ + 1;  // the encoder and the muxer need strictly increasing timestamps
             last_pts_ = pts;
             decoded_->pts = pts;
+            // Drawn on an interlaced picture the overlay would comb with it: the first interlaced frame starts the
+            // deinterlacer, which holds one frame back.
+            if (!deinterlacer_ && isInterlaced(decoded_))
+                deinterlacer_.reset(new Deinterlacer(decoded_, videoStream()->time_base));
+            if (deinterlacer_)
+            {
+                deinterlacer_->push(decoded_);
+                if (!deinterlacer_->pull(decoded_))
+                    continue;
+            }
             if (!toYuv420(frame))
             {
                 av_frame_unref(decoded_);
@@ -198,7 +213,23 @@ VideoInput::Item VideoInput::read(AVFrame* frame, AVPacket* packet)
             return ITEM_FRAME;
         }
         if (r == AVERROR_EOF)
+        {
+            // The decoder is empty: the frame the deinterlacer holds back comes out last.
+            if (deinterlacer_ && !deinterlacer_flushed_)
+            {
+                deinterlacer_->flush();
+                deinterlacer_flushed_ = true;
+            }
+            if (deinterlacer_ && deinterlacer_->pull(decoded_))
+            {
+                if (toYuv420(frame))
+                    return ITEM_FRAME;
+                av_frame_unref(decoded_);
+                ++corrupt_packets_;
+                continue;
+            }
             break;
+        }
         if (r != AVERROR(EAGAIN))
         {
             if (r == AVERROR(ENOMEM))

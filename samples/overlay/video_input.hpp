@@ -2,6 +2,7 @@
 #ifndef SPORTPOSE_OVERLAY_VIDEO_INPUT_HPP
 #define SPORTPOSE_OVERLAY_VIDEO_INPUT_HPP
 
+#include <memory>
 #include <string>
 
 extern "C" {
@@ -9,6 +10,8 @@ extern "C" {
 #include <libavformat/avformat.h>
 #include <libswscale/swscale.h>
 }
+
+#include "deinterlacer.hpp"
 
 namespace sportpose_overlay {
 
@@ -18,7 +21,8 @@ packets (for copying), in file order.
 The decoder runs with codec threads. Frames come out as AV_PIX_FMT_YUV420P (full-range JPEG variants keep their
 planes and say so in `color_range`); any other pixel format is converted with libswscale, the one case where a
 whole frame is converted. Every frame carries a presentation timestamp in videoTimeBase() (the decoder's best
-effort, or one frame after the previous one when the file has none). A packet that does not decode is counted and
+effort, or one frame after the previous one when the file has none). From the first frame flagged interlaced on,
+the frames are deinterlaced (Deinterlacer: bwdif, one frame per frame). A packet that does not decode is counted and
 skipped; a read error ends the stream early (a truncated file), as the end of the file does.
 */
 class VideoInput
@@ -52,6 +56,8 @@ public:
     const AVStream* audioStream() const { return audio_index_ >= 0 ? format_->streams[audio_index_] : nullptr; }
     //! The frame rate libav guesses for the video stream (0/1 when unknown).
     AVRational frameRate() const;
+    //! A pixel's width over its height, as the stream or its container says (0/1 when neither does).
+    AVRational sampleAspectRatio() const;
     //! The number of frames the file announces or its duration implies, <= 0 when unknown.
     long expectedFrames() const;
     //! The number of video packets that did not decode (skipped).
@@ -82,6 +88,8 @@ private:
     std::string read_error_;
     int64_t last_pts_ = AV_NOPTS_VALUE;
     int64_t frame_step_ = 1;  //!< one frame in the stream's time base, for frames without a timestamp
+    std::unique_ptr<Deinterlacer> deinterlacer_;  //!< from the first frame flagged interlaced on
+    bool deinterlacer_flushed_ = false;
 };
 
 }  // namespace sportpose_overlay

@@ -44,6 +44,11 @@ setup)
     "$FFMPEG" -v error -y -f lavfi -i color=c=0x607080:s=320x240:r=25:d=8 -c:v libx264 -preset veryfast \
         -pix_fmt yuv420p -f mpegts long.ts || exit 1
     "$FIXTURE" --size 320 240 --frames 0 199 -r recon_long.json || exit 1
+    # Interlaced (top field first, each field its own instant of a moving test pattern), and PAL-shaped pixels.
+    "$FFMPEG" -v error -y -f lavfi -i testsrc=s=640x360:r=50:d=2 -vf tinterlace=mode=interleave_top,setfield=tff \
+        -c:v libx264 -preset veryfast -flags +ildct+ilme -x264opts tff=1 -pix_fmt yuv420p interlaced.mp4 || exit 1
+    "$FFMPEG" -v error -y -i flat.mp4 -vf setsar=16/15 -c:v libx264 -preset veryfast -pix_fmt yuv420p -an \
+        pal_pixels.mp4 || exit 1
     printf '{"format": "sportpose-recon", "version": 1, "image_size": [640, 360], "fps": ' >bad_recon.json
     ls -l
     ;;
@@ -69,6 +74,29 @@ drawsSceneMarks)
     b=$("$FFMPEG" -v error -i nomarks.mp4 -vf "select=eq(n\,5)" -vsync 0 -f framemd5 - | grep -v '^#')
     [ -n "$a" ] || fail "frame 5 not decoded"
     [ "$a" != "$b" ] || fail "key-frame 5 looks the same with and without the scene's marks"
+    ;;
+deinterlacesAnInterlacedStream)
+    # Drawn on interlaced frames the overlay would comb: they are deinterlaced, one frame out per frame in, with
+    # the input's timestamps.
+    rm -f deinterlaced.mp4
+    [ "$("$FFPROBE" -v error -show_entries stream=field_order -of csv=p=0 interlaced.mp4)" = tt ] ||
+        fail "the test clip is not interlaced"
+    "$OVERLAY" -i interlaced.mp4 -r recon.json -o deinterlaced.mp4 --quiet || fail "exit $?"
+    [ "$("$FFPROBE" -v error -show_entries stream=field_order -of csv=p=0 deinterlaced.mp4)" = progressive ] ||
+        fail "the output is not progressive"
+    a=$("$FFPROBE" -v error -show_entries frame=pts_time -of csv=p=0 interlaced.mp4 | cut -d, -f1 | grep .)
+    b=$("$FFPROBE" -v error -show_entries frame=pts_time -of csv=p=0 deinterlaced.mp4 | cut -d, -f1 | grep .)
+    [ "$(echo "$a" | wc -l)" -eq 50 ] || fail "the input has $(echo "$a" | wc -l) frames, not 50"
+    [ "$a" = "$b" ] || fail "frame count or timestamps differ"
+    ;;
+warnsWhenThePixelsAreNotTheCameras)
+    # A stream of 16:15 pixels drawn with cameras of square pixels: warned, with the scene's fix.
+    rm -f pal_out.mp4
+    "$OVERLAY" -i pal_pixels.mp4 -r recon.json -o pal_out.mp4 --quiet 2>$case_name.stderr || fail "exit $?"
+    cat $case_name.stderr
+    grep -q '16:15' $case_name.stderr && grep -q '"pixel_aspect": 1.0666' $case_name.stderr || fail "no warning"
+    "$OVERLAY" -i flat.mp4 -r recon.json -o pal_out.mp4 --quiet 2>$case_name.stderr || fail "exit $?"
+    [ ! -s $case_name.stderr ] || fail "a warning on square pixels: $(cat $case_name.stderr)"
     ;;
 missingVideoIsAnError)
     expect_error missing_out.mp4 -i no_such_video.mp4 -r recon.json
