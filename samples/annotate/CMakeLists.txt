@@ -29,7 +29,8 @@ target_link_libraries(sportpose_annotate_test PRIVATE sportpose_annotate_lib GTe
                                                       nlohmann_json::nlohmann_json)
 target_compile_definitions(sportpose_annotate_test PRIVATE
   SPORTPOSE_ANNOTATE_EXE="$<TARGET_FILE:sportpose_annotate>"
-  SPORTPOSE_SAMPLE_IMAGE="${PROJECT_SOURCE_DIR}/samples/data/left12.jpg")
+  SPORTPOSE_SAMPLE_IMAGE="${PROJECT_SOURCE_DIR}/samples/data/left12.jpg"
+  SPORTPOSE_FIELDS_DIR="${PROJECT_SOURCE_DIR}/samples/data/fields")
 add_dependencies(sportpose_annotate_test sportpose_annotate)
 
 # The demo scene is made with this tool: replaying samples/data/vtest/marks.events.json (the clicks and keys that

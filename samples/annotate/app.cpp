@@ -1,6 +1,8 @@
 // This file is part of sportpose. The annotator program (see app.hpp).
 #include "app.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -42,6 +44,9 @@ const char* kUsage =
     "window shows the 3D result from a viewpoint the mouse orbits. Press ? in the window for the keys.\n\n"
     "  VIDEO                 a video, an image sequence (img_%04d.png) or one image (cv::VideoCapture)\n"
     "  -s, --scene SCENE     continue a scene (JSON or YAML, CONTRACT section 4)\n"
+    "  --template FIELD      a field template (samples/data/fields/*.json) for a new scene: key g then marks\n"
+    "                        points along its lines, j/k picking which line each is (a scene that names its\n"
+    "                        floor.template has it already)\n"
     "  -o, --output OUT      the scene file a save writes (default: SCENE, else VIDEO's name + .scene.json in\n"
     "                        the current folder); files are replaced atomically\n"
     "  --recon RECON         the reconstruction a save writes (default: OUT with .recon.json)\n"
@@ -64,7 +69,7 @@ const char* kUsage =
 
 struct Options
 {
-    std::string video, scene, output, recon, replay, screenshot, screenshot_3d, measure;
+    std::string video, scene, output, recon, replay, screenshot, screenshot_3d, measure, field_template;
     double autosave_seconds = 60;
     int repeat = 10;
     bool recon_given = false, measure_full = true;
@@ -121,6 +126,8 @@ Options parseOptions(int argc, char** argv)
         }
         else if (a == "--replay")
             o.replay = value();
+        else if (a == "--template")
+            o.field_template = value();
         else if (a == "--screenshot")
             o.screenshot = value();
         else if (a == "--screenshot-3d")
@@ -407,6 +414,28 @@ int runAnnotator(int argc, char** argv)
             scene.fps = frames.fps();
             scene.video = o.video;
             scene.frame_range = cv::Vec2i(0, frames.frameCount() - 1);
+            // Non-square pixels (PAL 720 x 576 at 4:3 has 16:15) go into the cameras: fy = pixel_aspect * fx.
+            scene.pixel_aspect = frames.pixelAspect();
+        }
+        if (!o.field_template.empty())
+        {
+            // Written into the scene as a path the scene's reader finds from any folder.
+            std::string path = o.field_template;
+            if (path[0] != '/')
+            {
+                char cwd[4096];
+                if (::getcwd(cwd, sizeof cwd))
+                    path = std::string(cwd) + "/" + path;
+            }
+            try
+            {
+                scene.field = readFieldTemplate(path);
+            }
+            catch (const cv::Exception& e)
+            {
+                throw std::runtime_error(e.err);
+            }
+            scene.floor_template = path;
         }
         SessionPaths paths{o.output, o.recon, o.autosave_seconds > 0 ? autosavePathFor(o.output) : std::string()};
         LiveFit::FullFit full_fit = o.replay.empty() ? LiveFit::FULL_BACKGROUND : LiveFit::FULL_ON_SAVE;

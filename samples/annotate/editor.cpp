@@ -97,6 +97,8 @@ void Editor::setFrame(int frame)
         step_ = 0;
     else if (mode_ == MODE_BALL)
         step_ = 0;
+    else if (mode_ == MODE_LINE)
+        line_ = -1;
 }
 
 bool Editor::takeSaveRequest()
@@ -126,6 +128,14 @@ std::string Editor::prompt() const
         o << "player " << s.players[player_].id << ": click " << posingFeatureName(cursor_) << " (" << cursor_ + 1
           << "/14); s: occluded, BackSpace: back, h: hint, c: contact, Esc: stop";
         break;
+    case MODE_LINE: {
+        const int l = currentLine();
+        const int kf = floorKeyframeIndex(s, frame_);
+        const size_t n = l >= 0 ? s.floor_keyframes[kf].features.lines[l].image.size() : 0;
+        o << "line " << s.field.lines[template_line_].name << " (j/k: which template line): click points along it ("
+          << n << " so far); Enter: next line, BackSpace: drop the last, Esc: stop";
+        break;
+    }
     case MODE_BALL:
         if (step_ == 0)
             o << s.balls[ball_].id << ": click the ball; Esc: stop";
@@ -138,7 +148,8 @@ std::string Editor::prompt() const
           << text_ << "_   (Enter: done, Esc: cancel)";
         break;
     default:
-        o << "f: floor  p/a: mark/add player  b/l: mark/add ball  drag: move  u/y: undo/redo  w: save  ?: help";
+        o << "f: floor  g: lines  p/a: mark/add player  b/l: mark/add ball  drag: move  u/y: undo/redo  w: save  "
+             "?: help";
         break;
     }
     return o.str();
@@ -184,6 +195,9 @@ void Editor::click(const cv::Point2d& p)
     Scene& scene = doc_.beginEdit();
     switch (mode_)
     {
+    case MODE_LINE:
+        lineClick(scene, p);
+        break;
     case MODE_FLOOR: {
         SceneFloorKeyframe& kf = floorKeyframe(scene, frame_);
         if (step_ == 0)
@@ -286,6 +300,99 @@ void Editor::stopMarking()
 {
     mode_ = MODE_NAVIGATE;
     step_ = 0;
+    line_ = -1;
+}
+
+void Editor::startLines()
+{
+    if (doc_.scene().field.lines.empty())
+    {
+        status_ = "no field template to pick lines from: start with --template FILE (samples/data/fields/)";
+        return;
+    }
+    mode_ = MODE_LINE;
+    line_ = -1;
+    template_line_ = std::min(template_line_, static_cast<int>(doc_.scene().field.lines.size()) - 1);
+}
+
+// The line being marked at this frame, or -1 (none yet, or undone away).
+int Editor::currentLine() const
+{
+    const Scene& s = doc_.scene();
+    const int kf = floorKeyframeIndex(s, frame_);
+    if (line_ < 0 || kf < 0 || line_ >= static_cast<int>(s.floor_keyframes[kf].features.lines.size()))
+        return -1;
+    return line_;
+}
+
+void Editor::lineClick(Scene& scene, const cv::Point2d& p)
+{
+    SceneFloorKeyframe& kf = floorKeyframe(scene, frame_);
+    if (currentLine() < 0)
+    {
+        const cv::sportpose::FieldLine& t = scene.field.lines[template_line_];
+        kf.features.lines.push_back(cv::sportpose::FloorLineFeature{t.a, t.b, {}, t.name});
+        line_ = static_cast<int>(kf.features.lines.size()) - 1;
+    }
+    kf.features.lines[line_].image.push_back(p);
+}
+
+// The keys of MODE_LINE; false for a key it leaves to the others.
+bool Editor::lineKey(int k)
+{
+    const Scene& s = doc_.scene();
+    const int n = static_cast<int>(s.field.lines.size());
+    switch (k)
+    {
+    case 'j':
+    case 'k': {
+        // Which template line the points are on: the current line, or the next one started.
+        template_line_ = (template_line_ + (k == 'k' ? 1 : n - 1)) % n;
+        const cv::sportpose::FieldLine& t = s.field.lines[template_line_];
+        const int l = currentLine();
+        if (l >= 0)
+        {
+            Scene& edit = doc_.beginEdit();
+            cv::sportpose::FloorLineFeature& line = edit.floor_keyframes[floorKeyframeIndex(edit, frame_)].features.lines[l];
+            line.name = t.name;
+            line.floor_a = t.a;
+            line.floor_b = t.b;
+        }
+        status_ = "template line " + t.name;
+        return true;
+    }
+    case KEY_ENTER: {
+        const int l = currentLine();
+        if (l >= 0)
+        {
+            const int kf = floorKeyframeIndex(s, frame_);
+            status_ = s.floor_keyframes[kf].features.lines[l].name + ": " +
+                      std::to_string(s.floor_keyframes[kf].features.lines[l].image.size()) + " points";
+        }
+        line_ = -1;
+        return true;
+    }
+    case KEY_BACKSPACE: {
+        const int l = currentLine();
+        if (l < 0)
+            return true;
+        Scene& edit = doc_.beginEdit();
+        const int kf = floorKeyframeIndex(edit, frame_);
+        std::vector<cv::Point2d>& image = edit.floor_keyframes[kf].features.lines[l].image;
+        image.pop_back();
+        if (image.empty())
+        {
+            edit.floor_keyframes[kf].features.lines.erase(edit.floor_keyframes[kf].features.lines.begin() + l);
+            line_ = -1;
+            const SceneFloorKeyframe& f = edit.floor_keyframes[kf];
+            if (f.corners.empty() && f.features.markCount() == 0)
+                edit.floor_keyframes.erase(edit.floor_keyframes.begin() + kf);
+        }
+        return true;
+    }
+    default:
+        return false;
+    }
 }
 
 void Editor::cycleHint()
@@ -423,6 +530,8 @@ void Editor::commitText()
 
 void Editor::key(int k)
 {
+    if (mode_ == MODE_LINE && lineKey(k))
+        return;
     switch (k)
     {
     case KEY_RIGHT: case '.': setFrame(frame_ + 1); return;
@@ -510,6 +619,7 @@ void Editor::key(int k)
         mode_ = MODE_FLOOR;
         step_ = 0;
         return;
+    case 'g': startLines(); return;
     case 'p': startPlayer(false); return;
     case 'P': case 'a': startPlayer(true); return;  // 'a' too: a Qt highgui delivers Shift+p as p
     case 'b': startBall(false); return;

@@ -45,6 +45,7 @@ enum Mode
     MODE_FLOOR,         //!< clicks place the floor corners c1..c4
     MODE_PLAYER,        //!< clicks place the current player's key-points in CONTRACT order
     MODE_BALL,          //!< clicks place the ball, then the floor point under it
+    MODE_LINE,          //!< clicks place points along a line of the field template (j/k: which line)
     MODE_TEXT           //!< typing a number (the rectangle size, a stature)
 };
 
@@ -73,6 +74,8 @@ public:
     int cursor() const { return cursor_; }
     //! In MODE_FLOOR: the corner the next click places (0..3); in MODE_BALL: 0 the ball, 1 its ground point.
     int step() const { return step_; }
+    //! In MODE_LINE: the field template line (index into Scene::field.lines) the clicks are on.
+    int templateLine() const { return template_line_; }
     const PointRef& selection() const { return selection_; }
     const std::string& textBuffer() const { return text_; }
     //! What the current mode asks for, one line ("click l_knee (5/14); s: occluded, Esc: stop").
@@ -97,6 +100,10 @@ private:
     void startPlayer(bool add_new);
     void startBall(bool add_new);
     void stopMarking();
+    void startLines();
+    bool lineKey(int key);
+    void lineClick(Scene& scene, const cv::Point2d& p);
+    int currentLine() const;
     void cycleHint();
     void toggleContact();
     void jumpKeyframe(int direction);
@@ -111,6 +118,8 @@ private:
     enum TextPurpose { TEXT_RECTANGLE, TEXT_STATURE } text_purpose_ = TEXT_RECTANGLE;
     std::string text_;
     int player_ = -1, ball_ = -1, cursor_ = 0, step_ = 0;
+    int template_line_ = 0;  //!< MODE_LINE: which template line the current line is
+    int line_ = -1;          //!< MODE_LINE: the current line (index into the floor key-frame's lines), -1: none yet
     PointRef selection_;
     bool dragging_ = false, drag_moved_ = false;
     double pick_radius_ = 10;

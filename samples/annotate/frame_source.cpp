@@ -18,6 +18,10 @@ FrameSource::FrameSource(const std::string& path) : path_(path)
     const double fps = capture_.get(cv::CAP_PROP_FPS);
     if (std::isfinite(fps) && fps > 0 && fps < 1000)
         fps_ = fps;
+    const double sar_num = capture_.get(cv::CAP_PROP_SAR_NUM), sar_den = capture_.get(cv::CAP_PROP_SAR_DEN);
+    if (std::isfinite(sar_num) && std::isfinite(sar_den) && sar_num > 0 && sar_den > 0 &&
+        sar_num / sar_den >= 0.25 && sar_num / sar_den <= 4)
+        pixel_aspect_ = sar_num / sar_den;
 }
 
 const cv::Mat& FrameSource::frame(int index, std::string* error)

@@ -19,6 +19,8 @@ public:
     int frameCount() const { return frame_count_; }
     cv::Size size() const { return size_; }
     double fps() const { return fps_; }
+    //! A pixel's width over its height as the stream says (cv::CAP_PROP_SAR_NUM / _DEN); 1 when it says nothing.
+    double pixelAspect() const { return pixel_aspect_; }
     /** The frame @p index (BGR). A frame that cannot be decoded gives a grey image and @p error says so (the
     annotator shows the message and goes on: the marks do not need the pixels). */
     const cv::Mat& frame(int index, std::string* error = nullptr);
@@ -29,6 +31,7 @@ private:
     int frame_count_ = 0, current_ = -1, next_ = 0;
     cv::Size size_;
     double fps_ = 25;
+    double pixel_aspect_ = 1;
     cv::Mat frame_;
 };
 

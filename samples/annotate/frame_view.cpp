@@ -168,6 +168,20 @@ void drawMarks(const Painter& pt, const Editor& editor)
             pt.text("c" + std::to_string(i + 1), px(corners[i]) + cv::Point(pt.thick(6), -pt.thick(6)),
                     cv::Scalar(255, 0, 255));
         }
+        // Points along template lines: joined, each line named at its first point.
+        for (const cv::sportpose::FloorLineFeature& l : scene.floor_keyframes[f].features.lines)
+        {
+            for (size_t i = 0; i < l.image.size(); ++i)
+            {
+                cv::drawMarker(pt.img, px(l.image[i]), cv::Scalar(0, 255, 255), cv::MARKER_TILTED_CROSS, pt.thick(10),
+                               pt.thick(2));
+                if (i > 0)
+                    cv::line(pt.img, px(l.image[i - 1]), px(l.image[i]), cv::Scalar(0, 255, 255), pt.thick(1),
+                             cv::LINE_AA);
+            }
+            if (!l.image.empty())
+                pt.text(l.name, px(l.image[0]) + cv::Point(pt.thick(6), pt.thick(14)), cv::Scalar(0, 255, 255));
+        }
     }
     for (size_t p = 0; p < scene.players.size(); ++p)
     {
@@ -238,6 +252,7 @@ void drawOrder(const Painter& pt, const Editor& editor)
 const char* kHelp[] = {
     ". ,  (or Right/Left) next/previous frame    Up/Down  +-10 frames    ] [  next/previous key-frame",
     "f  mark the floor corners c1..c4, then type the rectangle size (r: type it again)",
+    "g  click points along field template lines: j/k pick which line, Enter: next line, BackSpace: undo a point",
     "p  mark the current player at this frame (a or P: add a player), Tab: next player, t: stature",
     "   click the key-points in the order shown; s: occluded (skip), BackSpace: back one",
     "b  mark the current ball (l or B: add a ball, n: next ball): the ball, then the floor under it (s: none)",

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <opencv2/sportpose/body_model.hpp>
+#include <opencv2/sportpose/floor_calibrator.hpp>
 
 namespace sportpose_annotate {
 
@@ -12,6 +13,66 @@ using Json = nlohmann::ordered_json;  // fields in the order of the contract's e
 
 namespace {
 Json point(const cv::Point2d& p) { return Json::array({p.x, p.y}); }
+
+Json points(const std::vector<cv::Point2d>& ps)
+{
+    Json a = Json::array();
+    for (const cv::Point2d& p : ps)
+        a.push_back(point(p));
+    return a;
+}
+
+// A feature of the scene's field template is written by its name (as the scene reads it); any other by its floor.
+bool isTemplateLine(const Scene& scene, const cv::sportpose::FloorLineFeature& l)
+{
+    for (const cv::sportpose::FieldLine& t : scene.field.lines)
+        if (!l.name.empty() && t.name == l.name && t.a == l.floor_a && t.b == l.floor_b)
+            return true;
+    return false;
+}
+
+bool isTemplateCircle(const Scene& scene, const cv::sportpose::FloorCircleFeature& c)
+{
+    for (const cv::sportpose::FieldCircle& t : scene.field.circles)
+        if (!c.name.empty() && t.name == c.name && t.centre == c.centre && t.radius == c.radius)
+            return true;
+    return false;
+}
+
+// The points, lines and circles of a floor key-frame; a line or circle with too few points is left out (named).
+void addFeatures(const cv::sportpose::FloorFeatures& f, const Scene& scene, int frame, Json& kf,
+                 std::vector<std::string>& dropped)
+{
+    Json lines = Json::array(), circles = Json::array(), pts = Json::array();
+    for (const cv::sportpose::FloorPointFeature& p : f.points)
+        pts.push_back({{"floor", point(p.floor)}, {"image", point(p.image)}});
+    for (const cv::sportpose::FloorLineFeature& l : f.lines)
+    {
+        if (l.image.size() < 2)
+        {
+            dropped.push_back("floor key-frame " + std::to_string(frame) + ": line " +
+                              (l.name.empty() ? std::string("?") : l.name) + " has fewer than two points");
+            continue;
+        }
+        if (isTemplateLine(scene, l))
+            lines.push_back({{"template_line", l.name}, {"image", points(l.image)}});
+        else
+            lines.push_back({{"floor", {point(l.floor_a), point(l.floor_b)}}, {"image", points(l.image)}});
+    }
+    for (const cv::sportpose::FloorCircleFeature& c : f.circles)
+    {
+        if (isTemplateCircle(scene, c))
+            circles.push_back({{"template_circle", c.name}, {"image", points(c.image)}});
+        else
+            circles.push_back({{"centre", point(c.centre)}, {"radius", c.radius}, {"image", points(c.image)}});
+    }
+    if (!pts.empty())
+        kf["points"] = pts;
+    if (!lines.empty())
+        kf["lines"] = lines;
+    if (!circles.empty())
+        kf["circles"] = circles;
+}
 }  // namespace
 
 std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
@@ -25,10 +86,15 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
     if (!scene.video.empty())
         j["video"] = scene.video;
     j["frame_range"] = Json::array({scene.frame_range[0], scene.frame_range[1]});
+    if (scene.pixel_aspect != 1.0)
+        j["pixel_aspect"] = scene.pixel_aspect;
     if (scene.interpolation == Scene::INTERPOLATION_SMOOTH)
         j["interpolation"] = "smooth";
 
     Json camera = Json::object();
+    if (scene.camera_model >= 0)
+        camera["model"] = scene.camera_model == CAMERA_MODEL_PTZ ? "ptz"
+                          : scene.camera_model == CAMERA_MODEL_FREE ? "free" : "static";
     camera["intrinsics"] = scene.intrinsics == Scene::INTRINSICS_PER_KEYFRAME ? "per_keyframe" : "fixed";
     if (scene.has_principal_point)
         camera["principal_point"] = point(scene.principal_point);
@@ -48,25 +114,52 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
     }
     j["camera"] = camera;
 
+    const bool has_rectangle = scene.rectangle.width > 0 && scene.rectangle.height > 0;
     Json floor_keyframes = Json::array();
     for (const SceneFloorKeyframe& k : scene.floor_keyframes)
     {
-        if (k.corners.size() != 4)
+        Json kf = {{"frame", k.frame}};
+        if (k.corners.size() == 4 && has_rectangle)
         {
+            Json corners = Json::array();
+            for (const cv::Point2d& c : k.corners)
+                corners.push_back(point(c));
+            kf["corners"] = corners;
+        }
+        else if (k.corners.size() == 4)
+            dropped.push_back("floor key-frame " + std::to_string(k.frame) +
+                              ": corners without the rectangle size (key 'r')");
+        else if (!k.corners.empty())
             dropped.push_back("floor key-frame " + std::to_string(k.frame) + ": only " +
                               std::to_string(k.corners.size()) + " of 4 corners marked");
-            continue;
+        if (k.features.markCount() > 0)
+        {
+            // A key-frame being marked may not fix the floor yet: the reader would refuse the whole scene.
+            try
+            {
+                checkFloorFeatures(k.allFeatures(kf.contains("corners") ? scene.rectangle : cv::Size2d()),
+                                   "floor key-frame " + std::to_string(k.frame));
+                addFeatures(k.features, scene, k.frame, kf, dropped);
+            }
+            catch (const cv::Exception& e)
+            {
+                dropped.push_back(e.err);
+                kf.erase("corners");
+            }
         }
-        Json corners = Json::array();
-        for (const cv::Point2d& c : k.corners)
-            corners.push_back(point(c));
-        floor_keyframes.push_back({{"frame", k.frame}, {"corners", corners}});
+        if (kf.size() > 1)
+            floor_keyframes.push_back(kf);
     }
-    const bool has_rectangle = scene.rectangle.width > 0 && scene.rectangle.height > 0;
-    if (has_rectangle)
-        j["floor"] = {{"rectangle", {scene.rectangle.width, scene.rectangle.height}}, {"keyframes", floor_keyframes}};
-    else if (!floor_keyframes.empty())
-        dropped.push_back("floor corners: the rectangle size is not given yet (key 'r')");
+    if (!floor_keyframes.empty() || has_rectangle || !scene.floor_template.empty())
+    {
+        Json floor = Json::object();
+        if (has_rectangle)
+            floor["rectangle"] = {scene.rectangle.width, scene.rectangle.height};
+        if (!scene.floor_template.empty())
+            floor["template"] = scene.floor_template;
+        floor["keyframes"] = floor_keyframes;
+        j["floor"] = floor;
+    }
 
     Json players = Json::array();
     for (const ScenePlayer& p : scene.players)

@@ -102,6 +102,84 @@ TEST(Sportpose_Annotate, floor_corners_are_clicked_in_order_then_the_rectangle_i
     EXPECT_EQ(t.session.editor().mode(), MODE_NAVIGATE);
 }
 
+TEST(Sportpose_Annotate, points_along_template_lines_are_clicked_and_the_line_picked_with_j_and_k)
+{
+    Scene s = emptyScene();
+    s.floor_template = std::string(SPORTPOSE_FIELDS_DIR) + "/soccer.json";
+    s.field = readFieldTemplate(s.floor_template);
+    s.camera_model = CAMERA_MODEL_PTZ;
+    s.balls.push_back({"ball", {{0, cv::Point2d(320, 300), false, cv::Point2d()}}});
+    Fixture t(s);
+    // Without a template, g says what is missing.
+    Fixture bare;
+    bare.replay(R"([{"key": "g"}])");
+    EXPECT_EQ(bare.session.editor().mode(), MODE_NAVIGATE);
+    EXPECT_NE(bare.session.editor().status().find("--template"), std::string::npos);
+
+    // Line 1: two clicks, then k twice picks the third template line for it; line 2: j back to the second.
+    t.replay(R"([{"key": "g"}, {"mouse": "click", "x": 100, "y": 300}, {"mouse": "click", "x": 300, "y": 310},
+                 {"key": "k"}, {"key": "k"}, {"key": "Return"},
+                 {"mouse": "click", "x": 400, "y": 200}, {"mouse": "click", "x": 420, "y": 260},
+                 {"mouse": "click", "x": 440, "y": 330}, {"key": "j"}, {"key": "BackSpace"}, {"key": "Escape"}])");
+    EXPECT_EQ(t.session.editor().mode(), MODE_NAVIGATE);
+    ASSERT_EQ(t.scene().floor_keyframes.size(), 1u);
+    const FloorFeatures f = t.scene().floor_keyframes[0].features;
+    ASSERT_EQ(f.lines.size(), 2u);
+    EXPECT_EQ(f.lines[0].name, s.field.lines[2].name);
+    EXPECT_EQ(f.lines[0].floor_a, s.field.lines[2].a);
+    EXPECT_EQ(f.lines[0].image, (std::vector<cv::Point2d>{{100, 300}, {300, 310}}));
+    EXPECT_EQ(f.lines[1].name, s.field.lines[1].name);
+    EXPECT_EQ(f.lines[1].image, (std::vector<cv::Point2d>{{400, 200}, {420, 260}}));  // the last dropped
+    // Two lines do not fix the floor yet: the writer leaves the key-frame out and says why.
+    std::vector<std::string> omitted;
+    formatScene(t.scene(), &omitted);
+    ASSERT_EQ(omitted.size(), 1u);
+    EXPECT_NE(omitted[0].find("too few features"), std::string::npos) << omitted[0];
+    t.replay(R"([{"key": "g"}, {"key": "k"}, {"key": "k"}, {"mouse": "click", "x": 50, "y": 100},
+                 {"mouse": "click", "x": 60, "y": 150}, {"key": "Return"}, {"key": "k"},
+                 {"mouse": "click", "x": 500, "y": 100}, {"mouse": "click", "x": 520, "y": 150}, {"key": "Escape"}])");
+    ASSERT_EQ(t.scene().floor_keyframes[0].features.lines.size(), 4u);
+    EXPECT_EQ(t.scene().floor_keyframes[0].features.lines[3].name, s.field.lines[4].name);
+
+    // Written by template name, read back by the library as the same lines; the model kept.
+    const Scene back = parseScene(formatScene(t.scene()), false, t.scene().floor_template);
+    ASSERT_EQ(back.floor_keyframes.size(), 1u);
+    ASSERT_EQ(back.floor_keyframes[0].features.lines.size(), 4u);
+    EXPECT_EQ(back.floor_keyframes[0].features.lines[0].name, s.field.lines[2].name);
+    EXPECT_EQ(back.floor_keyframes[0].features.lines[1].image, t.scene().floor_keyframes[0].features.lines[1].image);
+    EXPECT_EQ(back.camera_model, CAMERA_MODEL_PTZ);
+    EXPECT_EQ(back.floor_template, s.floor_template);
+
+    // Each click is one undo step.
+    t.replay(R"([{"key": "u"}])");
+    EXPECT_EQ(t.scene().floor_keyframes[0].features.lines[3].image.size(), 1u);
+}
+
+TEST(Sportpose_Annotate, the_scene_writer_keeps_the_pixel_aspect_and_marks_that_are_not_corners)
+{
+    Scene s = emptyScene();
+    s.pixel_aspect = 16.0 / 15.0;
+    s.camera_model = CAMERA_MODEL_FREE;
+    cv::sportpose::SceneFloorKeyframe k;
+    k.frame = 3;
+    k.features.points.push_back({cv::Point2d(0, 0), cv::Point2d(10, 400)});
+    k.features.points.push_back({cv::Point2d(20, 0), cv::Point2d(600, 410)});
+    k.features.points.push_back({cv::Point2d(20, 10), cv::Point2d(450, 250)});
+    k.features.points.push_back({cv::Point2d(0, 10), cv::Point2d(190, 250)});
+    k.features.lines.push_back({cv::Point2d(0, 10), cv::Point2d(20, 10), {{50, 200}, {300, 205}}, ""});
+    s.floor_keyframes.push_back(k);
+    s.balls.push_back({"ball", {{3, cv::Point2d(320, 300), false, cv::Point2d()}}});
+    std::vector<std::string> omitted;
+    const Scene back = parseScene(formatScene(s, &omitted), false, "s.json");
+    EXPECT_TRUE(omitted.empty());
+    EXPECT_DOUBLE_EQ(back.pixel_aspect, 16.0 / 15.0);
+    EXPECT_EQ(back.camera_model, CAMERA_MODEL_FREE);
+    ASSERT_EQ(back.floor_keyframes.size(), 1u);
+    EXPECT_EQ(back.floor_keyframes[0].features.points.size(), 4u);
+    ASSERT_EQ(back.floor_keyframes[0].features.lines.size(), 1u);
+    EXPECT_EQ(back.floor_keyframes[0].features.lines[0].floor_b, cv::Point2d(20, 10));
+}
+
 TEST(Sportpose_Annotate, rectangle_entry_refuses_what_is_not_two_positive_numbers)
 {
     Fixture t;
