@@ -2,6 +2,8 @@
 // FloorTracker: the floor's motion from frame to frame (corners, pyramidal Lucas-Kanade both ways, RANSAC).
 #include "precomp.hpp"
 
+#include <fstream>
+
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 #include <opencv2/videoio.hpp>
@@ -109,9 +111,13 @@ public:
     {
         CV_Check(frames[0], frames[0] >= 0 && frames[1] >= frames[0], "FloorTracker::trackVideo: the frames must be "
                                                                       "first <= last, from 0");
+        // A file that is not there is said so before any back-end is asked (their probes talk on stderr); FFmpeg
+        // first, which reads what broadcast footage comes in, then whatever else OpenCV has.
+        if (!std::ifstream(video).good())
+            CV_Error(Error::StsBadArg, "video: " + video + ": no such file, or it cannot be read");
         VideoCapture capture;
-        if (!capture.open(video))
-            CV_Error(Error::StsBadArg, "video: " + video + ": cannot be opened");
+        if (!capture.open(video, CAP_FFMPEG) && !capture.open(video, CAP_ANY))
+            CV_Error(Error::StsBadArg, "video: " + video + ": not a video OpenCV can read");
         std::vector<FloorMotion> out;
         Mat previous, current;
         std::vector<Point2f> carried;  // the last motion's inliers, in the previous frame
