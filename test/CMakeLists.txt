@@ -1,14 +1,16 @@
 # GoogleTest suite (Debian ships no opencv_ts): one binary from every test/test_<concept>.cpp.
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs)  # the propose test writes its synthetic clip as images
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs videoio)  # the synthetic clips some tests write
 include(GoogleTest)
 
 file(GLOB sportpose_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 # Built from the library's objects rather than linked to it: the tests reach the internal pieces it hides.
 add_executable(sportpose_test ${sportpose_test_sources})
-target_link_libraries(sportpose_test PRIVATE sportpose_objects opencv_imgcodecs GTest::gtest GTest::gtest_main
-                                             Eigen3::Eigen PkgConfig::NLOPT nlohmann_json::nlohmann_json)
+# imgcodecs and videoio: the propagation's and the floor tracking's tests write their synthetic clips.
+target_link_libraries(sportpose_test PRIVATE sportpose_objects opencv_imgcodecs opencv_videoio GTest::gtest
+                                             GTest::gtest_main Eigen3::Eigen PkgConfig::NLOPT
+                                             nlohmann_json::nlohmann_json)
 target_include_directories(sportpose_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                                   ${PROJECT_SOURCE_DIR}/modules/sportpose/src)
 get_filename_component(sportpose_shared_data "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)

@@ -22,6 +22,20 @@ String oneLine(String s)
     return s;
 }
 
+/* The cameras a player's fit reads: with a camera model, every key-frame of the player gets the camera of its
+own frame on the model (the fitter reads the nearest camera key-frame, which is then that frame's), and so does
+every player key-frame with cameras tracked from the video. A scene without a model or tracking keeps the nearest
+camera key-frame, as it always had. */
+KeyframeCameras ownFrameCameras(const KeyframeCameras& cameras, const ScenePlayer& player)
+{
+    if (cameras.model < 0 && cameras.tracked.empty())
+        return cameras;
+    std::vector<int> frames;
+    for (const ScenePlayerKeyframe& k : player.keyframes)
+        frames.push_back(k.frame);
+    return cameras.sampledAt(frames);
+}
+
 ReconstructionPlayer solvePlayer(const ScenePlayer& player, const KeyframeCameras& cameras,
                                  const PlayerFitter& fitter)
 {
@@ -91,7 +105,9 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
             ReconstructionBallFrame f;
             f.frame = kf.frame;
             f.keyframe = true;
-            f.position = ballPosition(cameras.nearest(kf.frame), kf.image, kf.has_ground, kf.ground);
+            const bool own_frame = cameras.model >= 0 || !cameras.tracked.empty();
+            f.position = ballPosition(own_frame ? cameras.at(kf.frame) : cameras.nearest(kf.frame), kf.image,
+                                      kf.has_ground, kf.ground);
             out.frames.push_back(f);
         }
         catch (const cv::Exception& e)
@@ -108,7 +124,7 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
 // A reconstruction covers the scene's frame range only, one entry per frame of it in every list (CONTRACT 5):
 // the key-frames, which may lie outside the range and still shape the frames inside it, are interpolated over the
 // range; failures are listed only for key-frames inside it.
-void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
+void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator, const KeyframeCameras& cameras)
 {
     const auto outside = [&](int frame) { return frame < r.frame_range[0] || frame > r.frame_range[1]; };
     const auto dropFailures = [&](std::vector<int>& frames, std::vector<String>& why) {
@@ -123,7 +139,35 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
         frames.swap(kept_frames);
         why.swap(kept_why);
     };
-    r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
+    if (cameras.model < 0)
+    {
+        // A scene without a camera model: the key-frames interpolated as they always were.
+        r.cameras = interpolator.interpolateCameras(r.cameras, r.frame_range);
+        for (ReconstructionCamera& c : r.cameras)
+        {
+            c.source = cameras.sourceAt(c.frame);
+            if (c.source == CAMERA_SOURCE_TRACKED)
+                c.camera = cameras.at(c.frame);
+        }
+    }
+    else
+    {
+        r.cameras.clear();
+        for (int frame = r.frame_range[0]; frame <= r.frame_range[1]; ++frame)
+        {
+            ReconstructionCamera c;
+            c.frame = frame;
+            c.camera = cameras.at(frame);
+            c.source = cameras.sourceAt(frame);
+            c.keyframe = c.source == CAMERA_SOURCE_MARKED || c.source == CAMERA_SOURCE_GIVEN;
+            r.cameras.push_back(c);
+        }
+    }
+    // The tracking's residual at every tracked frame.
+    for (ReconstructionCamera& c : r.cameras)
+        for (const TrackedCamera& t : cameras.tracked)
+            if (t.frame == c.frame)
+                c.tracking_residual_px = t.residual_px;
     dropFailures(r.failed_camera_keyframes, r.camera_failures);
     for (ReconstructionPlayer& p : r.players)
     {
@@ -141,13 +185,22 @@ void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator)
 
 Reconstruction reconstructScene(const Scene& scene, const PlayerFitter::Params& params)
 {
-    return reconstructScene(scene, PlayerFitter::create(params));
+    return reconstructScene(scene, solveKeyframeCameras(scene), PlayerFitter::create(params));
 }
 
 Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fitter)
 {
+    return reconstructScene(scene, solveKeyframeCameras(scene), fitter);
+}
+
+Reconstruction reconstructScene(const Scene& scene, const KeyframeCameras& cameras, const PlayerFitter::Params& params)
+{
+    return reconstructScene(scene, cameras, PlayerFitter::create(params));
+}
+
+Reconstruction reconstructScene(const Scene& scene, const KeyframeCameras& cameras, const Ptr<PlayerFitter>& fitter)
+{
     CV_Assert(!fitter.empty());
-    const KeyframeCameras cameras = solveKeyframeCameras(scene);
     CV_Assert(!cameras.cameras.empty());
 
     Reconstruction out;
@@ -172,7 +225,7 @@ Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fit
     std::vector<String> reasons;
     for (const ScenePlayer& player : scene.players)
     {
-        out.players.push_back(solvePlayer(player, cameras, *fitter));
+        out.players.push_back(solvePlayer(player, ownFrameCameras(cameras, player), *fitter));
         solved += out.players.back().frames.size();
         if (out.players.back().frames.empty() && !out.players.back().failures.empty())
             reasons.push_back(format("player \"%s\", key-frame %d: %s", player.id.c_str(),
@@ -198,7 +251,7 @@ Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fit
                                                                            : KeyframeInterpolator::INTERPOLATION_LINEAR;
     // Foot locking belongs to the scene's "smooth" choice: the "linear" default stays the paper's method.
     interpolation.foot_locking = scene.interpolation == Scene::INTERPOLATION_SMOOTH;
-    fillFrameRange(out, *KeyframeInterpolator::create(interpolation));
+    fillFrameRange(out, *KeyframeInterpolator::create(interpolation), cameras);
     return out;
 }
 

@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "opencv2/sportpose/keyframe_cameras.hpp"
 #include "opencv2/sportpose/player_fitter.hpp"
 #include "opencv2/sportpose/reconstruction.hpp"
 #include "opencv2/sportpose/scene.hpp"
@@ -42,6 +43,23 @@ CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene,
 @param scene a validated scene (readScene())
 @param fitter the player fitter, with every setting (PlayerFitter's Algorithm::read()) */
 CV_EXPORTS_W Reconstruction reconstructScene(const Scene& scene, const Ptr<PlayerFitter>& fitter);
+
+/** @brief Solves a scene with cameras already had: reconstructScene() with @p cameras instead of
+solveKeyframeCameras(), e.g. the cameras trackFloor() tracked from the scene's video. Every frame's camera is
+`cameras.at(frame)`, and the reconstruction says per frame how it was had (CameraSource) and, for a tracked
+camera, the tracking's residual.
+@param scene a validated scene (readScene())
+@param cameras the cameras of the scene (solveKeyframeCameras(), possibly with `tracked` cameras)
+@param params the options of the player fit */
+CV_EXPORTS_AS(reconstructSceneWithCameras) Reconstruction reconstructScene(
+    const Scene& scene, const KeyframeCameras& cameras, const PlayerFitter::Params& params = PlayerFitter::Params());
+
+/** @overload
+@param scene a validated scene (readScene())
+@param cameras the cameras of the scene (solveKeyframeCameras(), possibly with `tracked` cameras)
+@param fitter the player fitter, with every setting (PlayerFitter's Algorithm::read()) */
+CV_EXPORTS_AS(reconstructSceneWithCamerasAndFitter) Reconstruction reconstructScene(
+    const Scene& scene, const KeyframeCameras& cameras, const Ptr<PlayerFitter>& fitter);
 
 //! @}
 
