@@ -60,7 +60,7 @@ struct FitTuning
     int refinement_iterations = 200;    //!< of the whole sequence at most
     int alone_iterations = 60;          //!< of a key-frame refined alone (branches, spikes, sides)
     double refinement_tolerance = 0;    //!< stop where five iterations lower the cost by less than this share (0: never)
-    double interim_tolerance = 1e-3;    //!< the same for a refinement the sequence is solved again after
+    double interim_tolerance = 1e-4;    //!< the same for a refinement the sequence is solved again after
     double alone_tolerance = 0;         //!< the same for a key-frame refined alone
 
     //! Throws cv::Exception for a value out of its range.
