@@ -35,6 +35,19 @@ void noneSolved(const ScenePlayer& player, const std::vector<PlayerKeyframeFit>&
                                          player.id.c_str(), how, fits.empty() ? -1 : fits[0].frame, why.c_str()));
 }
 
+// Every solved key-frame solved again by the sequence with the fitted body, its trunk branch and limb roots kept.
+void solveWithBody(const FitContext& ctx, const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
+                   const std::vector<KeyframeChoices>& choices, PlayerFit& out)
+{
+    const std::vector<double> at = ctx.standDistances(player, cameras, out.body);
+    for (size_t k = 0; k < player.keyframes.size(); ++k)
+        if (out.keyframes[k].ok)
+            out.keyframes[k] = solveKeyframe(ctx, player.keyframes[k], cameras[k], out.body, out.keyframes[k].pose,
+                                             &choices[k], nullptr, nullptr, at[k]);
+    if (solvedInTimeOrder(player, out.keyframes).empty())
+        noneSolved(player, out.keyframes, " with the fitted body");
+}
+
 class PlayerFitterImpl CV_FINAL : public PlayerFitter
 {
 public:
@@ -143,7 +156,16 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
 
     // 4. The body and every pose together (or, the paper's path, the body by LM around the sequence).
     const std::vector<const ScenePlayerKeyframe*> kfs = keyframesOf(player);
-    if (refine)
+    if (refine && fit_body && prior.given)
+    {
+        // A given stature holds the body's size within 1 %, so only its proportions are left to fit: the paper's LM
+        // finds them for the sequence's solve itself, and the refinement starts on poses solved with them.
+        out.body = fitBodyAroundSequence(ctx, player, kf_cameras, out.keyframes, choices, out.body,
+                                         ctx.tuning.body_iterations);
+        solveWithBody(ctx, player, kf_cameras, choices, out);
+        refineSequence(ctx, kfs, kf_cameras, out.keyframes, out.body, prior, true, cameras.fps, told);
+    }
+    else if (refine)
     {
         const bool again =
             fit_body && ctx.tuning.body_passes > 0 && solvedInTimeOrder(player, out.keyframes).size() > 1;
@@ -156,13 +178,7 @@ PlayerFit PlayerFitterImpl::fitAsMarked(const ScenePlayer& player, const Keyfram
     {
         out.body = fitBodyAroundSequence(ctx, player, kf_cameras, out.keyframes, choices, out.body,
                                          ctx.tuning.body_iterations);
-        const std::vector<double> at = ctx.standDistances(player, kf_cameras, out.body);
-        for (size_t k = 0; k < player.keyframes.size(); ++k)
-            if (out.keyframes[k].ok)
-                out.keyframes[k] = solveKeyframe(ctx, player.keyframes[k], kf_cameras[k], out.body,
-                                                 out.keyframes[k].pose, &choices[k], nullptr, nullptr, at[k]);
-        if (solvedInTimeOrder(player, out.keyframes).empty())
-            noneSolved(player, out.keyframes, " with the fitted body");
+        solveWithBody(ctx, player, kf_cameras, choices, out);
     }
 
     // 5. Repairs of single key-frames the sequence's refinement leaves on the wrong side of an ambiguity.
