@@ -1,6 +1,6 @@
 #!/bin/sh
-# This file is part of sportpose. The speed of sportpose_overlay against a plain ffmpeg transcode (issue 7,
-# CONTRACT §6): at 1080p, wall time of
+# This file is part of sportpose. The speed of sportpose_overlay against a plain ffmpeg transcode (CONTRACT §6,
+# doc/performance.md "Overlay"): at 1080p, wall time of
 #     ffmpeg -i OUT.mp4 -c:v libx264 -preset veryfast -crf 20 -c:a copy X.mp4
 # (re-encoding the same overlaid frames) divided by the wall time of the sportpose_overlay run that made OUT.mp4.
 # The target is a ratio >= 0.90: the codec dominates, the drawing does not.

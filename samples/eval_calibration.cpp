@@ -42,7 +42,7 @@ const char* kUsage =
     "camera calibrated from each fully visible goal area, and of every view calibrated from the pitch lines\n"
     "in it). Prints a table, or one JSON object with --json.\n";
 
-// Targets of issue 2, item 8.
+// FloorCalibrator's accuracy targets on real data (doc/accuracy.md, "FloorCalibrator on real data").
 const double kChessboardTargetPct = 0.75;  // median |focal error|, percent
 const double kWorldCupTargetPx = 8.8;      // median whole-pitch reprojection error, pixels
 const double kMetresPerYard = 0.9144;

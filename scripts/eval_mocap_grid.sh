@@ -1,11 +1,11 @@
 #!/bin/sh
-# The motion-capture evaluation grid of issue 6 (doc/accuracy.md, "Motion capture (issue 6)"):
+# The motion-capture evaluation grid (doc/accuracy.md, "Motion capture"):
 # `sportpose eval-mocap` on every CMU and Bandai clip of DATA (../shared/data/mocap), one JSON line per run.
 #
 #   scripts/eval_mocap_grid.sh DATA [OUT.jsonl] [PART...]
 #
 # PART selects what runs (default: goal auto):
-#   goal    hints, sigma 2 px, key-frame step 5, player 250 px (the issue's goal setting), every clip
+#   goal    hints, sigma 2 px, key-frame step 5, player 250 px (the goal setting), every clip
 #   auto    the same without hints or contacts (automatic mode), every clip
 #   height  goal setting at 150 and 400 px (the 250 px run is `goal`), every clip
 #   noise   goal setting at noise 0, 1, 4 px, every clip

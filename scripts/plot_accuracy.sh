@@ -1,5 +1,5 @@
 #!/bin/sh
-# The plots of doc/accuracy.md ("Motion capture (issue 6)") from the JSON lines of scripts/eval_mocap_grid.sh:
+# The plots of doc/accuracy.md ("Motion capture") from the JSON lines of scripts/eval_mocap_grid.sh:
 #
 #   scripts/plot_accuracy.sh CLIPS.jsonl SWEEPS.jsonl OUTDIR
 #

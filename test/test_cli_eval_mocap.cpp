@@ -22,16 +22,12 @@ namespace {
 
 const std::string kClip = sportpose_test::testDataDir() + "/bvh/13_32_first100.bvh";
 
-/* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints, 1 px noise, the default
-broadcast camera (focal about 5760 px, player 250 px tall). Measured at commit time (Release, with the whole-body
-refinement, its 2 cm hint margin and the roots chosen over time): rr-MPJPE 140.9 mm, key-frames 111.6 mm,
-PA-MPJPE 97.8 mm, absolute 231 mm, pelvis 247 mm, bones 4.9 %, focal 0.1 % (with the margin alone: 127.8, 89.6,
-90.7 mm, pelvis 384 mm, bones 6.6 %; without it: 138.4, 108.8, 95.1 mm, pelvis 261 mm, bones 5.4 %; the sequence
-alone: 125.6, 101.7, 97.1 mm, 280 mm, 10.2 %). Two key-frames pin the depth weakly: the pelvis moves
-by decimetres between variants that the 19 clips of doc/accuracy.md tell apart. Session 11 (the scene's same-depth
-marks): rr 142.1 mm, key-frames 89.1, PA 100.9, absolute 123, pelvis 151 mm, bones 4.5 % (without the marks,
-`--no-same-depth`: 153.9, 106.5, 111.1, 122, 133). The thresholds leave room for noise in the solver's choices,
-not for a broken harness or solver. */
+/* The regression run: 5 frames at 25 fps (2 key-frames, 3 frames in between), hints and the scene's same-depth
+marks, 1 px noise, the default broadcast camera (focal about 5760 px, player 250 px tall). Measured (Release):
+rr-MPJPE 142.1 mm, key-frames 89.1, PA-MPJPE 100.9, absolute 123, pelvis 151 mm, bones 4.5 % (without the
+same-depth marks, `--no-same-depth`: 153.9, 106.5, 111.1, 122, 133). Two key-frames pin the depth weakly: the
+pelvis moves by decimetres between variants of the solver that the 19 clips of doc/accuracy.md tell apart. The
+thresholds leave room for noise in the solver's choices, not for a broken harness or solver. */
 TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_thresholds)
 {
     const std::string dir = tempDir("eval_mocap");
@@ -84,7 +80,7 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
 }
 
 /* Automatic mode on the same excerpt (no hints, no contacts): the solver takes each key-frame's lower ankle as
-on the floor (FitterSettings::infer_contacts), which pins the player's depth. Measured (session 16): pelvis
+on the floor (FitterSettings::infer_contacts), which pins the player's depth. Measured: pelvis
 183 mm off, rr-MPJPE 144.4 mm, PA 111.9 mm; without the guess (--no-inferred-contacts) 539, 197.8 and 129.1 mm.
 Release suite only: two fits of 5-8 s. */
 TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_depth)

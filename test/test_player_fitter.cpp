@@ -454,7 +454,7 @@ TEST(Sportpose_PlayerFitter, trunkSpikeAtAnEndIsSolvedAgainWithItsNeighbour)
 {
     // The same with the last key-frame trunk only: it has one neighbour, and is solved again with that one (motion
     // capture: the last key-frame of the Bandai kick, automatic mode, flipped 172 degrees, and of CMU martial_07 at
-    // 0 px noise 141 degrees; doc/accuracy.md, session 24).
+    // 0 px noise 141 degrees; doc/accuracy.md).
     std::mt19937 rng(43);
     const std::array<int, 2> wrong = trunkOnlyKeyframesOff(rng, trials(6, 3), 4);
     // Measured: 1 of 6 with the repair, 6 of 6 without (the first three trials: 0 of 3, 3 of 3); the one left is a
@@ -515,7 +515,6 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
                     const int parent = depthHintParent(f);
                     const Vec3d d = camera.rayDirection(s.player.keyframes[k].keypoints[f]);
                     off[with].push_back(std::abs((x[f] - x[parent]).dot(d) - (truth[f] - truth[parent]).dot(d)));
-                    if (with) std::printf("DBG trial %d k %zu f %d off %.1f\n", trial, k, f, 1000 * off[with].back());
                     marked += with;
                 }
             }
@@ -525,11 +524,10 @@ TEST(Sportpose_PlayerFitter, sameDepthMarksHoldBonesSeenAtFullLength)
     std::printf("same-depth marks: %d joints, depth to the parent %.1f mm off on average (%.1f mm without the marks), "
                 "%.1f mm at most\n", marked, 1000 * mean(off[1]), 1000 * mean(off[0]),
                 1000 * *std::max_element(off[1].begin(), off[1].end()));
-    // Measured: 21 joints, 33 mm off on average (177 mm without the marks), 82 mm at most. The bound lets a joint
-    // 3 cm off its parent's depth either way (where the truth may be 3 cm off the other way), then gives way like a
-    // hint, 2 cm per unit, against the marks.
-    // Session 25 (a key-frame in the air starts at its neighbours' distance; these independent poses are metres
-    // apart): 39.6 mm against 123.8 (34.2 / 122.4 before), so the ratio's bound is 0.35, not 0.3.
+    // Measured: 21 joints, 39.6 mm off on average against 123.8 mm without the marks. The bound lets a joint 3 cm
+    // off its parent's depth either way (where the truth may be 3 cm off the other way), then gives way like a hint,
+    // 2 cm per unit, against the marks. The ratio's bound is 0.35: a key-frame in the air starts at its neighbours'
+    // distance, and these independent poses are metres apart.
     EXPECT_LT(mean(off[1]), 0.045);
     EXPECT_LT(mean(off[1]), 0.35 * mean(off[0]));
 }

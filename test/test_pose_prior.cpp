@@ -367,8 +367,8 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
         params.choose_limb_sides = false;  // the term is what is tested
         // And without the root's motion prior, and with it the start of key-frames in the air that shares its
-        // assumption (session 25): with them the term's gain was 65.2 -> 64.2 mm, the start having taken the
-        // limbs most of the way already (82.6 -> 60.9 before session 25); without them 99.3 -> 69.1.
+        // assumption: with them the term's gain is 65.2 -> 64.2 mm, the start having taken the limbs most of the
+        // way already; without them 99.3 -> 69.1.
         params.root_acceleration_sigma = 0;
         const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)
@@ -379,9 +379,8 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     }
     std::cout << "limb error, mm: the true poses' prior without its refinement term " << 1000 * error[0]
               << ", with it " << 1000 * error[1] << ", the mirror images' prior with it " << 1000 * error[2] << "\n";
-    // Measured: 80 mm without the term, 61 with it, 340 with the mirror images' prior (60 and 317 while the term
-    // judged the limbs against the trunk being solved and left the arms with the prior's hints unweighed; with the
-    // choice of limb sides, Params::choose_limb_sides, 24 and 316 with the term).
+    // Measured: 80 mm without the term, 61 with it, 340 with the mirror images' prior (with the choice of limb
+    // sides, choose_limb_sides, 24 and 316 with the term).
     EXPECT_LT(error[1], 0.9 * error[0]);
     EXPECT_GT(error[2], 2 * error[1]);
 }

@@ -551,9 +551,9 @@ TEST(Sportpose_ConstrainedIK, enforceConstraintsRepairsAnyPose)
     EXPECT_LT(maxFeatureError(posingFeatures(body, same), posingFeatures(body, ok)), 1e-9);
 }
 
-// Bug fixed in session 2: a feasible pose a little below the floor had its trunk solved again from its own
-// features, which could slide the trunk by decimetres (and took milliseconds). Only the limbs through the floor
-// may move, and then upwards, never the trunk more than the lift.
+// A feasible pose a little below the floor: only the limbs through the floor may move, and then upwards, never the
+// trunk more than the lift. Solving the trunk again from the pose's own features could slide it by decimetres (and
+// take milliseconds).
 TEST(Sportpose_ConstrainedIK, enforceConstraintsMovesOnlyTheLimbsThroughTheFloor)
 {
     const BodyDimensions body;

@@ -217,11 +217,9 @@ TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
     }
     std::printf("median root-relative joint error %.1f / %.1f mm, shoulder line %.1f / %.1f deg (width_sigma 0.20 / "
                 "0.08)\n", median(loose_mm), median(held_mm), median(loose_deg), median(held_deg));
-    // Measured: shoulder line 13.8 / 19.3 deg, joints 47.2 / 44.8 mm. Until the sequence stood the trunk over its
-    // contacts (session 9) the joints were 48.4 / 50.9 mm; now the held widths place these synthetic joints as well
-    // or a little better, while on the 19 motion-capture clips the loose widths stay ahead (seed 1: 73.2 against
-    // 78.0 mm rr-MPJPE with 0.08, doc/accuracy.md). The turn is what the widths are for; the joints must not pay
-    // much for it.
+    // Measured: shoulder line 13.8 / 19.3 deg, joints 47.2 / 44.8 mm. The held widths place these synthetic joints
+    // a little better, while on the 19 motion-capture clips the loose widths are ahead (seed 1: 73.2 against 78.0 mm
+    // rr-MPJPE with 0.08, doc/accuracy.md). The turn is what the widths are for; the joints must not pay much for it.
     EXPECT_LT(median(loose_deg), median(held_deg));
     EXPECT_LT(median(loose_mm), 1.15 * median(held_mm));
 }

@@ -62,7 +62,7 @@ const char* kUsage =
     "                        in view as points and its sides in view as lines (6 points each)\n"
     "  --hints               mark depth hints and floor contacts (default: automatic mode, none)\n"
     "  --no-same-depth       with --hints, leave the joints within 3 cm of their parent's depth unmarked\n"
-    "                        (the hints as sessions 1-10 of doc/accuracy.md marked them)\n"
+    "                        (only the nearer and farther hints)\n"
     "  --stature             write the capture's standing height into the scene (sole to the top of the head:\n"
     "                        the legs, the longest pelvis-to-head distance of the clip and the model's ankle\n"
     "                        and head top; default: the stature is unknown to the solver)\n"

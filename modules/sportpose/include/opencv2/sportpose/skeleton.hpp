@@ -48,10 +48,9 @@ public:
         this (m, root of the summed squared feature errors) from targets that look like a body: a cold start then
         escapes local minima on the limits (test roundTripOnTheWholeRangesIsMostlyExact). It costs about 20 times
         a solve from the warm start alone, and targets with noise are never met exactly, so by default every solve
-        of them restarts: 0.15 m made such solves 7 times faster (BM_ConstrainedIK_FullBody_NoisyTargets). 0 (the
-        default): whenever that solve is not exact; a value larger than any body (e.g. 1e9) turns the restarts
-        off. PlayerFitter keeps 0: at 0.15 m a clip of the motion-capture evaluation lost its depth by 2 m
-        (doc/accuracy.md, session 23). */
+        of them restarts: 0.15 m makes such solves about 7 times faster (BM_ConstrainedIK_FullBody_NoisyTargets).
+        0 (the default): whenever that solve is not exact; a value larger than any body (e.g. 1e9) turns the
+        restarts off. PlayerFitter turns them off: its whole-body refinement follows every solve. */
         CV_PROP_RW double trunk_restart_above = 0;
         CV_PROP_RW int floor_retries = 4;            //!< re-solves of a limb raised above the floor at most
         CV_PROP_RW int swivel_samples = 36;          //!< samples of the swivel circle when its target is infeasible
