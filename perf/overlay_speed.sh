@@ -1,5 +1,5 @@
 #!/bin/sh
-# This file is part of sportpose. The speed of sportpose_overlay against a plain ffmpeg transcode (CONTRACT §6,
+# This file is part of sportpose. The speed of sportpose_overlay against a plain ffmpeg transcode (doc/overlay.md,
 # doc/performance.md "Overlay"): at 1080p, wall time of
 #     ffmpeg -i OUT.mp4 -c:v libx264 -preset veryfast -crf 20 -c:a copy X.mp4
 # (re-encoding the same overlaid frames) divided by the wall time of the sportpose_overlay run that made OUT.mp4.

@@ -1,4 +1,4 @@
-// This file is part of sportpose. sportpose_overlay (CONTRACT §6): draws a reconstruction on its video with
+// This file is part of sportpose. sportpose_overlay (doc/overlay.md): draws a reconstruction on its video with
 // libav directly — decode, draw on the YUV planes, encode H.264, mux MP4 with the audio copied.
 // The pieces live in samples/overlay/: video_input (demuxer, decoder), video_output (encoder, muxer),
 // overlay_painter (what is drawn) on yuv_canvas (how), progress_bar, overlay_options (the command line).

@@ -1,6 +1,6 @@
 // This file is part of sportpose. Test helper: synthetic cameras looking at a floor rectangle (synthetic truth).
 //
-// Every camera is posed in the CONTRACT world frame (Z up, floor Z = 0). A view holds the rectangle's corners
+// Every camera is posed in the world frame of doc/formats.md (Z up, floor Z = 0). A view holds the rectangle's corners
 // c1..c4 in floor coordinates (a, b) and in the world, with the world point of (a, b) being
 // (a, floor_y_sign * b, 0) exactly as FloorCalibration::floorToWorld defines it, so a calibrator given the
 // view's image corners must give back the view's camera.

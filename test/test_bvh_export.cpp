@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// BVH export (CONTRACT 7): export -> import -> FK gives back the model's joints; the file's layout, axes and
+// BVH export (doc/bvh.md): export -> import -> FK gives back the model's joints; the file's layout, axes and
 // units; any clip the reader returns writes back to itself; bad input; Blender reads it (when installed).
 #include <gtest/gtest.h>
 
@@ -207,8 +207,8 @@ TEST(Sportpose_BvhExport, playerOfAReconstructionAndBadInput)
     EXPECT_EQ(listDir(dir), std::vector<std::string>{"p7.bvh"});  // no temporary left beside it
 }
 
-// CONTRACT 7: "Blender's BVH importer must read it and show the same motion". Runs where Blender is installed
-// (not a dependency of the build: `apt-get install blender`), with the script doc/bvh.md describes.
+// doc/bvh.md, "Blender": Blender's BVH importer reads the file and shows the same motion. Runs where Blender is
+// installed (not a dependency of the build: `apt-get install blender`), with the script doc/bvh.md describes.
 TEST(Sportpose_BvhExport, blenderImportsTheSameMotion)
 {
     if (runCommand("command -v blender").exit_code != 0)

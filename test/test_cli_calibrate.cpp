@@ -1,5 +1,5 @@
-// This file is part of sportpose. End-to-end tests of `sportpose calibrate` (CONTRACT 3 and 3.1): the tool is run
-// as a user runs it, its stdout, stderr and exit code captured.
+// This file is part of sportpose. End-to-end tests of `sportpose calibrate` (README.md, "The command line"): the
+// tool is run as a user runs it, its stdout, stderr and exit code captured.
 #include <gtest/gtest.h>
 
 #ifdef SPORTPOSE_HAVE_CLI
@@ -64,7 +64,8 @@ std::string joined(const std::vector<std::string>& args)
     return s;
 }
 
-// A failure as CONTRACT 3 says: the exit code, one line on stderr that begins `error:`, nothing on stdout.
+// A failure as README.md ("The command line") says: the exit code, one line on stderr that begins `error:`,
+// nothing on stdout.
 void expectFailure(const std::vector<std::string>& args, int exit_code, const std::string& must_mention = "")
 {
     const CliRun r = runCli(args);

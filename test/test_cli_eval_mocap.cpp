@@ -1,4 +1,4 @@
-// This file is part of sportpose. End-to-end tests of `sportpose eval-mocap` (CONTRACT 3.3): a short regression
+// This file is part of sportpose. End-to-end tests of `sportpose eval-mocap`: a short regression
 // run on the trimmed CMU clip of test/data/bvh (thresholds a little looser than measured, doc/accuracy.md), and
 // bad input.
 #include <gtest/gtest.h>

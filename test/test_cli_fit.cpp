@@ -1,4 +1,4 @@
-// This file is part of sportpose. End-to-end tests of `sportpose fit` (CONTRACT 3 and 3.2): synthetic scenes
+// This file is part of sportpose. End-to-end tests of `sportpose fit` (README.md, "The command line"): synthetic scenes
 // written as a user's scene file, the tool run as a user runs it, its outputs, stderr and exit code checked.
 #include <gtest/gtest.h>
 
@@ -53,7 +53,7 @@ std::vector<std::string> lines(const std::string& text)
     return out;
 }
 
-// The error contract: exactly one line on stderr, beginning `error:`, nothing on stdout.
+// The error format (README.md, "The command line"): exactly one line on stderr, beginning `error:`, nothing on stdout.
 void expectOneErrorLine(const CliRun& r, const std::string& context)
 {
     EXPECT_TRUE(r.out.empty()) << context << ": stdout: " << r.out;
@@ -211,7 +211,7 @@ TEST(Sportpose_CliFit, fitsASceneAndPrintsOneJsonObject)
     const Reconstruction rec = readReconstruction(recon);
     EXPECT_EQ(rec.frame_range, Vec2i(0, 20));
     EXPECT_LT(maxError(rec.world_corners, s.world_corners), 1e-9);
-    // One entry per frame of the range in every list (CONTRACT 5); the one camera key-frame is held.
+    // One entry per frame of the range in every list (doc/formats.md); the one camera key-frame is held.
     ASSERT_EQ(rec.cameras.size(), 21u);
     for (int i = 0; i <= 20; ++i)
     {
@@ -370,7 +370,7 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
     EXPECT_EQ(listDir(dir), (std::vector<std::string>{"good.json", "scene.json"}));
 }
 
-// CONTRACT 3.2 and 7: one BVH per player, every frame of the range, whose import gives back the reconstruction.
+// `fit --bvh` (doc/bvh.md): one BVH per player, every frame of the range, whose import gives back the reconstruction.
 TEST(Sportpose_CliFit, bvhExportHoldsEveryFrameAndGivesBackTheReconstructedJoints)
 {
     std::mt19937 rng(65);

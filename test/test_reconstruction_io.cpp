@@ -1,4 +1,4 @@
-// This file is part of sportpose. Tests of the reconstruction file (CONTRACT section 5): the writer's JSON, the
+// This file is part of sportpose. Tests of the reconstruction file (doc/formats.md): the writer's JSON, the
 // reader's exact round trip, atomic writes and the reader's errors on malformed files.
 #include <gtest/gtest.h>
 

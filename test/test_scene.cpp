@@ -1,4 +1,4 @@
-// This file is part of sportpose. Tests of the scene file reader (CONTRACT section 4).
+// This file is part of sportpose. Tests of the scene file reader (doc/formats.md).
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -11,7 +11,7 @@ using nlohmann::json;
 
 namespace {
 
-// The example of CONTRACT section 4.
+// A scene like the example of doc/formats.md (the scene file).
 json contractExample()
 {
     return json::parse(R"({
@@ -89,7 +89,7 @@ TEST(Sportpose_Scene, readsTheContractExample)
     EXPECT_EQ(k.depth_hints[FEATURE_R_KNEE], -1);
     EXPECT_EQ(k.depth_hints[FEATURE_L_WRIST], 0);
     EXPECT_TRUE(k.contacts[FEATURE_L_ANKLE] && k.contacts[FEATURE_R_ANKLE]);
-    EXPECT_FALSE(k.isSameDepth(FEATURE_L_WRIST));  // the contract's example has none
+    EXPECT_FALSE(k.isSameDepth(FEATURE_L_WRIST));  // the example has none
     ASSERT_EQ(s.balls.size(), 1u);
     EXPECT_TRUE(s.balls[0].keyframes[0].has_ground);
     EXPECT_EQ(s.balls[0].keyframes[0].ground, Point2d(1190, 640));

@@ -44,7 +44,7 @@ enum Mode
 {
     MODE_NAVIGATE = 0,  //!< select and drag points
     MODE_FLOOR,         //!< clicks place the floor corners c1..c4
-    MODE_PLAYER,        //!< clicks place the current player's key-points in CONTRACT order
+    MODE_PLAYER,        //!< clicks place the current player's key-points in PosingFeature order
     MODE_BALL,          //!< clicks place the ball, then the floor point under it
     MODE_LINE,          //!< clicks place points along a line of the field template (j/k: which line)
     MODE_TEXT           //!< typing a number (the rectangle size, a stature)

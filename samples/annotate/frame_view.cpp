@@ -276,7 +276,7 @@ void drawProposals(const Painter& pt, const Editor& editor)
     }
 }
 
-// The 14 key-points in the fixed order of CONTRACT §2, the next one to click highlighted.
+// The 14 key-points in PosingFeature order, the next one to click highlighted.
 void drawOrder(const Painter& pt, const Editor& editor)
 {
     const Scene& scene = editor.document().scene();

@@ -45,7 +45,7 @@ drawn at once. The full solve runs lazily: in a background thread (the window), 
 only when saving (`FULL_ON_SAVE`, the replay's default so that tests stay fast); when it comes back for the
 scene as it still is, result() is the full one.
 
-Both stages work on the CONTRACT §4 JSON a save would write, parsed back with parseScene(), so they validate and
+Both stages work on the scene JSON a save would write, parsed back with parseScene(), so they validate and
 solve exactly what `sportpose fit` gets from the saved file; the text is also the cache key (a selection, an
 undo back to a solved state do not solve again).
 */

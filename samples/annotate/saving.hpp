@@ -1,5 +1,5 @@
-// This file is part of sportpose. Saving the annotation: the scene (CONTRACT §4) and its reconstruction
-// (CONTRACT §5), each written atomically, and the once-a-minute autosave.
+// This file is part of sportpose. Saving the annotation: the scene and its reconstruction (doc/formats.md),
+// each written atomically, and the once-a-minute autosave.
 #ifndef SPORTPOSE_ANNOTATE_SAVING_HPP
 #define SPORTPOSE_ANNOTATE_SAVING_HPP
 

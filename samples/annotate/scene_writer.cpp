@@ -1,4 +1,4 @@
-// This file is part of sportpose. CONTRACT §4 scene JSON writer of the annotator (see scene_writer.hpp).
+// This file is part of sportpose. The scene JSON writer of the annotator (see scene_writer.hpp).
 #include "scene_writer.hpp"
 
 #include <nlohmann/json.hpp>
@@ -9,7 +9,7 @@
 namespace sportpose_annotate {
 
 using namespace cv::sportpose;
-using Json = nlohmann::ordered_json;  // fields in the order of the contract's example, for people reading it
+using Json = nlohmann::ordered_json;  // fields in the order of doc/formats.md's example, for people reading it
 
 namespace {
 Json point(const cv::Point2d& p) { return Json::array({p.x, p.y}); }

@@ -1,4 +1,4 @@
-// This file is part of sportpose. The scene as CONTRACT §4 JSON: what the annotator saves and what its live fit
+// This file is part of sportpose. The scene as JSON (doc/formats.md): what the annotator saves and what its live fit
 // parses back (so the fit sees exactly what a saved file would give `sportpose fit`).
 #ifndef SPORTPOSE_ANNOTATE_SCENE_WRITER_HPP
 #define SPORTPOSE_ANNOTATE_SCENE_WRITER_HPP
@@ -10,7 +10,7 @@
 
 namespace sportpose_annotate {
 
-/** @brief CONTRACT §4 JSON of a scene being marked.
+/** @brief The scene JSON (doc/formats.md) of a scene being marked.
 
 What could not be read back is left out and said in @p omitted (one line each): a floor key-frame with fewer
 than four corners, floor corners while the rectangle size is not known yet, a player key-frame with no marked

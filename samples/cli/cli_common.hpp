@@ -13,7 +13,7 @@
 
 namespace sportpose_cli {
 
-//! Exit codes of CONTRACT section 3.
+//! Exit codes of the tool (README.md, "The command line").
 enum ExitCode
 {
     EXIT_OK = 0,

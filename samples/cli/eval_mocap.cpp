@@ -1,4 +1,4 @@
-// This file is part of sportpose. `sportpose eval-mocap` (CONTRACT 3.3), part 3: the command. The scene it
+// This file is part of sportpose. `sportpose eval-mocap`, part 3: the command. The scene it
 // synthesises goes through text, parseScene() and reconstructScene(), exactly what `sportpose fit` runs, so the
 // solver sees nothing of the capture but the marks.
 #include <chrono>
@@ -70,7 +70,7 @@ const char* kUsage =
     "  --fps F               the scene's frame rate (default 25)\n"
     "  --unit M              metres per BVH unit (default: detected from the skeleton)\n"
     "  --seed S              seed of the noise (default 1)\n"
-    "  --write-scene FILE    also write the scene (JSON, CONTRACT 4), e.g. for `sportpose fit`\n"
+    "  --write-scene FILE    also write the scene (JSON, doc/formats.md), e.g. for `sportpose fit`\n"
     "  --upright-prior DEG   the solver's prior that a trunk is near upright, degrees (default 18; 0: off;\n"
     "                        as `sportpose fit --upright-prior`)\n"
     "  --motion-prior M/S2   the solver's prior on the root's acceleration between key-frames, m/s^2 (default\n"

@@ -52,13 +52,13 @@ struct MocapScene
     double standing_height = 0;                  //!< the capture's height standing upright (BodyDimensions::stature())
     double source_fps = 0;                       //!< the clip's own frame rate
     std::string skeleton;                        //!< recognised BVH skeleton
-    nlohmann::json scene;                        //!< the scene file (CONTRACT 4)
+    nlohmann::json scene;                        //!< the scene file (doc/formats.md)
 };
 
 //! Reads the clip, places it, films it and marks it (eval_mocap_scene.cpp). Throws CliError / cv::Exception.
 MocapScene synthesizeMocapScene(const EvalMocapSetup& setup);
 
-//! Scores a reconstruction against the capture (eval_mocap_score.cpp): the CONTRACT 3.3 fields and diagnostics.
+//! Scores a reconstruction against the capture (eval_mocap_score.cpp): the fields of `--help` and diagnostics.
 nlohmann::json scoreMocapReconstruction(const MocapScene& truth, const cv::sportpose::Reconstruction& recon);
 
 }  // namespace sportpose_cli

@@ -171,7 +171,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
             max_y = std::max(max_y, v[1]);
         }
 
-    // The floor rectangle (world origin at c1, CONTRACT 2) contains the motion with a 1 m margin and is then
+    // The floor rectangle (world origin at c1, doc/formats.md) contains the motion with a 1 m margin and is then
     // grown about its centre as far as the view allows, as a court marking around the player would be.
     const double margin = 1.0;
     const double half_a0 = 0.5 * (max_x - min_x) + margin, half_b0 = 0.5 * (max_y - min_y) + margin;

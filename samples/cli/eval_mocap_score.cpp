@@ -245,7 +245,7 @@ json scoreMocapReconstruction(const MocapScene& ms, const Reconstruction& recon)
     j["focal_error_pct"] = nullable(static_camera ? 100 * std::abs(focal / focal_true - 1)
                                                   : (focal_n ? 100 * focal_rel / focal_n : NAN));
     j["focal_error_all_frames_pct"] = nullable(frame_n ? 100 * frame_rel / frame_n : NAN);
-    // Diagnostics beyond CONTRACT 3.3: where the error comes from.
+    // Diagnostics beyond the main fields: where the error comes from.
     j["keyframe_pa_mpjpe_mm"] = nullable(key.mean(key.pa));
     j["keyframe_mpjpe_mm"] = nullable(key.mean(key.abs));
     j["keyframe_root_error_mm"] = nullable(key.mean(key.root));

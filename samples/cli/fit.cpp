@@ -1,4 +1,4 @@
-// This file is part of sportpose. `sportpose fit`: scene in, reconstruction out (CONTRACT 3.2).
+// This file is part of sportpose. `sportpose fit`: scene in, reconstruction out (README.md, "The command line").
 #include <unistd.h>
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// This file is part of sportpose. `sportpose <command> ...`: the command-line tool (CONTRACT section 3).
+// This file is part of sportpose. `sportpose <command> ...`: the command-line tool (README.md, "The command line").
 #include <iostream>
 #include <map>
 
@@ -31,7 +31,7 @@ const std::map<std::string, Command>& commands()
     return table;
 }
 
-// CV_Check* messages span several lines; an error is one line (CONTRACT section 3).
+// CV_Check* messages span several lines; an error is one line (README.md, "The command line").
 std::string oneLine(std::string message)
 {
     for (char& c : message)

@@ -1,4 +1,4 @@
-# sportpose_overlay (CONTRACT §6): the libav sample, built from samples/sportpose_overlay.cpp and the pieces here.
+# sportpose_overlay (doc/overlay.md): the libav sample, built from samples/sportpose_overlay.cpp and the pieces here.
 find_package(PkgConfig REQUIRED)
 # libavfilter: bwdif deinterlaces interlaced (legacy TV) streams on decode.
 pkg_check_modules(LIBAV IMPORTED_TARGET libavformat libavcodec libavfilter libavutil libswscale)

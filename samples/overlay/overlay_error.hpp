@@ -7,7 +7,8 @@
 
 namespace sportpose_overlay {
 
-//! Exit codes: as the `sportpose` tool (CONTRACT §3); an interrupted run still leaves a valid, shorter file.
+//! Exit codes: as the `sportpose` tool (README.md, "The command line"); an interrupted run still leaves a valid,
+//! shorter file.
 enum ExitCode
 {
     EXIT_OK = 0,

@@ -1,4 +1,4 @@
-// This file is part of sportpose. The command line of sportpose_overlay (CONTRACT §6).
+// This file is part of sportpose. The command line of sportpose_overlay (doc/overlay.md).
 #ifndef SPORTPOSE_OVERLAY_OPTIONS_HPP
 #define SPORTPOSE_OVERLAY_OPTIONS_HPP
 
@@ -11,8 +11,8 @@ namespace sportpose_overlay {
 struct OverlayOptions
 {
     std::string input;               //!< -i: the video to draw on
-    std::string reconstruction;      //!< -r: the reconstruction (CONTRACT §5)
-    std::string scene;               //!< -s: the scene (CONTRACT §4), optional: draws the marks on key-frames
+    std::string reconstruction;      //!< -r: the reconstruction (doc/formats.md)
+    std::string scene;               //!< -s: the scene (doc/formats.md), optional: draws the marks on key-frames
     std::string output;              //!< -o: the MP4 to write
     std::string codec = "libx264";   //!< --codec: the video encoder
     std::string preset = "veryfast"; //!< --preset: the encoder preset

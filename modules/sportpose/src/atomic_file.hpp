@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// Writing an output file so that a reader never sees half of it (CONTRACT section 3).
+// Writing an output file so that a reader never sees half of it (README.md: outputs are never half-written).
 #ifndef OPENCV_SPORTPOSE_ATOMIC_FILE_HPP
 #define OPENCV_SPORTPOSE_ATOMIC_FILE_HPP
 

@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// The kinematic model as BVH (CONTRACT 7): the model's hierarchy, Y up, centimetres, Euler channels.
+// The kinematic model as BVH (doc/bvh.md): the model's hierarchy, Y up, centimetres, Euler channels.
 #include "precomp.hpp"
 
 #include "opencv2/sportpose/bvh.hpp"

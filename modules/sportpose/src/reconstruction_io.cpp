@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// The reconstruction file (CONTRACT section 5): writer and validating reader.
+// The reconstruction file (doc/formats.md): writer and validating reader.
 #include "precomp.hpp"
 #include "atomic_file.hpp"
 #include "json_node.hpp"
@@ -138,7 +138,7 @@ ojson playerFrameJson(const ReconstructionPlayerFrame& f, const std::string& fie
     j["rotations"] = rotations;
     if (f.keyframe)
         j["reprojection_px"] = finite(f.reprojection_px, field + ".reprojection_px");
-    // An addition to CONTRACT 5: the contacts the scene marked, so a reader of the file needs no scene.
+    // Beyond the fitted poses: the contacts the scene marked, so a reader of the file needs no scene.
     ojson contacts = ojson::array();
     for (size_t i = 0; i < f.contacts.size() && i < (size_t)FEATURE_COUNT; ++i)
         if (f.contacts[i])

@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// The scene file (CONTRACT section 4): from the parsed tree to a validated Scene.
+// The scene file (doc/formats.md): from the parsed tree to a validated Scene.
 #include "precomp.hpp"
 #include "floor_features_json.hpp"
 #include "json_node.hpp"

@@ -121,7 +121,7 @@ ReconstructionBall solveBall(const SceneBall& ball, const KeyframeCameras& camer
     return out;
 }
 
-// A reconstruction covers the scene's frame range only, one entry per frame of it in every list (CONTRACT 5):
+// A reconstruction covers the scene's frame range only, one entry per frame of it in every list (doc/formats.md):
 // the key-frames, which may lie outside the range and still shape the frames inside it, are interpolated over the
 // range; failures are listed only for key-frames inside it.
 void fillFrameRange(Reconstruction& r, const KeyframeInterpolator& interpolator, const KeyframeCameras& cameras)

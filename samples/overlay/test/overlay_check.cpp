@@ -1,5 +1,5 @@
 // This file is part of sportpose. Test helper of sportpose_overlay: decodes an overlay output beside the
-// input it was made from and checks what CONTRACT §6 promises.
+// input it was made from and checks what doc/overlay.md promises.
 //
 //   sportpose_overlay_check INPUT OUTPUT RECON [--grid-margin M] [--frames N] [--audio yes|no]
 //

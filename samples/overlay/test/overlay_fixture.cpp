@@ -1,5 +1,5 @@
 // This file is part of sportpose. Test and benchmark helper of sportpose_overlay: writes a synthetic
-// reconstruction (CONTRACT §5) and the scene (CONTRACT §4) a user would have marked, for a clip of a given size,
+// reconstruction and the scene (doc/formats.md) a user would have marked, for a clip of a given size,
 // so that a clip generated with ffmpeg's lavfi sources has something to be drawn on it.
 //
 //   sportpose_overlay_fixture --size W H --frames FIRST LAST [--fps F] [--players N] [--keyframe-step K]

@@ -43,7 +43,7 @@ enum Joint
     JOINT_COUNT            //!< number of joints (19)
 };
 
-/** @brief The 14 posing features (CONTRACT §2), in the contract's order. */
+/** @brief The 14 posing features, in the order of doc/formats.md ("The 14 posing features"). */
 enum PosingFeature
 {
     FEATURE_PELVIS = 0,  //!< "pelvis": midpoint of the two hip joint centres (the root)

@@ -77,11 +77,11 @@ joint without one. */
 CV_EXPORTS std::vector<Vec3d> bvhEndSitePositions(const BvhClip& clip, int frame);
 
 /** @brief A BVH point (file units, Y up) in the sportpose world frame (metres, Z up):
-world (x, y, z) = (bvh_x, -bvh_z, bvh_y) * unit. The inverse of CONTRACT §7 (BVH = 100 * world (x, z, -y)) for
-unit = 0.01. */
+world (x, y, z) = (bvh_x, -bvh_z, bvh_y) * unit. The inverse of the export (doc/bvh.md:
+BVH = 100 * world (x, z, -y)) for unit = 0.01. */
 CV_EXPORTS Vec3d bvhToWorld(const Vec3d& bvh_point, double unit);
 
-/** @brief Which BVH joints give the 14 posing features (CONTRACT §2) of a recognised skeleton.
+/** @brief Which BVH joints give the 14 posing features (PosingFeature) of a recognised skeleton.
 
 Recognised skeletons (by joint names; the first that matches):
 - "cmu-131": CMU cgspeed subject 131 (`LeftHip, LeftKnee, LeftAnkle, LeftShoulder, LeftElbow, LeftWrist, Head`;
@@ -118,7 +118,7 @@ CV_EXPORTS std::vector<Vec3d> bvhPosingFeatures(const BvhClip& clip, int frame, 
 /** @brief The 14 posing features of every frame (world frame, metres); @p unit as in bvhFeatureMap(). */
 CV_EXPORTS std::vector<std::vector<Vec3d> > bvhClipFeatures(const BvhClip& clip, double unit = 0);
 
-/** @brief The kinematic model and its poses as a BVH clip (CONTRACT §7).
+/** @brief The kinematic model and its poses as a BVH clip (doc/bvh.md).
 
 The hierarchy is the model's (JOINT_PELVIS the ROOT, joints named by jointName(), End Sites at the head centre,
 the hand tips and the toes), with OFFSETs from @p body. Axes and units are BVH's usual ones: Y up, centimetres,

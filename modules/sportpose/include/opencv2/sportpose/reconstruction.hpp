@@ -70,7 +70,7 @@ struct CV_EXPORTS_W_SIMPLE ReconstructionBall
     CV_PROP_RW std::vector<String> failures;              //!< why, one line each, same order
 };
 
-/** @brief What `sportpose fit` solves from a scene: cameras, players and balls (CONTRACT §5). */
+/** @brief What `sportpose fit` solves from a scene: cameras, players and balls (doc/formats.md). */
 struct CV_EXPORTS_W_SIMPLE Reconstruction
 {
     CV_PROP_RW Size image_size;                          //!< pixels

@@ -12,12 +12,12 @@ namespace sportpose {
 //! @addtogroup sportpose
 //! @{
 
-/** @brief The reconstruction file (CONTRACT §5) as JSON text.
+/** @brief The reconstruction file (doc/formats.md) as JSON text.
 
 `"format": "sportpose-recon"`, `"version": 1`, then image_size, fps, frame_range, floor.world_corners (an empty
 list when the scene had no floor rectangle), cameras, players (segments by BodyDimensions::segmentNames(),
 failed_keyframes, frames with the 14 joints, the root pose, the local rotation of every joint but the root and,
-on key-frames, reprojection_px) and balls. Beyond the contract it also holds the reasons of failures
+on key-frames, reprojection_px) and balls. It also holds the reasons of failures
 (`failures` of players and balls, `failed_camera_keyframes` and `camera_failures`) and the balls'
 `failed_keyframes`. Throws cv::Exception (StsInternal) naming the field when a number is not finite: a NaN in a
 reconstruction is a bug upstream, never something to write.

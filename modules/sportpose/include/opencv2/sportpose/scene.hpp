@@ -173,7 +173,7 @@ CV_EXPORTS_W String sceneTextAsJson(const String& text, bool yaml, const String&
 each once. */
 CV_EXPORTS_W std::vector<int> sceneKeyframeFrames(const Scene& scene);
 
-/** @brief The parent of a key-point for depth hints (CONTRACT §2): elbow -> shoulder, wrist -> elbow,
+/** @brief The parent of a key-point for depth hints (doc/formats.md): elbow -> shoulder, wrist -> elbow,
 knee -> hip, ankle -> knee; -1 for a key-point that cannot carry a depth hint.
 @param feature a PosingFeature */
 CV_EXPORTS_W int depthHintParent(int feature);

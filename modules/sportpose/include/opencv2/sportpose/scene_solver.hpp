@@ -24,7 +24,7 @@ key-frame listed in ReconstructionPlayer::failed_keyframes and the reason of eac
 is placed with ballPosition() and the camera nearest in time; one whose ray misses the floor is left out and
 listed in ReconstructionBall::failed_keyframes. `world_corners` are set when the scene has a floor rectangle.
 
-Every list then holds one entry per frame of Scene::frame_range, in frame order (CONTRACT §5), filled from the
+Every list then holds one entry per frame of Scene::frame_range, in frame order (doc/formats.md), filled from the
 key-frames of its own track by KeyframeInterpolator (Scene::interpolation: linear by default, @cite Unzueta2014
 section 2, or smooth): key-frames are marked
 `keyframe`, frames between them are interpolated and, before the first or after the last key-frame of a track,
