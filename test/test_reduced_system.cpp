@@ -78,6 +78,23 @@ TEST(Sportpose_ReducedSystem, solvesWhatTheDenseMatrixSolves)
     }
 }
 
+TEST(Sportpose_ReducedSystem, solvesWithoutABody)
+{
+    // A key-frame refined alone with its body held has no body unknowns: nothing of the body's part is solved (the
+    // sanitizer build caught a triangular solve of an empty right-hand side reading a null pointer).
+    std::mt19937 rng(83);
+    for (const int m : {4, 3, 24})
+    {
+        ReducedSystem S(0, m, 3);
+        Eigen::MatrixXd A;
+        fillChain(rng, 0, m, 3, S, A);
+        Eigen::VectorXd x;
+        ASSERT_TRUE(S.solve(x)) << m;
+        const Eigen::VectorXd dense = A.llt().solve(-S.gradient());
+        EXPECT_LT((x - dense).norm(), 1e-9 * (1 + dense.norm())) << m;
+    }
+}
+
 TEST(Sportpose_ReducedSystem, refusesASystemThatIsNotPositiveDefinite)
 {
     ReducedSystem S(1, 2, 2);

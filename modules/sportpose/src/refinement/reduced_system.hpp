@@ -117,10 +117,11 @@ inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
         if (diagonal[k].info() != Eigen::Success)
             return false;
     }
-    // The body's rows of the factor, X = B L^-T (B: the body's coupling), and its Schur complement.
+    // The body's rows of the factor, X = B L^-T (B: the body's coupling), and its Schur complement. Without a body
+    // there is nothing to solve for (and Eigen's triangular solve of an empty right-hand side reads a null pointer).
     std::vector<Rows> X(K_);
     Eigen::MatrixXd C = body_;
-    for (int k = 0; k < K_; ++k)
+    for (int k = 0; nb_ > 0 && k < K_; ++k)
     {
         Rows b = body_kf_[k];
         for (int i = std::max(0, k - w); i < k; ++i)
@@ -128,9 +129,13 @@ inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
         X[k] = diagonal[k].matrixL().solve(b.transpose()).transpose();
         C.noalias() -= X[k] * X[k].transpose();
     }
-    const Eigen::LLT<Eigen::MatrixXd> body_llt(C);
-    if (nb_ > 0 && body_llt.info() != Eigen::Success)
-        return false;
+    Eigen::LLT<Eigen::MatrixXd> body_llt;
+    if (nb_ > 0)
+    {
+        body_llt.compute(C);
+        if (body_llt.info() != Eigen::Success)
+            return false;
+    }
     // Forward: y = L^-1 (-g), key-frames first, then the body.
     std::vector<Vector> y(K_);
     for (int k = 0; k < K_; ++k)
@@ -141,7 +146,7 @@ inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
         y[k] = diagonal[k].matrixL().solve(r);
     }
     Eigen::VectorXd yb = -g_.head(nb_);
-    for (int k = 0; k < K_; ++k)
+    for (int k = 0; nb_ > 0 && k < K_; ++k)
         yb.noalias() -= X[k] * y[k];
     x.resize(size());
     if (nb_ > 0)
