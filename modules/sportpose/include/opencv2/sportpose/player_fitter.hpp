@@ -48,8 +48,9 @@ then by the joint limits and the limbs' travel over the key-frames); then the co
 (ConstrainedIKSkeleton) with those 3D targets. Then every key-frame's pose and the body dimensions are refined
 together in the image, one least-squares problem of named terms (the marks, hints, contacts, floor, joint limits,
 and priors on the trunk's tilt, the limbs' rotations, the root's and the trunk's motion and the body's
-proportions), after which the sequence is solved again with the refined body and refined once more
-(doc/multibody_fit.md). A single photo still works: the body's priors hold what one view cannot tell.
+proportions), after which the sequence is solved again with the refined body and refined once more; a player
+whose stature the scene gives has its body fitted by LM around the sequence first (the paper's) and is refined
+once (doc/multibody_fit.md). A single photo still works: the body's priors hold what one view cannot tell.
 
 Params holds what a user may want to turn; the rest of the fit's settings are read and written with the
 Algorithm's read() and write() (map `tuning`), which `sportpose params` prints.
