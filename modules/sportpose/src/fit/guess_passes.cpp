@@ -33,7 +33,7 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
                          const FitMarks& fit)
 {
     const bool guess_contacts = ctx.params.infer_contacts && !hasFloorContact(player);
-    const bool guess_hints = !ctx.params.pose_prior.empty() && ctx.tuning.pose_prior_hints;
+    const bool guess_hints = !ctx.pose_prior.empty() && ctx.tuning.pose_prior_hints && opensToPriorHints(player);
     if (!guess_contacts && !guess_hints)
         return fit(player, nullptr, false);
     const std::vector<PinholeCamera> kf_cameras = keyframeCamerasOf(player, cameras);
@@ -42,10 +42,12 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
         if (guess_contacts)
             guessed = withInferredContacts(guessed, f, ctx.tuning.inferred_contact_band);
         if (guess_hints)
-            guessed = withPriorHints(guessed, f, kf_cameras, *ctx.params.pose_prior, ctx.tuning.pose_prior_hint_margin);
+            guessed = withPriorHints(guessed, f, kf_cameras, *ctx.pose_prior, ctx.tuning.pose_prior_hint_margin);
         return guessed;
     };
-    PlayerFit kept = fit(player, nullptr, ctx.tuning.guess_passes > 0);
+    const bool first = ctx.tuning.guess_passes > 0;
+    PlayerFit kept = fit(player, nullptr, first);
+    bool kept_first = first && ctx.tuning.quick_first_fit;  // the kept fit is the quick first one
     ScenePlayer last = player;  // the marks the kept fit was made with
     for (int pass = 0; pass < ctx.tuning.guess_passes; ++pass)
     {
@@ -67,8 +69,12 @@ PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const
         if (!failsNoMore(kept, next))
             break;
         kept = std::move(next);
+        kept_first = false;
         last = std::move(guessed);
     }
+    // No guess was kept (none made, or one that failed a key-frame): the marks as they are, fitted whole.
+    if (kept_first)
+        kept = fit(player, nullptr, false);
     return kept;
 }
 

@@ -23,7 +23,8 @@ open get the hint of the side the prior prefers (withPriorHints()). The player i
 the user's marks, and the guesses made again from that fit, which stands on its contacts, FitTuning::guess_passes
 times at most; it stops where the guesses repeat or a key-frame the kept fit solved fails. Without a contact nothing
 pins a player's depth under a telephoto lens but its apparent size. Where there are guesses to make, the first fit is
-made as a first one (FitMarks), without the body's second passes (FitTuning::quick_first_fit). */
+made as a first one (FitMarks), without the body's second passes (FitTuning::quick_first_fit); where no guess is
+kept, the marks are fitted again whole. */
 PlayerFit fitWithGuesses(const FitContext& ctx, const ScenePlayer& player, const KeyframeCameras& cameras,
                          const FitMarks& fit);
 

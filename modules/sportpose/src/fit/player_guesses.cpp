@@ -45,6 +45,34 @@ ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit
     return out;
 }
 
+namespace {
+
+// Whether the user marked any depth on @p kf: a depth hint or a same-depth mark on any joint.
+bool marksDepths(const ScenePlayerKeyframe& kf)
+{
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+        if (kf.depth_hints[f] != 0 || kf.isSameDepth(f))
+            return true;
+    return false;
+}
+
+}  // namespace
+
+bool opensToPriorHints(const ScenePlayer& player)
+{
+    for (const ScenePlayerKeyframe& kf : player.keyframes)
+    {
+        if (marksDepths(kf))
+            continue;
+        for (const LimbSpec& limb : kPlacedLimbs)
+            if (!limb.leg)
+                for (int f : {limb.mid, limb.end})
+                    if (kf.marked[f] && !(f < (int)kf.contacts.size() && kf.contacts[f]))
+                        return true;
+    }
+    return false;
+}
+
 ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, const std::vector<PinholeCamera>& cameras,
                            const PosePrior& prior, double margin)
 {
@@ -54,7 +82,7 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
     {
         ScenePlayerKeyframe& kf = out.keyframes[k];
         const PlayerKeyframeFit& f = fit.keyframes[k];
-        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT)
+        if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT || marksDepths(kf))
             continue;
         const Vec3d eye = cameras[k].position();
         auto free = [&](int feature) {

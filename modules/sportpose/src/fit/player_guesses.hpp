@@ -26,10 +26,15 @@ unmarked ankle is the lower by more than @p band gets none: the foot on the floo
 be lifted. */
 ScenePlayer withInferredContacts(const ScenePlayer& player, const PlayerFit& fit, double band);
 
+//! Whether withPriorHints() may give @p player a hint: an arm joint marked, not a contact, on a key-frame where the
+//! user marked no depth.
+bool opensToPriorHints(const ScenePlayer& player);
+
 /** @p player with depth hints guessed by @p prior from @p fit, a fit of it (Params::pose_prior_hints; key-frames in
-the player's order, @p cameras theirs). An arm joint without a hint or a same-depth mark, on a solved key-frame, is
-put on either side of its parent's point of its ray (each limb's middle joint first, its end from the middle's
-side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
+the player's order, @p cameras theirs). On a solved key-frame where the user marked no depth (no hint and no
+same-depth mark on any joint: what a user who marks depths leaves open is too near level to call, and a guessed
+side would push it off by the hint's margin), an arm joint is put on either side of its parent's point of its ray
+(each limb's middle joint first, its end from the middle's side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
 joint's hint. The sides are probed where the bone reaches the ray, but at least 0.3 of its length from the ray's
 point nearest the parent: where the bone does not reach (a fit's bone is a little short, the body being
 estimated), its two roots meet at that point, so the choice of roots sees no sides, and the whole-body refinement
