@@ -145,9 +145,13 @@ inline void markSameDepth(cv::sportpose::ScenePlayerKeyframe& k)
         k.same_depth[f] = depthHintParent(f) >= 0 && k.marked[f] && k.depth_hints[f] == 0;
 }
 
-//! Every setting of the player fit in one struct: the public Params and the fit's tuning (fit/fit_tuning.hpp).
+/** Every setting of the player fit in one struct: the public Params and the fit's tuning (fit/fit_tuning.hpp). No
+learned pose prior unless a test sets one (use_pose_prior and pose_prior): the synthetic players' limbs are drawn at
+random within the joint limits, not from the motion capture the shipped prior learned, and the tests of a prior
+train their own. */
 struct FitterSettings : cv::sportpose::PlayerFitter::Params, cv::sportpose::detail::FitTuning
 {
+    FitterSettings() { use_pose_prior = false; }
 };
 
 //! The fitter of @p settings.

@@ -36,7 +36,8 @@ namespace {
 // The options for exact marks: the priors on the pose, which bias them, off, and no floor contacts guessed for
 // the players marked without any (their own tests below).
 const std::vector<std::string> kNoPosePriors = {"--upright-prior", "0", "--hip-rotation-prior", "0",
-                                                "--shoulder-rotation-prior", "0", "--no-inferred-contacts"};
+                                                "--shoulder-rotation-prior", "0", "--no-inferred-contacts",
+                                                "--no-pose-prior"};
 
 std::vector<std::string> operator+(std::vector<std::string> a, const std::vector<std::string>& b)
 {
@@ -264,8 +265,9 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json", recon = dir + "/recon.json";
     writeFile(scene, s.file.dump());
 
-    // No contacts are marked: none guessed either, the scene's player stands on a toe or a heel, not on its sole.
-    const CliRun r = runCli({"fit", scene, "-o", recon, "--no-inferred-contacts"});
+    // No contacts are marked: none guessed either, the scene's player stands on a toe or a heel, not on its sole;
+    // and no learned pose prior: the synthetic limbs are random, not the motion it learned.
+    const CliRun r = runCli({"fit", scene, "-o", recon, "--no-inferred-contacts", "--no-pose-prior"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const std::vector<std::string> warnings = lines(r.err);
     ASSERT_EQ(warnings.size(), 1u) << r.err;
@@ -286,7 +288,7 @@ TEST(Sportpose_CliFit, unsolvableKeyframeIsWarnedAndTheRestSolved)
     EXPECT_LT(maxError(rec.players[0].frames[0].joints, posingFeatures(s.bodies[0], s.poses[0][0])), 0.05);
     EXPECT_LT(maxError(rec.players[0].frames[12].joints, rec.players[0].frames[0].joints), 1e-12);
 
-    const CliRun j = runCli({"fit", scene, "-o", recon, "--json", "--no-inferred-contacts"});
+    const CliRun j = runCli({"fit", scene, "-o", recon, "--json", "--no-inferred-contacts", "--no-pose-prior"});
     ASSERT_EQ(j.exit_code, 0) << j.err;
     EXPECT_EQ(lines(j.err), warnings);
     const json summary = json::parse(j.out);
@@ -300,6 +302,8 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
     const SyntheticScene s = makeScene(rng, {{0}});
     const std::string dir = tempDir("cli_fit"), good = dir + "/good.json", recon = dir + "/recon.json";
     writeFile(good, s.file.dump());
+    const std::string prior = tempDir("cli_fit_prior") + "/prior.yml";
+    cv::sportpose::PosePrior::createDefault()->save(prior);
     struct Case
     {
         std::string name;
@@ -350,7 +354,10 @@ TEST(Sportpose_CliFit, badUsageAndBadScenesExitTwo)
         {"too many guess passes", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes", "11"}, "[0, 10]"},
         {"guess passes without a value", s.file.dump(), {"SCENE", "-o", recon, "--guess-passes"}, "--guess-passes"},
         {"guess passes with nothing to guess", s.file.dump(),
-         {"SCENE", "-o", recon, "--no-inferred-contacts", "--guess-passes", "1"}, "nothing is guessed"},
+         {"SCENE", "-o", recon, "--no-inferred-contacts", "--no-pose-prior", "--guess-passes", "1"},
+         "nothing is guessed"},
+        {"a pose prior and none", s.file.dump(),
+         {"SCENE", "-o", recon, "--pose-prior", prior, "--no-pose-prior"}, "--no-pose-prior"},
     };
     const std::string scene = dir + "/scene.json";
     for (const Case& c : cases)
@@ -433,7 +440,8 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
 {
     // The default prior (18 degrees) on exact marks of tilted trunks: the marks are still explained, the trunks
     // are pulled a little towards upright; with --upright-prior 0 the fit is exact. So the option reaches the
-    // solver, and the default is the prior. The rotation priors, which bias exact marks too, are off.
+    // solver, and the default is the prior. The rotation priors and the learned pose prior, which bias exact marks
+    // too, are off.
     std::mt19937 rng(61);
     const SyntheticScene s = makeScene(rng, {{0}, {5}});
     const std::string dir = tempDir("cli_fit"), scene = dir + "/scene.json";
@@ -443,7 +451,7 @@ TEST(Sportpose_CliFit, uprightPriorReachesTheSolver)
         const double worst = worstFirstFrameJoint(
             s, scene,
             std::vector<std::string>{"--hip-rotation-prior", "0", "--shoulder-rotation-prior", "0",
-                                     "--no-inferred-contacts"} + extra,
+                                     "--no-inferred-contacts", "--no-pose-prior"} + extra,
             &summary);
         for (int p = 0; p < 2; ++p)
             EXPECT_LT(summary["players"][p]["reprojection_px_max"].get<double>(), 0.05);

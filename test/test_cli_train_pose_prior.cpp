@@ -112,19 +112,20 @@ TEST(Sportpose_CliTrainPosePrior, bad_input_exits_2_with_one_error_line)
 
 TEST(Sportpose_CliTrainPosePrior, a_priors_weight_without_a_prior_is_refused)
 {
-    // Without --pose-prior the weights would be ignored without a word: the user meant a prior and got none.
+    // Where no prior is weighed (eval-mocap without --pose-prior, any command with --no-pose-prior) the weights
+    // would be ignored without a word: the user meant a prior and got none.
     const std::string dir = tempDir("weight_without_prior");
     const std::vector<std::vector<std::string> > cases = {
         {"eval-mocap", kWalk, "--frames", "0", "5", "--pose-prior-weight", "0.2"},
         {"eval-mocap", kWalk, "--frames", "0", "5", "--pose-prior-refinement-weight", "1"},
-        {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior-weight", "0.2"},
-        {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--pose-prior-refinement-weight", "0"},
+        {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--no-pose-prior", "--pose-prior-weight", "0.2"},
+        {"fit", dir + "/scene.json", "-o", dir + "/r.json", "--no-pose-prior", "--pose-prior-refinement-weight", "0"},
     };
     for (const std::vector<std::string>& args : cases)
     {
         const CliRun r = runCli(args);
         expectOneErrorLine(r, 2, args[0] + " " + args[args.size() - 2]);
-        EXPECT_NE(r.err.find(args[args.size() - 2] + ": needs --pose-prior"), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find(args[args.size() - 2] + ": needs a pose prior"), std::string::npos) << r.err;
     }
     EXPECT_FALSE(exists(dir + "/r.json"));
 }

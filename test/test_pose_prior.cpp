@@ -12,6 +12,7 @@
 #include <opencv2/sportpose/player_fitter.hpp>
 #include <opencv2/sportpose/pose_prior.hpp>
 
+#include "fit/player_guesses.hpp"
 #include "synthetic_players.hpp"
 #include "test_budget.hpp"
 #include "test_paths.hpp"
@@ -286,6 +287,7 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     {
         FitterSettings params = exactMarksParams();
         params.pose_prior = variant == 1 ? knows : variant == 2 ? misleads : Ptr<PosePrior>();
+        params.use_pose_prior = !params.pose_prior.empty();
         const Ptr<PlayerFitter> fitter = createFitter(params);
         for (const BodyPose& pose : poses)
         {
@@ -302,6 +304,144 @@ TEST(Sportpose_PosePrior, steersTheFittersChoiceOfMirrorImages)
     // judged the limbs against the trunk being solved).
     EXPECT_LT(error[1], 0.5 * error[0]);
     EXPECT_LT(error[1], 0.25 * error[2]);
+}
+
+TEST(Sportpose_PosePrior, theShippedOneIsTrainedAndEachCallGivesItsOwn)
+{
+    const Ptr<PosePrior> a = PosePrior::createDefault(), b = PosePrior::createDefault();
+    ASSERT_FALSE(a.empty());
+    EXPECT_NE(a.get(), b.get());  // training one leaves the other (and the fitters' own) as shipped
+    EXPECT_TRUE(a->isTrained());
+    EXPECT_EQ(a->getComponents(), 12);
+    EXPECT_EQ(a->getTrainingPoses(), 1668);
+    for (const std::vector<Vec3d>& f : clipPoses("cmuGolf_first40.bvh"))
+        for (int end : kEnds)
+        {
+            const double cost = a->limbCost(end, f);
+            EXPECT_EQ(cost, b->limbCost(end, f));
+            EXPECT_TRUE(cost >= 0 && cost <= 30) << cost;
+        }
+}
+
+TEST(Sportpose_PlayerFitter, weighsTheShippedPosePriorUnlessToldNot)
+{
+    // Eight poses marked without hints: the fitter's default is the shipped prior (the same fits as with that prior
+    // given), and use_pose_prior = false weighs none (some limb lands on another side).
+    std::mt19937 rng(29);
+    const BodyDimensions body(1.78);
+    const JointLimits limits;
+    PlayerFitter::Params shipped;
+    EXPECT_TRUE(shipped.use_pose_prior);
+    shipped.upright_sigma_deg = 0;
+    shipped.infer_contacts = false;
+    PlayerFitter::Params given = shipped, none = shipped;
+    given.pose_prior = PosePrior::createDefault();
+    none.use_pose_prior = false;
+    const Ptr<PlayerFitter> fitters[3] = {PlayerFitter::create(shipped), PlayerFitter::create(given),
+                                          PlayerFitter::create(none)};
+    double most_apart_given = 0, most_apart_none = 0;
+    for (int k = 0; k < 8; ++k)
+    {
+        const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.6, 8 * CV_PI / 180);
+        const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+        const ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.5, 1e9, -1.0, rng);
+        PlayerKeyframeFit fits[3];
+        for (int i = 0; i < 3; ++i)
+        {
+            fits[i] = fitters[i]->fitKeyframe(marks, camera, body, BodyPose());
+            ASSERT_TRUE(fits[i].ok) << fits[i].failure;
+        }
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+        {
+            most_apart_given = std::max(most_apart_given, norm(fits[0].features[f] - fits[1].features[f]));
+            most_apart_none = std::max(most_apart_none, norm(fits[0].features[f] - fits[2].features[f]));
+        }
+    }
+    EXPECT_EQ(most_apart_given, 0.0);
+    EXPECT_GT(most_apart_none, 0.1);
+    // The switch is an option like the others: written, read, and given back by the fitter.
+    FileStorage out(".yml", FileStorage::WRITE | FileStorage::MEMORY);
+    out << "params" << "{";
+    none.write(out);
+    out << "}";
+    FileStorage in(out.releaseAndGetString(), FileStorage::READ | FileStorage::MEMORY);
+    PlayerFitter::Params read;
+    read.read(in["params"]);
+    EXPECT_FALSE(read.use_pose_prior);
+    EXPECT_FALSE(fitters[2]->getParams().use_pose_prior);
+}
+
+TEST(Sportpose_PlayerFitter, aPriorWithNothingToJudgeFitsAsNoPrior)
+{
+    // Every joint's depth marked (a hint, or the parent's depth) and the contacts given: the prior has no joint left
+    // open to judge and nothing to guess, so the fit is the one without it, whole (not the quick first fit that
+    // guesses would start from).
+    std::mt19937 rng(37);
+    const BodyDimensions body(1.8);
+    const JointLimits limits;
+    ScenePlayer player;
+    player.id = "p";
+    PinholeCamera camera;
+    for (int k = 0; k < 4; ++k)
+    {
+        BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180);
+        pose.root_position = Vec3d(0.3 * k, 0, 0);
+        standOnFloor(body, pose);
+        if (k == 0)
+            camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+        ScenePlayerKeyframe kf = markPlayer(body, pose, camera, 5 * k, 0.5, 0.03, 0.15, rng);
+        markSameDepth(kf);
+        player.keyframes.push_back(kf);
+    }
+    KeyframeCameras cameras;
+    KeyframeCamera kc;
+    kc.camera = camera;
+    cameras.cameras.push_back(kc);
+    PlayerFitter::Params with, without;
+    without.use_pose_prior = false;
+    const PlayerFit a = PlayerFitter::create(with)->fit(player, cameras);
+    const PlayerFit b = PlayerFitter::create(without)->fit(player, cameras);
+    ASSERT_EQ(a.keyframes.size(), b.keyframes.size());
+    EXPECT_EQ(a.body.stature(), b.body.stature());
+    for (size_t k = 0; k < a.keyframes.size(); ++k)
+        for (int f = 0; f < FEATURE_COUNT; ++f)
+            EXPECT_EQ(a.keyframes[k].features[f], b.keyframes[k].features[f]) << k << " " << posingFeatureName(f);
+}
+
+TEST(Sportpose_PosePrior, itsHintsLeaveAKeyframeWhoseDepthsTheUserMarkedAlone)
+{
+    // The prior's hints go to key-frames marked without depths (automatic mode). On one where the user marked a
+    // depth anywhere, what was left open is the user's call (too near level to mark), and stays open.
+    std::mt19937 rng(31);
+    const BodyDimensions body(1.78);
+    const JointLimits limits;
+    const Ptr<PosePrior> prior = PosePrior::createDefault();
+    int hinted_open = 0, hinted_marked = 0;
+    for (int trial = 0; trial < 6; ++trial)
+    {
+        const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.6, 8 * CV_PI / 180);
+        const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+        ScenePlayer player;
+        player.keyframes.push_back(markPlayer(body, pose, camera, 0, 0.5, 1e9, -1.0, rng));
+        PlayerFit fit;
+        fit.body = body;
+        fit.keyframes.resize(1);
+        fit.keyframes[0].ok = true;
+        fit.keyframes[0].features = posingFeatures(body, pose);
+        const std::vector<PinholeCamera> cameras = {camera};
+        auto hintsAdded = [&](const ScenePlayer& marked) {
+            const ScenePlayer out = cv::sportpose::detail::withPriorHints(marked, fit, cameras, *prior, 0.0);
+            int added = 0;
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+                added += out.keyframes[0].depth_hints[f] != marked.keyframes[0].depth_hints[f];
+            return added;
+        };
+        hinted_open += hintsAdded(player);
+        player.keyframes[0].depth_hints[FEATURE_L_KNEE] = 1;  // one depth the user marked, on a leg
+        hinted_marked += hintsAdded(player);
+    }
+    EXPECT_GT(hinted_open, 0);
+    EXPECT_EQ(hinted_marked, 0);
 }
 
 TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
@@ -323,6 +463,7 @@ TEST(Sportpose_PosePrior, itsHintsHoldTheLimbsOfAWholeFitOnTheSidesItKnows)
         FitterSettings params;
         params.infer_contacts = false;
         params.pose_prior = variant == 0 ? Ptr<PosePrior>() : variant == 3 ? misleads : knows;
+        params.use_pose_prior = !params.pose_prior.empty();
         params.pose_prior_hints = variant != 2;
         params.choose_limb_sides = false;  // the hints are what is tested (theChoiceOfLimbSides... tests that)
         const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
@@ -364,6 +505,7 @@ TEST(Sportpose_PosePrior, inTheRefinementItDrawsLongBonesTowardsLikelyPoses)
     {
         FitterSettings params;
         params.pose_prior = variant == 2 ? misleads : knows;
+        params.use_pose_prior = !params.pose_prior.empty();
         params.pose_prior_refinement_weight = variant == 0 ? 0.0 : 0.5;
         params.choose_limb_sides = false;  // the term is what is tested
         // And without the root's motion prior, and with it the start of key-frames in the air that shares its
@@ -408,6 +550,7 @@ TEST(Sportpose_PosePrior, theChoiceOfLimbSidesFreesLimbsTheChoiceOfRootsLeftOnTh
         params.infer_contacts = false;
         params.pose_prior_hints = false;  // the sides are left to the choice of roots and to this choice
         params.pose_prior = variant < 2 ? knows : misleads;
+        params.use_pose_prior = !params.pose_prior.empty();
         params.choose_limb_sides = variant % 2 == 1;
         const PlayerFit fit = createFitter(params)->fit(g.player, g.cameras);
         for (size_t k = 0; k < g.poses.size(); ++k)

@@ -38,10 +38,14 @@ void addFailures(FitResult& r)
 namespace {
 // The quick stage adds hints that only keep the roots of the last solve, also where a joint is level with its
 // parent: those must not push it off that depth (the fitter's setting hint_margin, `sportpose params`). The body
-// is held in this stage, and the margin matters for the body fit of the full stage.
+// is held in this stage, and the margin matters for the body fit of the full stage. Nor does it weigh the pose
+// prior: the prior judges only joints left open, and the hints that keep the last roots close them, so a warm solve
+// would lose the pull a cold one had and jump by centimetres on a 1 px edit; the full stage weighs it.
 cv::Ptr<PlayerFitter> quickFitter()
 {
-    cv::Ptr<PlayerFitter> f = PlayerFitter::create();
+    PlayerFitter::Params params;
+    params.use_pose_prior = false;
+    cv::Ptr<PlayerFitter> f = PlayerFitter::create(params);
     cv::FileStorage in("%YAML:1.0\ntuning: { hint_margin: 0 }\n", cv::FileStorage::READ | cv::FileStorage::MEMORY);
     f->read(in.root());
     return f;

@@ -114,6 +114,8 @@ bool parseSolverOption(Args& args, const std::string& option, SolverSettings& se
     }
     else if (option == "--pose-prior")
         settings.pose_prior = readPosePrior(args.value(option));
+    else if (option == "--no-pose-prior")
+        settings.no_pose_prior = true;
     else if (option == "--pose-prior-weight" || option == "--pose-prior-refinement-weight")
     {
         const double w = args.numbers(option, 1)[0];
@@ -129,12 +131,15 @@ bool parseSolverOption(Args& args, const std::string& option, SolverSettings& se
 
 void checkSolverOptions(const std::vector<std::string>& given, const SolverSettings& settings)
 {
+    if (settings.no_pose_prior && !settings.pose_prior.empty())
+        throw CliError("--no-pose-prior: given with --pose-prior; one of the two");
+    const std::string none = settings.no_pose_prior ? "with --no-pose-prior" : "without --pose-prior";
     for (const std::string& word : given)
     {
-        if (settings.pose_prior.empty() && (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight"))
-            throw CliError(word + ": needs --pose-prior (without a prior the weight has nothing to weigh)");
-        if (settings.noInferredContacts() && settings.pose_prior.empty() && word == "--guess-passes")
-            throw CliError(word + ": with --no-inferred-contacts and no --pose-prior nothing is guessed");
+        if (!settings.weighsPosePrior() && (word == "--pose-prior-weight" || word == "--pose-prior-refinement-weight"))
+            throw CliError(word + ": needs a pose prior (" + none + " the weight has nothing to weigh)");
+        if (settings.noInferredContacts() && !settings.weighsPosePrior() && word == "--guess-passes")
+            throw CliError(word + ": with --no-inferred-contacts and no pose prior nothing is guessed");
     }
 }
 
@@ -155,6 +160,11 @@ void readInto(cv::sportpose::PlayerFitter& fitter, const char* name, const std::
 }
 
 }  // namespace
+
+bool SolverSettings::weighsPosePrior() const
+{
+    return !no_pose_prior && (!pose_prior.empty() || shipped_prior);
+}
 
 bool SolverSettings::noInferredContacts() const
 {
@@ -187,10 +197,11 @@ cv::Ptr<cv::sportpose::PlayerFitter> SolverSettings::fitter() const
         }
         readInto(*f, "params", params);
         readInto(*f, "tuning", tuning);
-        if (!pose_prior.empty())
+        if (!pose_prior.empty() || !weighsPosePrior())
         {
             cv::sportpose::PlayerFitter::Params p = f->getParams();
             p.pose_prior = pose_prior;
+            p.use_pose_prior = weighsPosePrior();
             f->setParams(p);
         }
     }

@@ -55,7 +55,11 @@ struct SolverSettings
 {
     std::map<std::string, double> params;  //!< PlayerFitter::Params fields set by options (booleans as 0 or 1)
     std::map<std::string, double> tuning;  //!< fields of the fitter's `tuning` map set by options
-    cv::Ptr<cv::sportpose::PosePrior> pose_prior;  //!< `--pose-prior` (empty: none)
+    cv::Ptr<cv::sportpose::PosePrior> pose_prior;  //!< `--pose-prior` (empty: see shipped_prior)
+    //! Whether the command weighs the shipped prior where no `--pose-prior` is given (`fit`: yes; `eval-mocap`: no,
+    //! that prior has seen the evaluation's CMU clips); `--no-pose-prior` turns any prior off.
+    bool shipped_prior = true;
+    bool no_pose_prior = false;            //!< `--no-pose-prior`
     std::string params_file;               //!< `--params FILE.yml` (empty: none)
 
     /** The fitter: its defaults, then the file's settings (the form `sportpose params` prints), then the options
@@ -63,6 +67,8 @@ struct SolverSettings
     cv::Ptr<cv::sportpose::PlayerFitter> fitter() const;
     //! Whether an option turned the guessed floor contacts off.
     bool noInferredContacts() const;
+    //! Whether the fit weighs a pose prior (`--pose-prior`, or the shipped one where the command takes it).
+    bool weighsPosePrior() const;
 };
 
 /** The solver's options that `fit` and `eval-mocap` share: if `option` is one of `--params FILE.yml`,
@@ -70,13 +76,13 @@ struct SolverSettings
 `--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
 into `settings` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N`
 (an integer in [0, 10]) sets how often the guesses are made again; `--pose-prior FILE` reads Params::pose_prior,
-`--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws CliError naming the option);
+`--no-pose-prior` turns Params::use_pose_prior off, `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws CliError naming the option);
 otherwise returns false. */
 bool parseSolverOption(Args& args, const std::string& option, SolverSettings& settings);
 
 /** Throws CliError where the solver's options parsed from `given` (the command's words) do not go together: a pose
-prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) without `--pose-prior`, or
-`--guess-passes` with `--no-inferred-contacts` and no `--pose-prior` (nothing to guess), either of which would
+prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) where no prior is weighed, `--pose-prior`
+with `--no-pose-prior`, or `--guess-passes` with `--no-inferred-contacts` and no prior (nothing to guess), either of which would
 otherwise be ignored without a word. */
 void checkSolverOptions(const std::vector<std::string>& given, const SolverSettings& settings);
 

@@ -88,7 +88,9 @@ const char* kUsage =
     "                        guessed again from the fit that stands on the last guesses (default 2; 0-10; as\n"
     "                        `sportpose fit --guess-passes`)\n"
     "  --pose-prior PRIOR    the solver's pose prior (as `sportpose fit --pose-prior`); train it on other\n"
-    "                        subjects than the clip's (`sportpose train-pose-prior`, scripts/eval_mocap_grid.sh)\n"
+    "                        subjects than the clip's (`sportpose train-pose-prior`, scripts/eval_mocap_grid.sh).\n"
+    "                        Without it no prior is weighed: the one `sportpose fit` weighs by default learned\n"
+    "                        the CMU clips, so it would be scored on what it was trained on\n"
     "  --pose-prior-weight W its weight, metres per nat (default 0.1; as `sportpose fit`; needs --pose-prior)\n"
     "  --pose-prior-refinement-weight W its weight in the whole-body refinement (default 0.5; as `sportpose fit`;\n"
     "                        needs --pose-prior)\n"
@@ -107,12 +109,20 @@ const char* kUsage =
     "                         stature_m, the set-up}\n\n"
     "exit codes: 0 success, 2 bad usage or input (also a clip that does not fit in the view), 3 unsolvable\n";
 
+// As `sportpose fit`'s, but without the shipped pose prior where no --pose-prior is given: it learned the CMU clips.
+SolverSettings evalSolverSettings()
+{
+    SolverSettings s;
+    s.shipped_prior = false;
+    return s;
+}
+
 struct Options
 {
     EvalMocapSetup setup;
     std::string write_scene;
     bool json = false;
-    SolverSettings solver;  // the solver's, as `sportpose fit` sets them
+    SolverSettings solver = evalSolverSettings();  // the solver's, as `sportpose fit` sets them
 };
 
 double positive(Args& args, const std::string& option)

@@ -29,7 +29,8 @@ void PlayerFitter::Params::write(FileStorage& fs) const
 {
     fs << "fit_body" << (int)fit_body << "stature_prior" << stature_prior << "point_sigma_px" << point_sigma_px
        << "refine_whole_body" << (int)refine_whole_body << "infer_contacts" << (int)infer_contacts
-       << "upright_sigma_deg" << upright_sigma_deg << "root_acceleration_sigma" << root_acceleration_sigma;
+       << "upright_sigma_deg" << upright_sigma_deg << "root_acceleration_sigma" << root_acceleration_sigma
+       << "use_pose_prior" << (int)use_pose_prior;
 }
 
 void PlayerFitter::Params::read(const FileNode& node)
@@ -59,6 +60,7 @@ void PlayerFitter::Params::read(const FileNode& node)
     flag("infer_contacts", p.infer_contacts);
     number("upright_sigma_deg", p.upright_sigma_deg);
     number("root_acceleration_sigma", p.root_acceleration_sigma);
+    flag("use_pose_prior", p.use_pose_prior);
     detail::checkFitterParams(p);
     *this = p;
 }

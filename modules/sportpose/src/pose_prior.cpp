@@ -9,6 +9,7 @@
 #include <opencv2/ml.hpp>
 
 #include "opencv2/sportpose/pose_prior.hpp"
+#include "shipped_pose_prior.hpp"
 #include "fit/player_limbs.hpp"
 #include "pose_prior_gradient.hpp"
 
@@ -371,6 +372,23 @@ Ptr<PosePrior> PosePrior::create(int components)
 {
     return makePtr<PosePriorImpl>(components);
 }
+
+Ptr<PosePrior> PosePrior::createDefault()
+{
+    const Ptr<PosePrior> prior = Algorithm::loadFromString<PosePrior>(detail::kShippedPosePriorYaml);
+    CV_Assert(prior && prior->isTrained());
+    return prior;
+}
+
+namespace detail {
+
+const Ptr<PosePrior>& shippedPosePrior()
+{
+    static const Ptr<PosePrior> prior = PosePrior::createDefault();  // read once: fitters only query it
+    return prior;
+}
+
+}  // namespace detail
 
 }  // namespace sportpose
 }  // namespace cv

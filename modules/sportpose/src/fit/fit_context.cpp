@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/fit_context.hpp"
+#include "shipped_pose_prior.hpp"
 #include "fit/contact_stance.hpp"
 #include "fit/player_guesses.hpp"
 
@@ -9,7 +10,8 @@ namespace sportpose {
 namespace detail {
 
 FitContext::FitContext(const PlayerFitter::Params& p, const FitTuning& t, const JointLimits& l)
-    : params(p), tuning(t), limits(l), trunk(TrunkEPnPFitter::create())
+    : params(p), tuning(t), limits(l), trunk(TrunkEPnPFitter::create()),
+      pose_prior(!p.use_pose_prior ? Ptr<PosePrior>() : !p.pose_prior.empty() ? p.pose_prior : shippedPosePrior())
 {
 }
 
@@ -62,7 +64,7 @@ WholeBodyOptions FitContext::refinementOptions(const StaturePrior& prior, bool f
     o.scale_body = !prior.given;  // an unknown stature: the contacts may rescale it
     o.max_iterations = iterations;
     o.tolerance = tuning.refinement_tolerance;
-    o.pose_prior = params.pose_prior.get();
+    o.pose_prior = pose_prior.get();
     o.pose_prior_weight = tuning.pose_prior_refinement_weight;
     return o;
 }

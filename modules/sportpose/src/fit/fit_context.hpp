@@ -42,6 +42,8 @@ public:
     const FitTuning tuning;
     const JointLimits limits;
     const Ptr<TrunkEPnPFitter> trunk;
+    //! The limbs' pose prior in use (Params::use_pose_prior, Params::pose_prior); empty: none.
+    const Ptr<PosePrior> pose_prior;
 
     /** The constrained IK of the sequence, for @p body. Its trunk is not solved again from other starts: the
     whole-body refinement follows, and a restart cost 20 solves. */

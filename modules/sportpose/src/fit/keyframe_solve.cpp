@@ -216,9 +216,9 @@ PlayerKeyframeFit solveKeyframe(const FitContext& ctx, const ScenePlayerKeyframe
                         // of them is open (a joint marked at its parent's depth is the user's word: with the
                         // prior also weighing those, the goal setting went from 46.4 to 51.0 mm rr-MPJPE).
                         double prior_cost = 0;
-                        if (!ctx.params.pose_prior.empty() && has_mid && has_end &&
+                        if (!ctx.pose_prior.empty() && has_mid && has_end &&
                             (sideLeftOpen(kf, limb.mid) || sideLeftOpen(kf, limb.end)))
-                            prior_cost = ctx.tuning.pose_prior_weight * ctx.params.pose_prior->limbCost(limb.end, t);
+                            prior_cost = ctx.tuning.pose_prior_weight * ctx.pose_prior->limbCost(limb.end, t);
                         record(m, e, mid, end, has_mid, has_end, cost, prior_cost);
                         if (cost + prior_cost < best_cost - 1e-9)
                         {

@@ -14,7 +14,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
 {
     // Only with the pose prior and its term in the refinement: without them the two sides of a limb differ by the
     // joint limits and the rotation priors alone, which the choice of roots has weighed.
-    if (!ctx.tuning.choose_limb_sides || !ctx.params.refine_whole_body || ctx.params.pose_prior.empty() ||
+    if (!ctx.tuning.choose_limb_sides || !ctx.params.refine_whole_body || ctx.pose_prior.empty() ||
         !(ctx.tuning.pose_prior_refinement_weight > 0))
         return;
     CV_Assert(!told || told->keyframes.size() == player.keyframes.size());

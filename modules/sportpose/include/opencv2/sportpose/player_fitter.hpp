@@ -81,8 +81,11 @@ public:
         //! m/s^2, >= 0: the spread of the root's acceleration between key-frames 0.2 s apart, which holds a
         //! key-frame without a contact (a jump) in line with its neighbours; 0 treats the key-frames apart.
         CV_PROP_RW double root_acceleration_sigma = 5.0;
-        //! A learned prior on the limbs' poses (PosePrior; empty: none), which tells a limb from its mirror image
-        //! where no hint does.
+        //! Weigh each limb's pose by a learned prior (PosePrior), which tells a limb from its mirror image where no
+        //! hint does: `pose_prior`, or where that is empty the one that ships (PosePrior::createDefault()). Off: the
+        //! marks, hints, joint limits and motion alone decide.
+        CV_PROP_RW bool use_pose_prior = true;
+        //! The prior to use (with use_pose_prior); empty: the shipped one.
         Ptr<PosePrior> pose_prior;
 
         //! Writes the options (not the pose prior, a model of its own) into an open FileStorage map.

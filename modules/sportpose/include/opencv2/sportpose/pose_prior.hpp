@@ -43,6 +43,12 @@ public:
     @param components Gaussians in each of the two mixtures (1 to 64) */
     CV_WRAP static Ptr<PosePrior> create(int components = 12);
 
+    /** @brief The prior that ships with the module, which PlayerFitter uses unless told otherwise
+    (PlayerFitter::Params::use_pose_prior): 12 components, trained by `sportpose train-pose-prior --every 0.04` on
+    1668 poses of eleven CMU motion-capture clips (walks, runs, martial arts, golf; mocap.cs.cmu.edu, created with
+    funding from NSF EIA-0196217). Each call returns a prior of its own. */
+    CV_WRAP static Ptr<PosePrior> createDefault();
+
     /** @brief Learns both mixtures from poses.
     @param poses each the FEATURE_COUNT posing features (PosingFeature order) of one pose, world frame, finite;
            at least 20 · components poses, and no pose with a segment or the trunk's axes of zero length
