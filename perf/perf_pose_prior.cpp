@@ -68,6 +68,7 @@ void fitColdKeyframe(benchmark::State& state, bool with_prior)
     const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
     const ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 1.0, 1e9, 0.05, rng);  // no hints
     PlayerFitter::Params params;
+    params.use_pose_prior = with_prior;
     if (with_prior)
         params.pose_prior = trainedPrior();
     const Ptr<PlayerFitter> fitter = PlayerFitter::create(params);

@@ -378,25 +378,14 @@ TEST(Sportpose_PlayerFitter, aPriorWithNothingToJudgeFitsAsNoPrior)
     // guesses would start from).
     std::mt19937 rng(37);
     const BodyDimensions body(1.8);
-    const JointLimits limits;
-    ScenePlayer player;
-    player.id = "p";
-    PinholeCamera camera;
-    for (int k = 0; k < 4; ++k)
+    GlidingPlayer g = glidingPlayer(body, false, rng);
+    for (size_t k = 0; k < g.poses.size(); ++k)
     {
-        BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 5 * CV_PI / 180);
-        pose.root_position = Vec3d(0.3 * k, 0, 0);
-        standOnFloor(body, pose);
-        if (k == 0)
-            camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
-        ScenePlayerKeyframe kf = markPlayer(body, pose, camera, 5 * k, 0.5, 0.03, 0.15, rng);
-        markSameDepth(kf);
-        player.keyframes.push_back(kf);
+        g.player.keyframes[k] = markPlayer(body, g.poses[k], g.camera, 5 * (int)k, 0.5, 0.03, 0.15, rng);
+        markSameDepth(g.player.keyframes[k]);
     }
-    KeyframeCameras cameras;
-    KeyframeCamera kc;
-    kc.camera = camera;
-    cameras.cameras.push_back(kc);
+    const ScenePlayer& player = g.player;
+    const KeyframeCameras& cameras = g.cameras;
     PlayerFitter::Params with, without;
     without.use_pose_prior = false;
     const PlayerFit a = PlayerFitter::create(with)->fit(player, cameras);
