@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // Each depth hint as a one-sided bound along the joint's line of sight.
 #include "precomp.hpp"
+#include "refinement/depth_gap.hpp"
 #include "refinement/terms.hpp"
 
 namespace cv {
@@ -29,21 +30,14 @@ public:
         for (size_t i = 0; i < features_.size(); ++i)
         {
             const int f = features_[i], parent = depthHintParent(f);
-            const Vec3& ray = view_.rays[f];
             // +1: nearer than the parent (the solver's meaning of a hint, doc/multibody_fit.md), by the margin:
             // without one, a joint level with its parent (a bone too short to reach any depth) satisfies every hint
             // and the body fit keeps the bones short.
             const double sign = view_.marks.depth_hints[f] > 0 ? 1.0 : -1.0;
-            const double wrong_side = sign * ray.dot(e.features[f].position - e.features[parent].position);
-            const double v = wrong_side + margin_;
+            const double v = sign * depthGap(view_, e, f, parent) + margin_;
             out.r[i] = hinge(v) / kHintSlack;
             if (e.derivatives && v > 0)
-            {
-                const Eigen::RowVector3d d = (sign / kHintSlack) * ray.transpose();
-                out.J.row(i).noalias() = d * (e.features[f].J - e.features[parent].J);
-                if (out.Jb.cols() > 0)
-                    out.Jb.row(i).noalias() = d * (e.features[f].Jb - e.features[parent].Jb);
-            }
+                depthGapRow(view_, e, f, parent, sign / kHintSlack, (int)i, out);
         }
     }
 

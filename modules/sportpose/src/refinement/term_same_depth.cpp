@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 // Each joint marked at its parent's depth, held within a tolerance of it along the joint's line of sight.
 #include "precomp.hpp"
+#include "refinement/depth_gap.hpp"
 #include "refinement/terms.hpp"
 
 namespace cv {
@@ -30,17 +31,11 @@ public:
             // A bone seen at its full length: where it is nearly across the line of sight a small error in its
             // length moves its far end most in depth, and this mark pins both that depth and the length.
             const int f = features_[i], parent = depthHintParent(f);
-            const Vec3& ray = view_.rays[f];
-            const double gap = ray.dot(e.features[f].position - e.features[parent].position);
+            const double gap = depthGap(view_, e, f, parent);
             const double v = std::abs(gap) - tolerance_;
             out.r[i] = hinge(v) / kSlack;
             if (e.derivatives && v > 0)
-            {
-                const Eigen::RowVector3d d = ((gap > 0 ? 1.0 : -1.0) / kSlack) * ray.transpose();
-                out.J.row(i).noalias() = d * (e.features[f].J - e.features[parent].J);
-                if (out.Jb.cols() > 0)
-                    out.Jb.row(i).noalias() = d * (e.features[f].Jb - e.features[parent].Jb);
-            }
+                depthGapRow(view_, e, f, parent, (gap > 0 ? 1.0 : -1.0) / kSlack, (int)i, out);
         }
     }
 
