@@ -61,7 +61,7 @@ struct FitTuning
     int alone_iterations = 60;          //!< of a key-frame refined alone (branches, spikes, sides)
     double refinement_tolerance = 0;    //!< stop where five iterations lower the cost by less than this share (0: never)
     double interim_tolerance = 1e-4;    //!< the same for a refinement the sequence is solved again after
-    double alone_tolerance = 0;         //!< the same for a key-frame refined alone
+    double alone_tolerance = 1e-4;      //!< the same for a key-frame refined alone
 
     //! Throws cv::Exception for a value out of its range.
     void check() const;
