@@ -72,18 +72,18 @@ struct SolverSettings
 };
 
 /** The solver's options that `fit` and `eval-mocap` share: if `option` is one of `--params FILE.yml`,
-`--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)),
-`--trunk-spike DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value
-into `settings` (`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N`
-(an integer in [0, 10]) sets how often the guesses are made again; `--pose-prior FILE` reads Params::pose_prior,
-`--no-pose-prior` turns Params::use_pose_prior off, `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws CliError naming the option);
-otherwise returns false. */
+`--upright-prior DEG`, `--hip-rotation-prior DEG`, `--shoulder-rotation-prior DEG` (each in [0, 90)), `--trunk-spike
+DEG` (in [0, 180)), `--motion-prior M/S2` or `--trunk-motion-prior M/S2` (>= 0), reads its value into `settings`
+(`--no-inferred-contacts`, without a value, turns Params::infer_contacts off; `--guess-passes N` (an integer in [0,
+10]) sets how often the guesses are made again; `--pose-prior FILE` reads Params::pose_prior, `--no-pose-prior` turns
+Params::use_pose_prior off, `--pose-prior-weight W` (>= 0) sets its weight) and returns true (a bad value throws
+CliError naming the option); otherwise returns false. */
 bool parseSolverOption(Args& args, const std::string& option, SolverSettings& settings);
 
 /** Throws CliError where the solver's options parsed from `given` (the command's words) do not go together: a pose
 prior's weight (`--pose-prior-weight`, `--pose-prior-refinement-weight`) where no prior is weighed, `--pose-prior`
-with `--no-pose-prior`, or `--guess-passes` with `--no-inferred-contacts` and no prior (nothing to guess), either of which would
-otherwise be ignored without a word. */
+with `--no-pose-prior`, or `--guess-passes` with `--no-inferred-contacts` and no prior (nothing to guess), either of
+which would otherwise be ignored without a word. */
 void checkSolverOptions(const std::vector<std::string>& given, const SolverSettings& settings);
 
 //! The value of setting `name` of `fitter`'s `tuning` map (what its Algorithm::write() writes), NaN without one.

@@ -32,14 +32,14 @@ bool opensToPriorHints(const ScenePlayer& player);
 
 /** @p player with depth hints guessed by @p prior from @p fit, a fit of it (Params::pose_prior_hints; key-frames in
 the player's order, @p cameras theirs). On a solved key-frame where the user marked no depth (no hint and no
-same-depth mark on any joint: what a user who marks depths leaves open is too near level to call, and a guessed
-side would push it off by the hint's margin), an arm joint is put on either side of its parent's point of its ray
-(each limb's middle joint first, its end from the middle's side) and the prior judges the limb so placed; a side the prior prefers by more than @p margin nats becomes the
-joint's hint. The sides are probed where the bone reaches the ray, but at least 0.3 of its length from the ray's
-point nearest the parent: where the bone does not reach (a fit's bone is a little short, the body being
-estimated), its two roots meet at that point, so the choice of roots sees no sides, and the whole-body refinement
-slides the joint to whichever side it starts nearer; a hint holds it on its side. A contact's joint stays where
-the fit has it. */
+same-depth mark on any joint: what a user who marks depths leaves open is too near level to call, and a guessed side
+would push it off by the hint's margin), an arm joint is put on either side of its parent's point of its ray (each
+limb's middle joint first, its end from the middle's side) and the prior judges the limb so placed; a side the prior
+prefers by more than @p margin nats becomes the joint's hint. The sides are probed where the bone reaches the ray, but
+at least 0.3 of its length from the ray's point nearest the parent: where the bone does not reach (a fit's bone is a
+little short, the body being estimated), its two roots meet at that point, so the choice of roots sees no sides, and
+the whole-body refinement slides the joint to whichever side it starts nearer; a hint holds it on its side. A
+contact's joint stays where the fit has it. */
 ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, const std::vector<PinholeCamera>& cameras,
                            const PosePrior& prior, double margin);
 
