@@ -9,19 +9,6 @@ namespace cv {
 namespace sportpose {
 namespace detail {
 
-namespace {
-
-// The pose prior's cost of the four limbs of @p features, nats.
-double limbsPriorCost(const PosePrior& prior, const std::vector<Vec3d>& features)
-{
-    double cost = 0;
-    for (int end : {FEATURE_L_WRIST, FEATURE_R_WRIST, FEATURE_L_ANKLE, FEATURE_R_ANKLE})
-        cost += prior.limbCost(end, features);
-    return cost;
-}
-
-}  // namespace
-
 void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
                      PlayerFit& out, const StaturePrior& prior, const ScenePlayer* told)
 {
@@ -60,18 +47,10 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
             held[f] = f < (int)kf.contacts.size() && kf.contacts[f];
             may_turn[f] = sideLeftOpen(said, f);
         }
-        std::vector<std::vector<Vec3d> > starts =
+        const std::vector<std::vector<Vec3d> > starts =
             mirroredLimbTargets(fit.features, camera.position(), rays, kf.marked, may_turn, held);
-        // The marks see both sides of a limb alike, and the prior is what the choice weighs: a start the prior does
-        // not like better than the key-frame's own pose is not refined.
-        const double own_prior = limbsPriorCost(*ctx.pose_prior, fit.features);
-        starts.erase(std::remove_if(starts.begin(), starts.end(),
-                                    [&](const std::vector<Vec3d>& s) {
-                                        return !(limbsPriorCost(*ctx.pose_prior, s) < own_prior);
-                                    }),
-                     starts.end());
         if (starts.empty())
-            continue;  // every side marked, or none likelier: nothing to turn
+            continue;  // every side marked: nothing to turn
         // An optional step: whatever fails in it leaves the key-frame as the refinement had it.
         try
         {

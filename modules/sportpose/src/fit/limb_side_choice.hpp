@@ -10,9 +10,8 @@ namespace sportpose {
 namespace detail {
 
 /** After the sequence's refinement, each solved key-frame's limbs are tried on the other sides of their depth
-ambiguity (mirroredLimbTargets()); each start the pose prior likes better than the key-frame's own pose (the marks
-see both sides alike) is solved by the IK and refined alone on the fitted body with every term, the pose prior's
-too; one that ends cheaper than the key-frame's own pose refined alone, with some joint the user left
+ambiguity (mirroredLimbTargets()), each start solved by the IK and refined alone on the fitted body with every term,
+the pose prior's too; one that ends cheaper than the key-frame's own pose refined alone, with some joint the user left
 open on its other side, replaces it. Only with a pose prior (Params::pose_prior), its refinement weight and
 FitTuning::choose_limb_sides. @p told: the player as the user marked it where @p player carries guesses, or null. */
 void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
