@@ -56,6 +56,12 @@ bool marksDepths(const ScenePlayerKeyframe& kf)
     return false;
 }
 
+// Whether the prior may guess joint @p f's hint on @p kf: marked, its side left open, not on the floor.
+bool guessable(const ScenePlayerKeyframe& kf, int f)
+{
+    return kf.marked[f] && sideLeftOpen(kf, f) && !(f < (int)kf.contacts.size() && kf.contacts[f]);
+}
+
 }  // namespace
 
 bool opensToPriorHints(const ScenePlayer& player)
@@ -67,7 +73,7 @@ bool opensToPriorHints(const ScenePlayer& player)
         for (const LimbSpec& limb : kPlacedLimbs)
             if (!limb.leg)
                 for (int f : {limb.mid, limb.end})
-                    if (kf.marked[f] && !(f < (int)kf.contacts.size() && kf.contacts[f]))
+                    if (guessable(kf, f))
                         return true;
     }
     return false;
@@ -85,10 +91,6 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
         if (!f.ok || f.features.size() != (size_t)FEATURE_COUNT || marksDepths(kf))
             continue;
         const Vec3d eye = cameras[k].position();
-        auto free = [&](int feature) {
-            return kf.marked[feature] && sideLeftOpen(kf, feature) &&
-                   !(feature < (int)kf.contacts.size() && kf.contacts[feature]);
-        };
         // The point of `feature`'s ray on `side` (-1 nearer, +1 farther) of the ray point nearest `parent`.
         auto probe = [&](int feature, const Vec3d& parent, double length, int side) {
             const Vec3d d = cameras[k].rayDirection(kf.keypoints[feature]);
@@ -104,7 +106,8 @@ ScenePlayer withPriorHints(const ScenePlayer& player, const PlayerFit& fit, cons
             // knees' limits hold the legs; a wrong hint on a knee moves the depth of the whole player.
             if (limb.leg)
                 continue;
-            const bool decide_mid = free(limb.mid), decide_end = free(limb.end) && kf.marked[limb.mid];
+            const bool decide_mid = guessable(kf, limb.mid);
+            const bool decide_end = guessable(kf, limb.end) && kf.marked[limb.mid];
             if (!decide_mid && !decide_end)
                 continue;
             const double upper = fit.body.*limb.upper, lower = fit.body.*limb.lower;
