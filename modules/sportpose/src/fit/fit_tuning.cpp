@@ -40,6 +40,8 @@ void visit(T& t, F f)
     f("pose_prior_hint_margin", t.pose_prior_hint_margin);
     f("pose_prior_refinement_weight", t.pose_prior_refinement_weight);
     f("choose_limb_sides", t.choose_limb_sides);
+    f("limb_side_screen_iterations", t.limb_side_screen_iterations);
+    f("limb_sides_finished", t.limb_sides_finished);
     f("rigid_trunk_for_roots", t.rigid_trunk_for_roots);
     f("ik_trunk_iterations", t.ik_trunk_iterations);
     f("refinement_iterations", t.refinement_iterations);
@@ -89,6 +91,8 @@ void FitTuning::check() const
     within(pose_prior_weight, 0, 1e6, "pose_prior_weight");
     within(pose_prior_hint_margin, 0, 1e6, "pose_prior_hint_margin");
     within(pose_prior_refinement_weight, 0, 1e6, "pose_prior_refinement_weight");
+    within(limb_side_screen_iterations, 0, 100000, "limb_side_screen_iterations");
+    within(limb_sides_finished, 1, 1000, "limb_sides_finished");
     within(ik_trunk_iterations, 1, 10000, "ik_trunk_iterations");
     within(refinement_iterations, 0, 100000, "refinement_iterations");
     within(alone_iterations, 0, 100000, "alone_iterations");

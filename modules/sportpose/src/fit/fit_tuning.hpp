@@ -53,6 +53,8 @@ struct FitTuning
     double pose_prior_hint_margin = 0.0;        //!< nats a side must be likelier by, to be guessed
     double pose_prior_refinement_weight = 0.5;  //!< its weight in the refinement (a squared 1-sigma mark costs a half)
     bool choose_limb_sides = true;              //!< try each refined key-frame's open limbs on their other sides
+    int limb_side_screen_iterations = 8;  //!< of each side's start refined alone, to rank them (0: all refined whole)
+    int limb_sides_finished = 2;          //!< best ranked starts refined to the end, >= 1 (most others fall back)
 
     bool rigid_trunk_for_roots = true;  //!< limb roots compared on the rigid trunk as a pose, not as the IK solves it
     // The least squares.

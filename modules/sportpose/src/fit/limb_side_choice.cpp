@@ -5,6 +5,8 @@
 #include "fit/player_marks.hpp"
 #include "fit/sequence_refinement.hpp"
 
+#include <algorithm>
+
 namespace cv {
 namespace sportpose {
 namespace detail {
@@ -56,23 +58,52 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
         {
             // Held near where the whole-body refinement put it, as a trunk spike's repair is.
             const Vec3d refined_root = fit.pose.root_position;
-            auto alone = [&](BodyPose& pose) {
-                return refinedAlone(ctx, kf, camera, body, options, pose, told ? &said : nullptr, kAloneRootSigma,
+            auto refine = [&](const WholeBodyOptions& o, BodyPose& pose) {
+                return refinedAlone(ctx, kf, camera, body, o, pose, told ? &said : nullptr, kAloneRootSigma,
                                     refined_root);
             };
+            // Each start ranked by a few iterations of its refinement, and only the best ranked refined to the end:
+            // most starts fall back into the own pose's minimum or stay far above it. The own pose is refined the
+            // same two ways, so that every pose is judged by the same path.
+            const bool screen = ctx.tuning.limb_side_screen_iterations > 0;
+            WholeBodyOptions screening = options;
+            screening.max_iterations = ctx.tuning.limb_side_screen_iterations;
             BodyPose own = fit.pose;
-            const double own_cost = alone(own);
+            if (screen)
+                refine(screening, own);
+            const double own_cost = refine(options, own);
             if (!ik)
                 ik = ctx.ik(body);
+            std::vector<BodyPose> poses(starts.size());
+            std::vector<std::pair<double, size_t> > ranked;
+            for (size_t i = 0; i < starts.size(); ++i)
+            {
+                try
+                {
+                    // A start turns a limb only: the trunk stays as the refinement left it.
+                    poses[i] = ik->solveLimbs(starts[i], kf.marked, fit.pose);
+                    ranked.emplace_back(screen ? refine(screening, poses[i]) : 0.0, i);
+                }
+                catch (const cv::Exception&)
+                {
+                    // a start that cannot be made or refined is not ranked
+                }
+            }
+            std::stable_sort(ranked.begin(), ranked.end(),
+                             [](const std::pair<double, size_t>& a, const std::pair<double, size_t>& b) {
+                                 return a.first < b.first;
+                             });
+            const size_t finished =
+                screen ? std::min(ranked.size(), (size_t)ctx.tuning.limb_sides_finished) : ranked.size();
             const PlayerKeyframeFit best = cheapestStart(
-                ctx, kf, camera, body, starts.size(), own_cost,
-                [&](size_t i, PlayerKeyframeFit& f) {
+                ctx, kf, camera, body, finished, own_cost,
+                [&](size_t n, PlayerKeyframeFit& f) {
                     f.frame = fit.frame;
                     f.residuals_px.assign(FEATURE_COUNT, std::numeric_limits<double>::quiet_NaN());
-                    f.pose = ik->solve(starts[i], kf.marked, fit.pose);
+                    f.pose = poses[ranked[n].second];
                     return true;
                 },
-                alone, floor_ik);
+                [&](BodyPose& pose) { return refine(options, pose); }, floor_ik);
             // Without a margin, a start that falls back into the own pose's minimum can end a rounding cheaper; it
             // would only swap the jointly refined pose for one refined alone. A winner must have turned a joint: some
             // joint the user left open (a contact's too, which may move with its parent) on the other side of its
