@@ -15,7 +15,8 @@ joint far off its parent's depth; the refinement fits the body with the poses; h
 again by the sequence with that body, its trunk branch and limb roots kept (@p choices), from its refined pose, and
 the whole sequence refined once more: the limbs placed on their rays at the refined lengths start the refinement
 nearer the marks. FitTuning::body_passes times; a pass that ends above the refinement's cost it started from
-(comparableCost()) by more than the marks' noise accounts for is not kept, and the passes stop there. Only with Params::fit_body and Params::refine_whole_body. */
+(comparableCost()) by more than the marks' noise accounts for is not kept, and the passes stop there. Only with
+Params::fit_body and Params::refine_whole_body. */
 void solveAgainWithBody(const FitContext& ctx, const ScenePlayer& player, const std::vector<PinholeCamera>& cameras,
                         const std::vector<KeyframeChoices>& choices, PlayerFit& out, const StaturePrior& prior,
                         double fps, const ScenePlayer* told);
