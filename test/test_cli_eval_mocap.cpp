@@ -98,7 +98,7 @@ TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_de
     const json a = json::parse(with.out), b = json::parse(without.out);
     EXPECT_TRUE(a["setup"]["inferred_contacts"].get<bool>());
     EXPECT_FALSE(b["setup"]["inferred_contacts"].get<bool>());
-    EXPECT_EQ(a["setup"]["guess_passes"].get<int>(), 2);  // the solver's default, echoed
+    EXPECT_EQ(a["setup"]["guess_passes"].get<int>(), 1);  // the solver's default, echoed
     EXPECT_LT(a["root_error_mm"].get<double>(), 250.0);
     EXPECT_LT(a["root_error_mm"].get<double>(), 0.5 * b["root_error_mm"].get<double>());
     EXPECT_LT(a["rr_mpjpe_mm"].get<double>(), b["rr_mpjpe_mm"].get<double>());

@@ -531,7 +531,7 @@ TEST(Sportpose_CliFit, guessPassesReachTheSolver)
 {
     // A player marked without contacts on one key-frame: by default the solver guesses them. With --guess-passes 0
     // it fits the marks as they are, which is what --no-inferred-contacts does; one pass guesses the contacts once,
-    // from the fit without them, and moves the player. (That the default is 2 the eval-mocap tests read from its
+    // from the fit without them, and moves the player. (That the default is 1 the eval-mocap tests read from its
     // setup.)
     std::mt19937 rng(66);
     const SyntheticScene s = makeScene(rng, {{0}});
