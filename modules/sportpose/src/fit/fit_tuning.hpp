@@ -44,7 +44,7 @@ struct FitTuning
     double trunk_spike_deg = 40.0;     //!< a trunk turned this far from its neighbours' is solved again (0: never)
     double trunk_spike_sigma = 0.10;   //!< m: the repaired trunk's spread about its neighbours'
     double inferred_contact_band = 0.10;  //!< m above the lower ankle that the other is a contact too
-    int guess_passes = 1;              //!< times the contacts and hints are guessed again from the latest fit
+    int guess_passes = 1;              //!< times the contacts and hints are guessed from the latest fit
     bool quick_first_fit = true;       //!< the fit the first guesses come from without the body's second passes
 
     // The pose prior's use, with PlayerFitter::Params::pose_prior.

@@ -89,10 +89,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
                     // a start that cannot be made or refined is not ranked
                 }
             }
-            std::stable_sort(ranked.begin(), ranked.end(),
-                             [](const std::pair<double, size_t>& a, const std::pair<double, size_t>& b) {
-                                 return a.first < b.first;
-                             });
+            std::sort(ranked.begin(), ranked.end());  // by cost, ties in the order of the starts
             const size_t finished =
                 screen ? std::min(ranked.size(), (size_t)ctx.tuning.limb_sides_finished) : ranked.size();
             const PlayerKeyframeFit best = cheapestStart(
