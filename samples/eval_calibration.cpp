@@ -864,7 +864,9 @@ struct LinesSample
     std::string split, frame;
     int lines = 0, circles = 0, marks = 0;
     double mean_px = NAN, focal = NAN, focal_std = NAN;
+    cv::Point2d principal_point{NAN, NAN};
     double oracle_mean_px = NAN;  // best centred pinhole fitted to the whole visible grid
+    double centred_mean_px = NAN; // the same marks, the principal point held at the image centre
     std::string failure;
 };
 
@@ -900,7 +902,7 @@ std::vector<cv::Point2d> markAlong(const cv::Matx33d& H, const std::vector<cv::P
 
 LinesSample evalLinesView(const std::string& split, const std::string& frame, cv::Matx33d H,
                           const PitchMarkings& m, const PitchTemplate& pitch, const sp::FloorCalibrator& calibrator,
-                          const cv::Size& size)
+                          const sp::FloorCalibrator& centred, const cv::Size& size)
 {
     LinesSample s;
     s.split = split;
@@ -960,6 +962,7 @@ LinesSample evalLinesView(const std::string& split, const std::string& frame, cv
     {
         const sp::FloorCalibration c = calibrator.calibrateFeatures(features);
         s.focal = c.camera.fx;
+        s.principal_point = cv::Point2d(c.camera.cx, c.camera.cy);
         s.focal_std = c.focal_std_px;
         s.mean_px = gridError(c, grid_floor, grid_image, behind, max_px, compared);
         if (behind > 0)
@@ -968,6 +971,17 @@ LinesSample evalLinesView(const std::string& split, const std::string& frame, cv
     catch (const cv::Exception& e)
     {
         s.failure = e.err;
+    }
+    try
+    {
+        int centred_behind = 0;
+        s.centred_mean_px = gridError(centred.calibrateFeatures(features), grid_floor, grid_image, centred_behind,
+                                      max_px, compared);
+        if (centred_behind > 0)
+            s.centred_mean_px = std::numeric_limits<double>::infinity();
+    }
+    catch (const cv::Exception&)
+    {
     }
     if (grid_floor.size() >= 4)
         try
@@ -1006,7 +1020,7 @@ struct LinesResult
 {
     std::vector<LinesSample> samples;
     int refused = 0;
-    Summary error_px, oracle_px, focal_rel_std_pct;
+    Summary error_px, oracle_px, centred_px, focal_rel_std_pct;
     double median_failures_worst_px = NAN;
 };
 
@@ -1029,8 +1043,10 @@ LinesResult evalWorldCupLines(const std::string& dir)
     // and it tells a midfield view from its mirror image.
     params.floor_y_sign = -1;
     const cv::Ptr<sp::FloorCalibrator> calibrator = sp::FloorCalibrator::create(params);
+    params.principal_point_sigma = 0;
+    const cv::Ptr<sp::FloorCalibrator> centred = sp::FloorCalibrator::create(params);
     LinesResult r;
-    std::vector<double> errors, worst, oracle, rel_std;
+    std::vector<double> errors, worst, oracle, rel_std, held;
     for (const char* split : {"train_val", "test"})
     {
         std::vector<std::string> names;
@@ -1040,9 +1056,11 @@ LinesResult evalWorldCupLines(const std::string& dir)
         for (const std::string& name : names)
         {
             const cv::Matx33d H = jsonMatrix(doc[split][name], path + ": " + split + "/" + name);
-            LinesSample s = evalLinesView(split, name, H, markings, pitch, *calibrator, size);
+            LinesSample s = evalLinesView(split, name, H, markings, pitch, *calibrator, *centred, size);
             if (std::isfinite(s.oracle_mean_px))
                 oracle.push_back(s.oracle_mean_px);
+            if (std::isfinite(s.centred_mean_px))
+                held.push_back(s.centred_mean_px);
             if (!s.failure.empty() || !std::isfinite(s.mean_px))
             {
                 ++r.refused;
@@ -1059,6 +1077,7 @@ LinesResult evalWorldCupLines(const std::string& dir)
     }
     r.error_px = summarise(errors);
     r.oracle_px = summarise(oracle);
+    r.centred_px = summarise(held);
     r.focal_rel_std_pct = summarise(rel_std);
     std::sort(worst.begin(), worst.end());
     if (!worst.empty())
@@ -1073,12 +1092,12 @@ void printLines(const LinesResult& r)
               << " points along each line and circle spanning >= " << kMinMarkedSpanPx << " px, "
               << kLineNoisePx << " px noise; error = mean over the visible 1 m grid)\n";
     std::cout << "  views  refused  refused_%  median_px  mean_px  p90_px   max_px  median_px_refused_as_worst  "
-                 "best_pinhole_median_px  focal_std/f_median_%\n";
+                 "best_pinhole_median_px  centre_held_median_px  focal_std/f_median_%\n";
     std::cout << std::setw(7) << r.samples.size() << std::setw(9) << r.refused << std::setw(11) << fmt(refused_pct, 2)
               << std::setw(11) << fmt(r.error_px.median, 2) << std::setw(9) << fmt(r.error_px.mean, 2) << std::setw(8)
               << fmt(r.error_px.p90, 2) << std::setw(9) << fmt(r.error_px.max, 1) << std::setw(28)
-              << fmt(r.median_failures_worst_px, 2) << std::setw(24) << fmt(r.oracle_px.median, 2) << std::setw(22)
-              << fmt(r.focal_rel_std_pct.median, 1) << "\n";
+              << fmt(r.median_failures_worst_px, 2) << std::setw(24) << fmt(r.oracle_px.median, 2) << std::setw(23)
+              << fmt(r.centred_px.median, 2) << std::setw(22) << fmt(r.focal_rel_std_pct.median, 1) << "\n";
     const bool met = r.error_px.median <= kLinesTargetPx && refused_pct <= kLinesRefusalTargetPct;
     std::cout << "  target median <= " << kLinesTargetPx << " px and refusals <= " << kLinesRefusalTargetPct
               << " %: " << (met ? "met" : "MISSED") << "\n";
@@ -1097,7 +1116,8 @@ json toJson(const LinesResult& r)
     {
         json j = {{"split", s.split}, {"frame", s.frame}, {"lines", s.lines}, {"circles", s.circles},
                   {"marks", s.marks}, {"mean_px", s.mean_px}, {"focal_px", s.focal}, {"focal_std_px", s.focal_std},
-                  {"best_pinhole_mean_px", s.oracle_mean_px}};
+                  {"principal_point", {s.principal_point.x, s.principal_point.y}},
+                  {"best_pinhole_mean_px", s.oracle_mean_px}, {"centre_held_mean_px", s.centred_mean_px}};
         if (!s.failure.empty())
             j["failure"] = s.failure;
         samples.push_back(j);
@@ -1107,7 +1127,7 @@ json toJson(const LinesResult& r)
             {"points_per_line", kPointsPerLine}, {"min_marked_span_px", kMinMarkedSpanPx},
             {"noise_px", kLineNoisePx}, {"error_px", toJson(r.error_px)},
             {"median_px_refused_as_worst", r.median_failures_worst_px}, {"best_pinhole_px", toJson(r.oracle_px)},
-            {"relative_focal_std_pct", toJson(r.focal_rel_std_pct)}, {"target_median_px", kLinesTargetPx},
+            {"centre_held_px", toJson(r.centred_px)}, {"relative_focal_std_pct", toJson(r.focal_rel_std_pct)}, {"target_median_px", kLinesTargetPx},
             {"target_refused_pct", kLinesRefusalTargetPct},
             {"target_met", r.error_px.median <= kLinesTargetPx && refused_pct <= kLinesRefusalTargetPct},
             {"samples", samples}};

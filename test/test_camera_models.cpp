@@ -137,6 +137,25 @@ TEST(Sportpose_CameraModels, aKeyframeFromElsewhereContradictsTheCentreAndIsName
     EXPECT_LT(norm(free.cameras[3].camera.position() - cameras[3].position()), 1.0);
 }
 
+TEST(Sportpose_CameraModels, oneLensGivesTheKeyframesOnePrincipalPointAndAGivenOneIsHeld)
+{
+    const std::vector<PinholeCamera> truth = panningZoomingCameras();
+    nlohmann::json j = templateScene(truth, "ptz", 1.0);
+    const KeyframeCameras estimated = solveKeyframeCameras(parseScene(j.dump(), false, "ptz.json"));
+    ASSERT_EQ(estimated.cameras.size(), truth.size());
+    const Point2d pp(estimated.cameras[0].camera.cx, estimated.cameras[0].camera.cy);
+    EXPECT_NE(pp, kCentre);  // estimated from the noisy lines
+    EXPECT_LT(norm(pp - kCentre), 0.05 * kImage.width);
+    for (const KeyframeCamera& k : estimated.cameras)
+        EXPECT_EQ(Point2d(k.camera.cx, k.camera.cy), pp) << "key-frame " << k.frame;
+
+    j["camera"]["principal_point"] = {600.0, 380.0};
+    const KeyframeCameras held = solveKeyframeCameras(parseScene(j.dump(), false, "ptz.json"));
+    ASSERT_EQ(held.cameras.size(), truth.size());
+    for (const KeyframeCamera& k : held.cameras)
+        EXPECT_EQ(Point2d(k.camera.cx, k.camera.cy), Point2d(600, 380)) << "key-frame " << k.frame;
+}
+
 TEST(Sportpose_CameraModels, pixelAspectGivesNonSquareCameras)
 {
     const std::vector<PinholeCamera> truth = panningZoomingCameras();

@@ -932,6 +932,8 @@ TEST(Sportpose_FloorCalibrator, rejectsNonPositiveSizes)
     bad_params([](FloorCalibrator::Params& p) { p.max_iterations = 0; });
     bad_params([](FloorCalibrator::Params& p) { p.point_noise_px = 0; });
     bad_params([](FloorCalibrator::Params& p) { p.max_relative_focal_std = -1; });
+    bad_params([](FloorCalibrator::Params& p) { p.principal_point_sigma = -0.01; });
+    bad_params([](FloorCalibrator::Params& p) { p.principal_point_sigma = kNaN; });
     bad_params([](FloorCalibrator::Params& p) {
         p.use_principal_point = true;
         p.principal_point = Point2d(kNaN, 500);

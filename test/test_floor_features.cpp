@@ -89,6 +89,50 @@ TEST(Sportpose_FloorFeatures, noisyLinesStayWithinAFewPixelsOverThePitch)
     EXPECT_LT(errors.back(), 10.0);
 }
 
+// Views of lenses whose principal point is off the image centre (a cropped or decentred frame): the lines find
+// it, and the floor comes out nearer the truth than with the principal point held at the centre.
+TEST(Sportpose_FloorFeatures, linesFindAPrincipalPointAwayFromTheCentre)
+{
+    const FieldTemplate soccer = shippedField("soccer");
+    std::mt19937 rng(5);
+    FloorCalibrator::Params params;
+    params.image_size = kImage;
+    params.floor_y_sign = 1;  // the template's way round, as a scene that names it
+    const Ptr<FloorCalibrator> estimating = FloorCalibrator::create(params);
+    params.principal_point_sigma = 0;
+    const Ptr<FloorCalibrator> held = FloorCalibrator::create(params);
+    std::vector<double> estimated_px, held_px, estimated_pp_px;
+    for (int trial = 0; trial < 20; ++trial)
+    {
+        const Point2d offset(uniform(rng, -80, 80), uniform(rng, -50, 50));
+        const double focal = uniform(rng, 1800, 4500);
+        const Vec3d target(uniform(rng, 5, 100), uniform(rng, 10, 60), 0);
+        const PinholeCamera truth = lookAtCamera(focal, kCentre + offset, Vec3d(52.5, -45, 17), target, 0.01);
+        const FloorFeatures f = fieldFeatures(soccer, truth, kImage, 6, 1.0, rng);
+        try
+        {
+            checkFloorFeatures(f);
+        }
+        catch (const cv::Exception&)
+        {
+            continue;  // a view of a single line and a piece of arc: too little to mark
+        }
+        const FloorCalibration c = estimating->calibrateFeatures(f);
+        estimated_px.push_back(gridError(truth, c));
+        estimated_pp_px.push_back(norm(Point2d(c.camera.cx, c.camera.cy) - (kCentre + offset)) / norm(offset));
+        const FloorCalibration h = held->calibrateFeatures(f);
+        held_px.push_back(gridError(truth, h));
+        EXPECT_EQ(Point2d(h.camera.cx, h.camera.cy), kCentre);
+    }
+    ASSERT_GE(estimated_px.size(), 18u);
+    const auto median = [](std::vector<double> v) {
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+    };
+    EXPECT_LT(median(estimated_px), 0.95 * median(held_px));
+    EXPECT_LT(median(estimated_pp_px), 1.0);  // nearer the truth than the centre it started from
+}
+
 TEST(Sportpose_FloorFeatures, midfieldViewNeedsTheCentreCircle)
 {
     const FieldTemplate soccer = shippedField("soccer");
@@ -121,6 +165,7 @@ TEST(Sportpose_FloorFeatures, pointsAloneAgreeWithCalibrateFloorPoints)
     const SyntheticView v = randomBroadcastView(rng);
     FloorCalibrator::Params p;
     p.image_size = v.image_size;
+    p.principal_point_sigma = 0;  // the same camera model: the principal point held at the centre
     const Ptr<FloorCalibrator> cal = FloorCalibrator::create(p);
     const std::vector<Point2d> marks = addNoise(v.image_corners, 1.0, rng);
     FloorFeatures f;

@@ -26,7 +26,8 @@ const char* kUsage =
     "\"circles\": [{\"centre\": [a, b], \"radius\": r, \"image\": [[u, v], ...]}, ...]} (each list optional):\n"
     "floor points in floor coordinates (metres), two or more image points anywhere along each visible line\n"
     "(its floor end points given), points along circles. The world point of (a, b) is (a, floor_y_sign * b, 0),\n"
-    "Z up towards the camera; the output says floor_y_sign.\n";
+    "Z up towards the camera; the output says floor_y_sign. Unless --principal-point is given, the principal\n"
+    "point is estimated too, held near the image centre by a prior of 3 % of the image width.\n";
 
 struct CalibrateOptions
 {
@@ -148,6 +149,7 @@ int runCalibrate(Args& args)
     {
         params.use_principal_point = true;
         params.principal_point = cv::Point2d(o.principal_point[0], o.principal_point[1]);
+        params.principal_point_sigma = 0;  // given: held, for the features too
     }
     params.focal = o.focal;
     if (!o.features.empty())

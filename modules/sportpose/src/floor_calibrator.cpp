@@ -265,6 +265,9 @@ public:
             CV_Error_(Error::StsOutOfRange,
                       ("FloorCalibrator: focal must be positive (fixed) or 0 (estimated), got %g", params.focal));
         CV_CheckGT(params.max_iterations, 0, "FloorCalibrator: max_iterations must be positive");
+        if (!(params.principal_point_sigma >= 0) || !std::isfinite(params.principal_point_sigma))
+            CV_Error_(Error::StsOutOfRange, ("FloorCalibrator: principal_point_sigma must be >= 0, got %g",
+                                             params.principal_point_sigma));
         CV_CheckGT(params.point_noise_px, 0.0, "FloorCalibrator: point_noise_px must be positive");
         CV_CheckGT(params.max_relative_focal_std, 0.0, "FloorCalibrator: max_relative_focal_std must be positive");
         if (params.floor_y_sign != 0 && params.floor_y_sign != 1 && params.floor_y_sign != -1)

@@ -50,17 +50,22 @@ void residuals(const FloorFeatures& f, int floor_y_sign, const ViewCamera& v, co
     homographyResiduals(f, cameraFloorHomography(pinhole(v, pp), floor_y_sign), out);
 }
 
-/* The joint problem. Parameters: [focal factors | centres (3 each) | rotations (3 each)]; a focal is
-focal_unit * factor so that its parameter is of order one like the others. Which block a view uses depends on the
-model: one centre for PTZ and STATIC, one rotation for STATIC, one focal unless per-view (none when fixed). Each
-view's Jacobian block is taken by central differences over its 7 camera numbers: the residuals of lines and
-circles have no short closed-form derivative, and a view's block costs 14 evaluations of a few dozen residuals. */
+/* The joint problem. Parameters: [focal factors | centres (3 each) | rotations (3 each) | principal point (2)]; a
+focal is focal_unit * factor and the principal point's offset from its prior's centre is in units of the prior's
+standard deviation, so that every parameter is of order one. Which block a view uses depends on the model: one
+centre for PTZ and STATIC, one rotation for STATIC, one focal unless per-view (none when fixed); the principal point,
+when estimated, is one for all views (one lens), and two residuals after the views' hold it to its prior. Each
+view's Jacobian block is taken by central differences over its camera numbers: the residuals of lines and circles
+have no short closed-form derivative, and a view's block costs 14-18 evaluations of a few dozen residuals. */
 class FeatureViewsCallback CV_FINAL : public LMSolver::Callback
 {
 public:
+    /* pp_sigma_px: the principal point's prior standard deviation about `pp`, pixels (0: held at `pp`);
+    noise_px: the marks' noise, which weighs the prior against them. */
     FeatureViewsCallback(const std::vector<FloorFeatures>& views, const std::vector<int>& signs, const Point2d& pp,
-                         int model, int focal_mode, double focal_unit)
-        : views_(views), signs_(signs), pp_(pp), model_(model), focal_mode_(focal_mode), focal_unit_(focal_unit)
+                         int model, int focal_mode, double focal_unit, double pp_sigma_px, double noise_px)
+        : views_(views), signs_(signs), pp_(pp), model_(model), focal_mode_(focal_mode), focal_unit_(focal_unit),
+          pp_sigma_px_(pp_sigma_px), noise_px_(noise_px)
     {
         const int n = (int)views.size();
         n_focals_ = focal_mode == kFixed ? 0 : (focal_mode == kShared ? 1 : n);
@@ -71,6 +76,8 @@ public:
             offsets_.push_back(n_residuals_);
             n_residuals_ += featureResidualCount(v);
         }
+        if (estimatesPrincipalPoint())
+            n_residuals_ += 2;
     }
 
     enum FocalMode
@@ -80,12 +87,31 @@ public:
         kPerView
     };
 
-    int paramCount() const { return n_focals_ + 3 * (n_centres_ + n_rotations_); }
+    bool estimatesPrincipalPoint() const { return pp_sigma_px_ > 0; }
+    int paramCount() const { return principalPointIndex() + (estimatesPrincipalPoint() ? 2 : 0); }
+    int principalPointIndex() const { return n_focals_ + 3 * (n_centres_ + n_rotations_); }
     int residualCount() const { return n_residuals_; }
     int focalIndex(int v) const { return n_focals_ == 0 ? -1 : (n_focals_ == 1 ? 0 : v); }
     int centreIndex(int v) const { return n_focals_ + 3 * (n_centres_ == 1 ? 0 : v); }
     int rotationIndex(int v) const { return n_focals_ + 3 * n_centres_ + 3 * (n_rotations_ == 1 ? 0 : v); }
     int residualOffset(int v) const { return offsets_[v]; }
+
+    Point2d principalPoint(const double* p) const
+    {
+        if (!estimatesPrincipalPoint())
+            return pp_;
+        const int i = principalPointIndex();
+        return pp_ + pp_sigma_px_ * Point2d(p[i], p[i + 1]);
+    }
+
+    void storePrincipalPoint(const Point2d& pp, double* p) const
+    {
+        if (!estimatesPrincipalPoint())
+            return;
+        const int i = principalPointIndex();
+        p[i] = (pp.x - pp_.x) / pp_sigma_px_;
+        p[i + 1] = (pp.y - pp_.y) / pp_sigma_px_;
+    }
 
     ViewCamera camera(const double* p, int v) const
     {
@@ -126,10 +152,23 @@ public:
             J.setTo(0);
         }
         std::vector<double> r, r_plus, r_minus;
+        const Point2d pp = principalPoint(p);
+        if (estimatesPrincipalPoint())
+        {
+            // The prior, in the marks' units: an offset of one standard deviation costs as much as a mark one
+            // noise off.
+            const int row = n_residuals_ - 2, column = principalPointIndex();
+            for (int k = 0; k < 2; ++k)
+            {
+                err.at<double>(row + k) = noise_px_ * p[column + k];
+                if (!J.empty())
+                    J.at<double>(row + k, column + k) = noise_px_;
+            }
+        }
         for (int v = 0; v < (int)views_.size(); ++v)
         {
             const ViewCamera c = camera(p, v);
-            residuals(views_[v], signs_[v], c, pp_, r);
+            residuals(views_[v], signs_[v], c, pp, r);
             const int row0 = offsets_[v];
             for (size_t i = 0; i < r.size(); ++i)
                 err.at<double>(row0 + (int)i) = r[i];
@@ -167,10 +206,22 @@ public:
                     minus.rvec[k - 4] -= h;
                     column = ri + k - 4;
                 }
-                residuals(views_[v], signs_[v], plus, pp_, r_plus);
-                residuals(views_[v], signs_[v], minus, pp_, r_minus);
+                residuals(views_[v], signs_[v], plus, pp, r_plus);
+                residuals(views_[v], signs_[v], minus, pp, r_minus);
                 for (size_t i = 0; i < r.size(); ++i)
                     J.at<double>(row0 + (int)i, column) += scale * (r_plus[i] - r_minus[i]) / (2 * h);
+            }
+            if (!estimatesPrincipalPoint())
+                continue;
+            for (int k = 0; k < 2; ++k)
+            {
+                const double h = 1e-3;  // pixels
+                const Point2d step(k == 0 ? h : 0.0, k == 1 ? h : 0.0);
+                residuals(views_[v], signs_[v], c, pp + step, r_plus);
+                residuals(views_[v], signs_[v], c, pp - step, r_minus);
+                for (size_t i = 0; i < r.size(); ++i)
+                    J.at<double>(row0 + (int)i, principalPointIndex() + k) +=
+                        pp_sigma_px_ * (r_plus[i] - r_minus[i]) / (2 * h);
             }
         }
         return true;
@@ -183,6 +234,7 @@ private:
     int model_;
     int focal_mode_;
     double focal_unit_;
+    double pp_sigma_px_, noise_px_;
     int n_focals_ = 0, n_centres_ = 0, n_rotations_ = 0, n_residuals_ = 0;
     std::vector<int> offsets_;
 };
@@ -245,8 +297,9 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
     }
     std::sort(log_focals.begin(), log_focals.end());
     const double focal_unit = fixed ? params.focal : std::exp(log_focals[log_focals.size() / 2]);
-    const Ptr<FeatureViewsCallback> cb =
-        makePtr<FeatureViewsCallback>(views, signs, pp, model, focal_mode, focal_unit);
+    const double pp_sigma_px = params.principal_point_sigma * params.image_size.width;
+    const Ptr<FeatureViewsCallback> cb = makePtr<FeatureViewsCallback>(views, signs, pp, model, focal_mode, focal_unit,
+                                                                       pp_sigma_px, params.point_noise_px);
 
     // The start: each view's own camera; a shared block takes the views' median (rotations: the first view's).
     Mat param(cb->paramCount(), 1, CV_64F, Scalar(0));
@@ -267,6 +320,16 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
             std::nth_element(centres[k].begin(), centres[k].begin() + n / 2, centres[k].end());
             p[cb->centreIndex(0) + k] = centres[k][n / 2];
         }
+    // The principal point: the views' own, median.
+    std::vector<double> pp_x, pp_y;
+    for (const FloorCalibration& s : starts)
+    {
+        pp_x.push_back(s.camera.cx);
+        pp_y.push_back(s.camera.cy);
+    }
+    std::nth_element(pp_x.begin(), pp_x.begin() + n / 2, pp_x.end());
+    std::nth_element(pp_y.begin(), pp_y.begin() + n / 2, pp_y.end());
+    cb->storePrincipalPoint(Point2d(pp_x[n / 2], pp_y[n / 2]), p);
 
     const int it = LMSolver::create(cb, params.max_iterations, kFloorStepTolerance)->run(param);
     if (!checkRange(param))
@@ -296,7 +359,7 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
                       ("%s: the refined focal length is not positive: the focal cannot be observed; give it",
                        view.c_str()));
         FloorCalibration& r = out[v];
-        r.camera = pinhole(c, pp);
+        r.camera = pinhole(c, cb->principalPoint(p));
         r.floor_y_sign = signs[v];
         const int row0 = cb->residualOffset(v), rows = featureResidualCount(views[v]);
         r.rms_px = rms(std::vector<double>(err.ptr<double>(row0), err.ptr<double>(row0) + rows), views[v].markCount());

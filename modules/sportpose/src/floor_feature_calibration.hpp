@@ -22,7 +22,8 @@ FloorCalibration calibrateFeatureView(const FloorFeatures& features, const Floor
 /** Several views of one floor refined together under @p model (a CameraModel): each view starts from
 @p starts (its own calibration, all with the same floor_y_sign); the focal is shared unless
 Params::per_view_focal (or fixed by Params::focal); the centre is shared by CAMERA_MODEL_PTZ and
-CAMERA_MODEL_STATIC, the rotation by CAMERA_MODEL_STATIC. Every result's rms_px is its own view's;
+CAMERA_MODEL_STATIC, the rotation by CAMERA_MODEL_STATIC; the principal point is @p pp, or, with
+Params::principal_point_sigma > 0, one for all views estimated under a Gaussian prior about @p pp. Every result's rms_px is its own view's;
 focal_std_px is that of its focal (the shared one's when shared). Throws ERROR_UNSOLVABLE_GEOMETRY when the
 refinement diverges or leaves a feature behind a camera; @p what names the input. */
 std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures>& views,

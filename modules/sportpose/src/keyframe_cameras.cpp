@@ -175,6 +175,8 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
                            ? scene.principal_point
                            : Point2d((scene.image_size.width - 1) * 0.5, (scene.image_size.height - 1) * 0.5);
     params.principal_point = Point2d(pp.x, pp.y / aspect);
+    if (scene.has_principal_point)
+        params.principal_point_sigma = 0;  // given: held
     params.focal = scene.focal;
     params.per_view_focal = scene.intrinsics == Scene::INTRINSICS_PER_KEYFRAME;
     // The field templates' floor coordinates turn counter-clockwise seen from above; a rectangle's either way.

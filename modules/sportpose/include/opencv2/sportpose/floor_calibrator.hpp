@@ -80,6 +80,11 @@ public:
         CV_PROP_RW Size image_size = Size(1920, 1080);
         CV_PROP_RW bool use_principal_point = false;  //!< use `principal_point` instead of the image centre
         CV_PROP_RW Point2d principal_point;           //!< pixels, used when `use_principal_point`
+        /** calibrateFeatures(), calibrateFeatureViews(): the principal point's standard deviation about the image
+        centre (or `principal_point`), a fraction of the image width, >= 0; 0 holds it there. The lines in a
+        broadcast view observe it, and a cropped or decentred frame's is seldom the centre. calibrate(),
+        calibrateFloorPoints() and calibrateViews() hold it. */
+        CV_PROP_RW double principal_point_sigma = 0.03;
         CV_PROP_RW double focal = 0.0;                //!< > 0: the focal (pixels) is fixed to this value
         CV_PROP_RW bool per_view_focal = false;       //!< several views: one focal each (zoom) or one shared
         CV_PROP_RW int max_iterations = 100;          //!< LM iterations at most
@@ -129,9 +134,10 @@ public:
 
     The start is a normalised DLT of the floor homography in which a point gives two equations and a point along
     a line one (a circle with five or more points adds the pole-polar correspondences and the intersections with
-    every line); then the closed-form focal, the extrinsics, and Levenberg-Marquardt over the focal, rotation and
-    centre on the image residuals: a point's reprojection error, a line point's distance to the projected line, a
-    circle point's distance to the projected circle. `rms_px` is the root of the summed squared residuals over
+    every line); then the closed-form focal, the extrinsics, and Levenberg-Marquardt over the focal, rotation,
+    centre and principal point (with Params::principal_point_sigma > 0, under its prior) on the image residuals: a
+    point's reprojection error, a line point's distance to the projected line, a circle point's distance to the
+    projected circle. `rms_px` is the root of the summed squared residuals over
     the number of marked image points.
     Throws cv::Exception StsBadArg for malformed or too few features (checkFloorFeatures()), and
     ERROR_UNSOLVABLE_GEOMETRY when they do not fix the floor (parallel lines only) or the focal is not observable.
@@ -143,7 +149,8 @@ public:
     Each view is first calibrated alone (calibrateFeatures(); a view whose focal is not observable alone starts
     from the others' median focal when the focal is shared), then all are refined together: with
     CAMERA_MODEL_PTZ the views share one optical centre, with CAMERA_MODEL_STATIC one camera, with
-    CAMERA_MODEL_FREE only the focal unless Params::per_view_focal. All views must see the floor from the same
+    CAMERA_MODEL_FREE only the focal unless Params::per_view_focal; all share one principal point (one lens). All
+    views must see the floor from the same
     side (the same floor_y_sign); a view that does not is bad input.
     @param views the features of every view
     @param model a CameraModel
