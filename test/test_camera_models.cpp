@@ -123,6 +123,25 @@ TEST(Sportpose_CameraModels, ptzSceneRecoversTheCentreAndGivesEveryFrameItsCamer
     EXPECT_NEAR(r.cameras[15].camera.fx, between.fx, 1e-9);
 }
 
+TEST(Sportpose_CameraModels, withoutAModelSeveralFloorKeyframesAreTiedAsPtz)
+{
+    const std::vector<PinholeCamera> truth = panningZoomingCameras();
+    nlohmann::json j = templateScene(truth, "ptz", 1.0);
+    j["camera"].erase("model");
+    const Scene scene = parseScene(j.dump(), false, "default.json");
+    const KeyframeCameras kc = solveKeyframeCameras(scene);
+    EXPECT_EQ(kc.model, CAMERA_MODEL_PTZ);
+    ASSERT_EQ(kc.cameras.size(), truth.size());
+    for (const KeyframeCamera& k : kc.cameras)
+        EXPECT_LT(norm(k.camera.position() - kc.cameras[0].camera.position()), 1e-9);
+    // "independent": each key-frame its own centre, as before camera models.
+    j["camera"]["model"] = "independent";
+    const KeyframeCameras independent = solveKeyframeCameras(parseScene(j.dump(), false, "independent.json"));
+    EXPECT_EQ(independent.model, -1);
+    ASSERT_EQ(independent.cameras.size(), truth.size());
+    EXPECT_GT(norm(independent.cameras[1].camera.position() - independent.cameras[0].camera.position()), 1e-6);
+}
+
 TEST(Sportpose_CameraModels, aKeyframeFromElsewhereContradictsTheCentreAndIsNamed)
 {
     std::vector<PinholeCamera> cameras = panningZoomingCameras();

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/sportpose/floor_calibrator.hpp>
 #include <opencv2/sportpose/scene.hpp>
 
 using namespace cv;
@@ -129,6 +130,29 @@ TEST(Sportpose_Scene, readsTheInterpolationMode)
     expectError(j, "interpolation", "smooth");
     j["interpolation"] = 1;
     expectError(j, "interpolation", "");
+}
+
+TEST(Sportpose_Scene, aFloorMarkedOnSeveralKeyframesIsABroadcastCameraOnItsHead)
+{
+    json j = contractExample();
+    Scene s = parse(j);
+    EXPECT_EQ(s.camera_model, Scene::CAMERA_MODEL_DEFAULT);
+    EXPECT_EQ(sceneCameraModel(s), Scene::CAMERA_MODEL_INDEPENDENT);  // one floor key-frame: nothing to tie
+    j["floor"]["keyframes"].push_back({{"frame", 10}, {"corners", j["floor"]["keyframes"][0]["corners"]}});
+    s = parse(j);
+    EXPECT_EQ(s.camera_model, Scene::CAMERA_MODEL_DEFAULT);
+    EXPECT_EQ(sceneCameraModel(s), CAMERA_MODEL_PTZ);
+    for (const auto& [name, model] : {std::pair<std::string, int>{"independent", Scene::CAMERA_MODEL_INDEPENDENT},
+                                      {"static", CAMERA_MODEL_STATIC}, {"free", CAMERA_MODEL_FREE},
+                                      {"ptz", CAMERA_MODEL_PTZ}})
+    {
+        j["camera"]["model"] = name;
+        s = parse(j);
+        EXPECT_EQ(s.camera_model, model) << name;
+        EXPECT_EQ(sceneCameraModel(s), model) << name;
+    }
+    j["camera"]["model"] = "tripod";
+    expectError(j, "camera.model", "\"independent\"");
 }
 
 TEST(Sportpose_Scene, readsWhetherAKeyframeWasProposedByATool)

@@ -95,6 +95,8 @@ std::string formatScene(const Scene& scene, std::vector<std::string>* omitted)
     if (scene.camera_model >= 0)
         camera["model"] = scene.camera_model == CAMERA_MODEL_PTZ ? "ptz"
                           : scene.camera_model == CAMERA_MODEL_FREE ? "free" : "static";
+    else if (scene.camera_model == Scene::CAMERA_MODEL_INDEPENDENT)
+        camera["model"] = "independent";
     camera["intrinsics"] = scene.intrinsics == Scene::INTRINSICS_PER_KEYFRAME ? "per_keyframe" : "fixed";
     if (scene.has_principal_point)
         camera["principal_point"] = point(scene.principal_point);

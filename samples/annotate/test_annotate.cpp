@@ -175,6 +175,12 @@ TEST(Sportpose_Annotate, the_scene_writer_keeps_the_pixel_aspect_and_marks_that_
     EXPECT_TRUE(omitted.empty());
     EXPECT_DOUBLE_EQ(back.pixel_aspect, 16.0 / 15.0);
     EXPECT_EQ(back.camera_model, CAMERA_MODEL_FREE);
+    // A model chosen is written; none chosen is left for the reader's default.
+    s.camera_model = Scene::CAMERA_MODEL_INDEPENDENT;
+    EXPECT_EQ(parseScene(formatScene(s), false, "s.json").camera_model, Scene::CAMERA_MODEL_INDEPENDENT);
+    s.camera_model = Scene::CAMERA_MODEL_DEFAULT;
+    EXPECT_EQ(parseScene(formatScene(s), false, "s.json").camera_model, Scene::CAMERA_MODEL_DEFAULT);
+    s.camera_model = CAMERA_MODEL_FREE;
     ASSERT_EQ(back.floor_keyframes.size(), 1u);
     EXPECT_EQ(back.floor_keyframes[0].features.points.size(), 4u);
     ASSERT_EQ(back.floor_keyframes[0].features.lines.size(), 1u);

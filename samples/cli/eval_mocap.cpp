@@ -60,6 +60,8 @@ const char* kUsage =
     "                        With --follow or --zoom the scene says camera.model \"ptz\" (and, zooming,\n"
     "                        intrinsics \"per_keyframe\"), and each floor key-frame marks the rectangle's corners\n"
     "                        in view as points and its sides in view as lines (6 points each)\n"
+    "                        Otherwise it says camera.model \"independent\" and the floor key-frames mark its\n"
+    "                        four corners\n"
     "  --hints               mark depth hints and floor contacts (default: automatic mode, none)\n"
     "  --no-same-depth       with --hints, leave the joints within 3 cm of their parent's depth unmarked\n"
     "                        (only the nearer and farther hints)\n"

@@ -383,7 +383,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
                 {"fps", o.fps},
                 {"frame_range", json::array({0, frames - 1})},
                 {"camera", moving ? json{{"intrinsics", o.zoom_pct != 0 ? "per_keyframe" : "fixed"}, {"model", "ptz"}}
-                                  : json{{"intrinsics", "fixed"}}},
+                                  : json{{"intrinsics", "fixed"}, {"model", "independent"}}},
                 {"floor", {{"rectangle", json::array({ms.rectangle.width, ms.rectangle.height})},
                            {"keyframes", floor_kf}}},
                 {"players", json::array({player})}};

@@ -208,7 +208,8 @@ cv::sportpose::KeyframeCameras sceneCameras(const cv::sportpose::Scene& scene, c
     using namespace cv::sportpose;
     const KeyframeCameras cameras = solveKeyframeCameras(scene);
     const std::string video = o.video.empty() ? scene.video_path : o.video;
-    const bool moving = scene.camera_model == CAMERA_MODEL_PTZ || scene.camera_model == CAMERA_MODEL_FREE;
+    const int model = sceneCameraModel(scene);
+    const bool moving = model == CAMERA_MODEL_PTZ || model == CAMERA_MODEL_FREE;
     if (!o.tracking || video.empty() || !moving)
         return cameras;
     try

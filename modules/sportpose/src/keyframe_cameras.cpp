@@ -267,17 +267,17 @@ KeyframeCameras solveKeyframeCameras(const Scene& scene)
 {
     KeyframeCameras out;
     out.fps = scene.fps;
-    out.model = scene.camera_model;
+    const int model = sceneCameraModel(scene);
+    out.model = model >= 0 ? model : -1;
     std::map<int, KeyframeCamera> by_frame;
     bool features = scene.pixel_aspect != 1.0;
     for (const SceneFloorKeyframe& k : scene.floor_keyframes)
         features = features || k.corners.empty() || k.features.markCount() > 0;
-    if (!scene.floor_keyframes.empty() && (scene.camera_model >= 0 || features))
+    if (!scene.floor_keyframes.empty() && (model >= 0 || features))
     {
         // Marks other than corners (or non-square pixels) without a model: each key-frame its own camera.
         Scene on_model = scene;
-        if (on_model.camera_model < 0)
-            on_model.camera_model = CAMERA_MODEL_FREE;
+        on_model.camera_model = model >= 0 ? model : CAMERA_MODEL_FREE;
         solveOnModel(on_model, out, by_frame);
     }
     else if (!scene.floor_keyframes.empty())

@@ -201,8 +201,11 @@ private:
                 scene_.camera_model = CAMERA_MODEL_FREE;
             else if (model == "static")
                 scene_.camera_model = CAMERA_MODEL_STATIC;
+            else if (model == "independent")
+                scene_.camera_model = Scene::CAMERA_MODEL_INDEPENDENT;
             else
-                camera["model"].fail("must be \"ptz\", \"free\" or \"static\", got \"" + model + "\"");
+                camera["model"].fail("must be \"ptz\", \"free\", \"static\" or \"independent\", got \"" + model +
+                                     "\"");
         }
         const Node keyframes = camera["keyframes"];
         if (!keyframes.exists())
@@ -520,6 +523,15 @@ Scene readScene(const String& path)
         CV_Error(Error::StsError, path + ": cannot read the scene file");
     const bool yaml = endsWith(path, ".yml") || endsWith(path, ".yaml");
     return parseScene(text.str(), yaml, path);
+}
+
+int sceneCameraModel(const Scene& scene)
+{
+    if (scene.camera_model >= 0)
+        return scene.camera_model;
+    if (scene.camera_model == Scene::CAMERA_MODEL_DEFAULT && scene.floor_keyframes.size() >= 2)
+        return CAMERA_MODEL_PTZ;
+    return Scene::CAMERA_MODEL_INDEPENDENT;
 }
 
 std::vector<int> sceneKeyframeFrames(const Scene& scene)

@@ -54,8 +54,8 @@ struct CV_EXPORTS_W_SIMPLE KeyframeCameras
     CV_PROP_RW std::vector<int> failed_frames;       //!< floor key-frames that could not be calibrated
     CV_PROP_RW std::vector<String> failures;         //!< why, one line per failed frame
     CV_PROP_RW double fps = 25.0;                    //!< the scene's frame rate: the frames' times are frame / fps
-    /** The clip's CameraModel, or -1 for a scene without `camera.model` (then at() interpolates as
-    KeyframeInterpolator does: centre and focal linear, rotation SLERP). */
+    /** The clip's CameraModel (sceneCameraModel()), or -1 for Scene::CAMERA_MODEL_INDEPENDENT (then at()
+    interpolates as KeyframeInterpolator does: centre and focal linear, rotation SLERP). */
     CV_PROP_RW int model = -1;
     CV_PROP_RW std::vector<TrackedCamera> tracked;   //!< cameras tracked from the video, sorted by frame
 

@@ -110,6 +110,17 @@ struct CV_EXPORTS_W_SIMPLE Scene
         INTERPOLATION_LINEAR = 0,  //!< `"linear"` (default): positions linear, orientations SLERP (the paper's)
         INTERPOLATION_SMOOTH = 1   //!< `"smooth"`: positions Catmull–Rom, orientations squad, C1 in time
     };
+    //! `camera_model` values besides the CameraModel ones.
+    enum CameraModelChoice
+    {
+        /** none given: CAMERA_MODEL_PTZ when the floor is marked on two or more key-frames, else as
+        CAMERA_MODEL_INDEPENDENT (sceneCameraModel()) */
+        CAMERA_MODEL_DEFAULT = -1,
+        /** `"independent"`: each floor key-frame its own camera, solved as before camera models existed (the
+        corners alone as the rectangle), interpolated by KeyframeInterpolator; a player key-frame takes the nearest
+        camera key-frame's camera */
+        CAMERA_MODEL_INDEPENDENT = -2
+    };
 
     CV_PROP_RW Size image_size;                    //!< pixels
     CV_PROP_RW double fps = 25.0;                  //!< frames per second
@@ -119,10 +130,9 @@ struct CV_EXPORTS_W_SIMPLE Scene
     CV_PROP_RW String video_path;
     CV_PROP_RW Vec2i frame_range;                  //!< first and last frame, inclusive (see readScene())
     CV_PROP_RW int intrinsics = INTRINSICS_FIXED;  //!< an Intrinsics value
-    /** `camera.model`: a CameraModel, or -1 when the scene gives none: then the key-frames' cameras are solved as
-    before camera models existed (each its own centre, the corners only) and interpolated by
-    KeyframeInterpolator. */
-    CV_PROP_RW int camera_model = -1;
+    /** `camera.model`: a CameraModel, or a CameraModelChoice (CAMERA_MODEL_DEFAULT when the scene gives none);
+    sceneCameraModel() says which model the cameras are solved on. */
+    CV_PROP_RW int camera_model = CAMERA_MODEL_DEFAULT;
     /** `pixel_aspect`: the width of a pixel over its height (the stream's sample aspect ratio, 16/15 for PAL
     720 x 576 at 4:3); the solved cameras have fy = pixel_aspect * fx. 1: square pixels. */
     CV_PROP_RW double pixel_aspect = 1.0;
@@ -172,6 +182,11 @@ CV_EXPORTS_W String sceneTextAsJson(const String& text, bool yaml, const String&
 /** @brief Every frame that is a key-frame of any track of @p scene (floor, given camera, player, ball), sorted,
 each once. */
 CV_EXPORTS_W std::vector<int> sceneKeyframeFrames(const Scene& scene);
+
+/** @brief The camera model @p scene's cameras are solved on: its `camera_model` when it names a CameraModel;
+without one, CAMERA_MODEL_PTZ when the floor is marked on two or more key-frames (a broadcast camera on its head);
+else Scene::CAMERA_MODEL_INDEPENDENT. */
+CV_EXPORTS_W int sceneCameraModel(const Scene& scene);
 
 /** @brief The parent of a key-point for depth hints (doc/formats.md): elbow -> shoulder, wrist -> elbow,
 knee -> hip, ankle -> knee; -1 for a key-point that cannot carry a depth hint.
