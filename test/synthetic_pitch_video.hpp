@@ -90,43 +90,59 @@ inline cv::Mat pitchTexture(double px_per_m, double margin, cv::Matx33d& texture
     return green;
 }
 
-/** Renders @p clip into @p path (MPEG-4 part 2 through cv::VideoWriter); false when no writer could be opened.
-Each frame is drawn at twice the size and averaged down, as a camera's sensor integrates over a pixel. */
-inline bool writePitchClip(const PitchClip& clip, const std::string& path)
+/** Frame @p f of @p clip on @p texture (pitchTexture()): drawn at twice the size and averaged down, as a camera's
+sensor integrates over a pixel. */
+inline cv::Mat renderPitchFrame(const PitchClip& clip, int f, const cv::Mat& texture, const cv::Matx33d& texture_H_world)
 {
-    cv::Matx33d texture_H_world;
-    const cv::Mat texture = pitchTexture(12, 20, texture_H_world);
-    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), clip.fps, clip.size);
-    if (!writer.isOpened())
-        return false;
-    writer.set(cv::VIDEOWRITER_PROP_QUALITY, 100);
     // A pixel u of the clip covers the big pixels 2u and 2u + 1: their centre is 2u + 0.5.
     const cv::Matx33d big_H_image(2, 0, 0.5, 0, 2, 0.5, 0, 0, 1);
     const cv::Size big(2 * clip.size.width, 2 * clip.size.height);
-    for (int f = 0; f < clip.frames; ++f)
+    const cv::sportpose::PinholeCamera& c = clip.cameras[(size_t)f];
+    const cv::Matx33d R = c.R();
+    const cv::Matx33d image_H_world =
+        c.K() * cv::Matx33d(R(0, 0), R(0, 1), c.tvec[0], R(1, 0), R(1, 1), c.tvec[1], R(2, 0), R(2, 1), c.tvec[2]);
+    cv::Mat frame;
+    cv::warpPerspective(texture, frame, cv::Mat(big_H_image * image_H_world * texture_H_world.inv()), big,
+                        cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(70, 60, 80));
+    // The players: dark blobs from the floor to 1.8 m, half a metre wide.
+    for (size_t r = 0; r < clip.runners.size(); ++r)
     {
-        const cv::sportpose::PinholeCamera& c = clip.cameras[(size_t)f];
-        const cv::Matx33d R = c.R();
-        const cv::Matx33d image_H_world =
-            c.K() * cv::Matx33d(R(0, 0), R(0, 1), c.tvec[0], R(1, 0), R(1, 1), c.tvec[1], R(2, 0), R(2, 1), c.tvec[2]);
-        cv::Mat frame;
-        cv::warpPerspective(texture, frame, cv::Mat(big_H_image * image_H_world * texture_H_world.inv()), big,
-                            cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(70, 60, 80));
-        // The players: dark blobs from the floor to 1.8 m, half a metre wide.
-        for (size_t r = 0; r < clip.runners.size(); ++r)
+        const cv::Point2d p = clip.runnerAt(r, f);
+        const cv::Point2d foot = c.project(cv::Vec3d(p.x, p.y, 0)), top = c.project(cv::Vec3d(p.x, p.y, 1.8));
+        const cv::Point2d side = c.project(cv::Vec3d(p.x + 0.5, p.y, 0.9)) - c.project(cv::Vec3d(p.x, p.y, 0.9));
+        const cv::Point2d centre = (foot + top) * 0.5;
+        const cv::Point2d bc(2 * centre.x + 0.5, 2 * centre.y + 0.5);
+        cv::ellipse(frame, cv::RotatedRect(bc, cv::Size2f((float)(2 * cv::norm(side)), (float)(2 * cv::norm(top - foot))),
+                                           0.f),
+                    r % 2 ? cv::Scalar(30, 30, 200) : cv::Scalar(200, 200, 40), cv::FILLED, cv::LINE_AA);
+    }
+    cv::Mat small;
+    cv::resize(frame, small, clip.size, 0, 0, cv::INTER_AREA);
+    return small;
+}
+
+/** Renders @p clip into @p path (MPEG-4 part 2 through cv::VideoWriter); false when no writer could be opened.
+With @p interlaced, @p clip's frames are fields: frame k of the video weaves the top rows of field 2k and the
+bottom rows of field 2k + 1, at half @p clip's rate, as an interlaced camera takes them. */
+inline bool writePitchClip(const PitchClip& clip, const std::string& path, bool interlaced = false)
+{
+    cv::Matx33d texture_H_world;
+    const cv::Mat texture = pitchTexture(12, 20, texture_H_world);
+    cv::VideoWriter writer(path, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), interlaced ? clip.fps / 2 : clip.fps,
+                           clip.size);
+    if (!writer.isOpened())
+        return false;
+    writer.set(cv::VIDEOWRITER_PROP_QUALITY, 100);
+    for (int f = 0; f < clip.frames; f += interlaced ? 2 : 1)
+    {
+        cv::Mat frame = renderPitchFrame(clip, f, texture, texture_H_world);
+        if (interlaced)
         {
-            const cv::Point2d p = clip.runnerAt(r, f);
-            const cv::Point2d foot = c.project(cv::Vec3d(p.x, p.y, 0)), top = c.project(cv::Vec3d(p.x, p.y, 1.8));
-            const cv::Point2d side = c.project(cv::Vec3d(p.x + 0.5, p.y, 0.9)) - c.project(cv::Vec3d(p.x, p.y, 0.9));
-            const cv::Point2d centre = (foot + top) * 0.5;
-            const cv::Point2d bc(2 * centre.x + 0.5, 2 * centre.y + 0.5);
-            cv::ellipse(frame, cv::RotatedRect(bc, cv::Size2f((float)(2 * cv::norm(side)), (float)(2 * cv::norm(top - foot))),
-                                               0.f),
-                        r % 2 ? cv::Scalar(30, 30, 200) : cv::Scalar(200, 200, 40), cv::FILLED, cv::LINE_AA);
+            const cv::Mat bottom = renderPitchFrame(clip, f + 1, texture, texture_H_world);
+            for (int r = 1; r < frame.rows; r += 2)
+                bottom.row(r).copyTo(frame.row(r));
         }
-        cv::Mat small;
-        cv::resize(frame, small, clip.size, 0, 0, cv::INTER_AREA);
-        writer.write(small);
+        writer.write(frame);
     }
     return true;
 }

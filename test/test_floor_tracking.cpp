@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <opencv2/sportpose.hpp>
 
 #include "synthetic_pitch_video.hpp"
@@ -236,6 +237,68 @@ TEST(Sportpose_FloorTracking, panningZoomingVideoMarkedOnItsFirstAndLastFrameIsT
     std::printf("tracked from the first frame alone: worst %.3f px\n", open);
     EXPECT_LT(open, 2.0);
     std::remove(video.c_str());
+}
+
+// A pan filmed by an interlaced camera: each frame weaves two fields 20 ms apart. Tracked by its top field, the
+// floor is where it was at the top field's instant; tracked woven, every edge is combed. (The fields alone have
+// half the rows, and the first frames of the ease-in pan hardly comb: a few pixels, not the progressive clip's 0.75.)
+TEST(Sportpose_FloorTracking, anInterlacedPanIsTrackedByItsTopField)
+{
+    PitchClip fields;  // one camera per field, at 50 fields a second
+    fields.frames = 80;
+    fields.fps = 50;
+    for (PitchClip::Runner& r : fields.runners)
+        r.velocity *= 0.5;
+    pitchClipCameras(fields);
+    PitchClip top = fields;  // the truth of each frame: its top field's
+    top.frames = 40;
+    top.fps = 25;
+    top.cameras.clear();
+    for (int f = 0; f < top.frames; ++f)
+        top.cameras.push_back(fields.cameras[(size_t)(2 * f)]);
+    for (PitchClip::Runner& r : top.runners)
+        r.velocity *= 2;
+    const std::string video = ::testing::TempDir() + "sportpose_pitch_interlaced.mp4";
+    ASSERT_TRUE(writePitchClip(fields, video, true)) << "no MPEG-4 writer";
+    VideoCapture capture(video);
+    Mat frame;
+    for (int f = 0; f <= 20; ++f)  // mid-pan
+        ASSERT_TRUE(capture.read(frame));
+    EXPECT_TRUE(looksInterlaced(frame));
+    Mat deinterlaced;
+    keepTopField(frame, deinterlaced);
+    EXPECT_FALSE(looksInterlaced(deinterlaced));
+
+    const Scene scene =
+        parseScene(pitchClipScene(top, {0, top.frames - 1}, video, soccerTemplate()).dump(), false, "pal.json");
+    const KeyframeCameras keyframes = solveKeyframeCameras(scene);
+    int worst_frame = -1;
+    const double by_field = worstOver(top, trackFloor(video, scene, keyframes), &worst_frame);
+    FloorTracker::Params woven_params;
+    woven_params.deinterlace = false;
+    const double woven = worstOver(top, trackFloor(video, scene, keyframes, woven_params));
+    std::printf("interlaced: worst %.3f px by the top field (frame %d), %.3f px woven\n", by_field, worst_frame, woven);
+    EXPECT_LT(by_field, 0.9 * woven);
+    std::remove(video.c_str());
+}
+
+TEST(Sportpose_FloorTracking, aProgressiveFrameIsNotTakenForFields)
+{
+    const PitchClip c = clip();
+    Matx33d texture_H_world;
+    const Mat texture = pitchTexture(12, 20, texture_H_world);
+    const Mat frame = renderPitchFrame(c, 10, texture, texture_H_world);
+    EXPECT_FALSE(looksInterlaced(frame));
+    Mat grey;
+    cvtColor(frame, grey, COLOR_BGR2GRAY);
+    EXPECT_FALSE(looksInterlaced(grey));
+    Mat top;
+    keepTopField(grey, top);
+    ASSERT_EQ(top.size(), grey.size());
+    for (int r = 0; r < grey.rows; r += 2)
+        EXPECT_EQ(norm(top.row(r), grey.row(r), NORM_INF), 0) << "row " << r;
+    EXPECT_THROW(looksInterlaced(Mat(2, 10, CV_8UC1, Scalar(0))), cv::Exception);
+    EXPECT_THROW(keepTopField(Mat(4, 4, CV_32F, Scalar(0)), top), cv::Exception);
 }
 
 TEST(Sportpose_FloorTracking, aVideoThatCannotServeIsNamed)

@@ -4,12 +4,27 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <opencv2/sportpose/interlacing.hpp>
+
 namespace sportpose_annotate {
+
+namespace {
+
+// A frame whose two fields were taken at two instants is shown by its top field, so that nothing combs.
+void deinterlace(cv::Mat& frame)
+{
+    if (frame.rows >= 3 && frame.depth() == CV_8U && (frame.channels() == 1 || frame.channels() == 3) &&
+        cv::sportpose::looksInterlaced(frame))
+        cv::sportpose::keepTopField(frame, frame);
+}
+
+}  // namespace
 
 FrameSource::FrameSource(const std::string& path) : path_(path)
 {
     if (!capture_.open(path) || !capture_.read(frame_) || frame_.empty())
         throw std::runtime_error(path + ": cannot read it as a video, an image sequence or an image");
+    deinterlace(frame_);
     current_ = 0;
     next_ = 1;
     size_ = frame_.size();
@@ -45,6 +60,7 @@ const cv::Mat& FrameSource::frame(int index, std::string* error)
     else
     {
         frame_ = f;
+        deinterlace(frame_);
         if (error)
             error->clear();
     }

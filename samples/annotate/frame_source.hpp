@@ -21,7 +21,7 @@ public:
     double fps() const { return fps_; }
     //! A pixel's width over its height as the stream says (cv::CAP_PROP_SAR_NUM / _DEN); 1 when it says nothing.
     double pixelAspect() const { return pixel_aspect_; }
-    /** The frame @p index (BGR). A frame that cannot be decoded gives a grey image and @p error says so (the
+    /** The frame @p index (BGR); one that looks interlaced (cv::sportpose::looksInterlaced) by its top field. A frame that cannot be decoded gives a grey image and @p error says so (the
     annotator shows the message and goes on: the marks do not need the pixels). */
     const cv::Mat& frame(int index, std::string* error = nullptr);
 

@@ -9,6 +9,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "opencv2/sportpose/floor_tracking.hpp"
+#include "opencv2/sportpose/interlacing.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -18,7 +19,7 @@ void FloorTracker::Params::write(FileStorage& fs) const
     fs << "max_points" << max_points << "quality_level" << quality_level << "min_distance" << min_distance
        << "window_px" << window_px << "pyramid_levels" << pyramid_levels << "max_forward_backward_px"
        << max_forward_backward_px << "ransac_threshold_px" << ransac_threshold_px << "min_inliers" << min_inliers
-       << "horizon_margin" << horizon_margin << "player_margin" << player_margin;
+       << "horizon_margin" << horizon_margin << "player_margin" << player_margin << "deinterlace" << (int)deinterlace;
 }
 
 void FloorTracker::Params::read(const FileNode& node)
@@ -37,6 +38,8 @@ void FloorTracker::Params::read(const FileNode& node)
     get("min_inliers", min_inliers);
     get("horizon_margin", horizon_margin);
     get("player_margin", player_margin);
+    if (!node["deinterlace"].empty())
+        deinterlace = (int)node["deinterlace"] != 0;
 }
 
 namespace {
@@ -123,6 +126,7 @@ public:
         std::vector<Point2f> carried;  // the last motion's inliers, in the previous frame
         std::vector<int> carried_ids;
         int next_id = 0;
+        bool fields = false;  // from the first frame that looks interlaced on
         for (int frame = 0; frame <= frames[1]; ++frame)
         {
             // Frames before the span are only demuxed and decoded, not converted.
@@ -137,6 +141,9 @@ public:
                                              video.c_str(), current.cols, current.rows, scene.image_size.width,
                                              scene.image_size.height));
             Mat g = grey(current).clone();
+            fields = fields || (params_.deinterlace && g.rows >= 3 && looksInterlaced(g));
+            if (fields)
+                keepTopField(g, g);
             if (frame > frames[0])
             {
                 const Mat mask = floorTrackingMask(scene, cameras, frame - 1, params_);

@@ -15,6 +15,7 @@
 #include "opencv2/sportpose/scene.hpp"
 #include "opencv2/sportpose/keyframe_cameras.hpp"
 #include "opencv2/sportpose/floor_tracking.hpp"
+#include "opencv2/sportpose/interlacing.hpp"
 #include "opencv2/sportpose/ball.hpp"
 #include "opencv2/sportpose/trunk_fitter.hpp"
 #include "opencv2/sportpose/pose_prior.hpp"

@@ -76,6 +76,10 @@ public:
         /** Each player's marks are masked by their bounding box grown on every side by this fraction of its
         height (>= 0): the marks are joint centres, the body and its shadow reach further. */
         CV_PROP_RW double player_margin = 0.35;
+        /** trackVideo(): from the first frame that looksInterlaced() on, the frames are tracked by their top field
+        (keepTopField()): the woven fields of a moving picture comb every edge, and legacy TV footage is
+        interlaced. */
+        CV_PROP_RW bool deinterlace = true;
 
         //! Writes the options as a FileStorage map.
         void write(FileStorage& fs) const;
