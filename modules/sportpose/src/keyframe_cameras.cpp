@@ -239,7 +239,8 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
             break;
         out.failed_frames.push_back(frames[worst]);
         out.failures.push_back(format("floor key-frame %d: contradicts the clip's fixed camera centre (%.1f px under "
-                                      "camera.model \"%s\", %.1f px alone): the camera moved, or a mark is wrong",
+                                      "camera.model \"%s\", %.1f px alone): the camera moved (camera.model "
+                                      "\"free\"), or a mark is wrong",
                                       frames[worst], calibrations[worst].rms_px,
                                       scene.camera_model == CAMERA_MODEL_PTZ ? "ptz" : "static", alone_rms[worst]));
         views.erase(views.begin() + worst);
