@@ -14,6 +14,7 @@
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/body_model.hpp>
+#include <opencv2/sportpose/interlacing.hpp>
 #include <opencv2/sportpose/keypoint_propagation.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 #include <opencv2/videoio.hpp>
@@ -207,6 +208,8 @@ std::map<int, cv::Mat> readFrames(const std::string& path, const std::vector<Job
                 cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
             else
                 grey = frame.clone();
+            if (grey.depth() == CV_8U && grey.rows >= 3 && cv::sportpose::looksInterlaced(grey))
+                cv::sportpose::keepTopField(grey, grey);  // as the annotator shows it and the floor tracker follows it
             frames[f] = grey;
         }
     }
