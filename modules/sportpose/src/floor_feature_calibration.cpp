@@ -265,6 +265,13 @@ std::vector<double> parameterStd(const Mat& J, const std::vector<int>& columns, 
     return out;
 }
 
+// The element at size / 2 of @p v sorted (the median of an odd count, the upper one of an even count).
+double upperMedian(std::vector<double> v)
+{
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
 double rms(const std::vector<double>& r, int marks)
 {
     double s = 0;
@@ -295,16 +302,17 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
         signs.push_back(s.floor_y_sign);
         log_focals.push_back(std::log(s.camera.fx));
     }
-    std::sort(log_focals.begin(), log_focals.end());
-    const double focal_unit = fixed ? params.focal : std::exp(log_focals[log_focals.size() / 2]);
+    const double focal_unit = fixed ? params.focal : std::exp(upperMedian(log_focals));
     const double pp_sigma_px = params.principal_point_sigma * params.image_size.width;
     const Ptr<FeatureViewsCallback> cb = makePtr<FeatureViewsCallback>(views, signs, pp, model, focal_mode, focal_unit,
                                                                        pp_sigma_px, params.point_noise_px);
 
-    // The start: each view's own camera; a shared block takes the views' median (rotations: the first view's).
+    // The start: each view's own camera; a shared block (centre, principal point) takes the views' median
+    // (rotations: the first view's).
     Mat param(cb->paramCount(), 1, CV_64F, Scalar(0));
     double* p = param.ptr<double>();
     std::vector<std::vector<double>> centres(3);
+    std::vector<double> pp_x, pp_y;
     for (int v = n - 1; v >= 0; --v)
     {
         ViewCamera c = viewCamera(starts[v].camera);
@@ -313,23 +321,13 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
         cb->store(c, v, p);
         for (int k = 0; k < 3; ++k)
             centres[k].push_back(c.centre[k]);
+        pp_x.push_back(starts[v].camera.cx);
+        pp_y.push_back(starts[v].camera.cy);
     }
     if (model != CAMERA_MODEL_FREE)
         for (int k = 0; k < 3; ++k)
-        {
-            std::nth_element(centres[k].begin(), centres[k].begin() + n / 2, centres[k].end());
-            p[cb->centreIndex(0) + k] = centres[k][n / 2];
-        }
-    // The principal point: the views' own, median.
-    std::vector<double> pp_x, pp_y;
-    for (const FloorCalibration& s : starts)
-    {
-        pp_x.push_back(s.camera.cx);
-        pp_y.push_back(s.camera.cy);
-    }
-    std::nth_element(pp_x.begin(), pp_x.begin() + n / 2, pp_x.end());
-    std::nth_element(pp_y.begin(), pp_y.begin() + n / 2, pp_y.end());
-    cb->storePrincipalPoint(Point2d(pp_x[n / 2], pp_y[n / 2]), p);
+            p[cb->centreIndex(0) + k] = upperMedian(centres[k]);
+    cb->storePrincipalPoint(Point2d(upperMedian(pp_x), upperMedian(pp_y)), p);
 
     const int it = LMSolver::create(cb, params.max_iterations, kFloorStepTolerance)->run(param);
     if (!checkRange(param))
