@@ -119,6 +119,43 @@ TEST(Sportpose_RefinementTerms, reprojectionJacobianMatchesFiniteDifferences)
     }
 }
 
+// Marks 3 px off against a noise of 2 px and a threshold of 1: most points lie beyond it, on the linear part.
+TEST(Sportpose_RefinementTerms, reprojectionUnderHuberJacobianMatchesFiniteDifferences)
+{
+    std::mt19937 rng(2);
+    for (int t = 0; t < kTrials; ++t)
+    {
+        const TermSetup s = makeSetup(rng);
+        const KeyframeView view(s.marks, s.camera);
+        EXPECT_EQ(expectJacobianMatches(s, *makeReprojectionTerm(view, 2.0, 1.0)), 2 * FEATURE_COUNT);
+    }
+}
+
+// Each point's two rows square to Huber's loss of its plain error: s up to the threshold's square, linear in the
+// error's length beyond.
+TEST(Sportpose_RefinementTerms, reprojectionUnderHuberCostsHubersLoss)
+{
+    std::mt19937 rng(3);
+    const TermSetup s = makeSetup(rng);
+    const KeyframeView view(s.marks, s.camera);
+    const double h = 1.0;
+    Eigen::VectorXd plain, robust;
+    evaluateTerm(s, *makeReprojectionTerm(view, 2.0), s.x, s.p, plain);
+    evaluateTerm(s, *makeReprojectionTerm(view, 2.0, h), s.x, s.p, robust);
+    int beyond = 0;
+    for (int i = 0; i < plain.size(); i += 2)
+    {
+        const double sq = plain.segment<2>(i).squaredNorm();
+        const double loss = sq <= h * h ? sq : 2 * h * std::sqrt(sq) - h * h;
+        beyond += sq > h * h;
+        EXPECT_NEAR(robust.segment<2>(i).squaredNorm(), loss, 1e-9 * std::max(1.0, loss)) << "point " << i / 2;
+        // The direction of the error is kept.
+        EXPECT_NEAR(robust.segment<2>(i).normalized().dot(plain.segment<2>(i).normalized()), 1.0, 1e-12);
+    }
+    EXPECT_GT(beyond, 0);
+    EXPECT_LT(beyond, plain.size() / 2);
+}
+
 TEST(Sportpose_RefinementTerms, depthHintJacobianMatchesFiniteDifferences)
 {
     std::mt19937 rng(2);

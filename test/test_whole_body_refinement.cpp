@@ -256,3 +256,37 @@ TEST(Sportpose_WholeBodyRefinement, proposedMarksWeighLessByTheirNoise)
     EXPECT_NEAR(cost[0], 0.5 * FEATURE_COUNT / 4.0, 1e-3);
     EXPECT_NEAR(cost[1], 0.5 * FEATURE_COUNT / 16.0, 1e-3);
 }
+
+TEST(Sportpose_WholeBodyRefinement, proposedMarksCostHubersLossBeyondItsThreshold)
+{
+    // One mark 40 px off an exact pose. A user's mark under squares costs 0.5 (40 / 2)^2; a proposed key-frame's,
+    // read with twice the noise and under Huber's loss of threshold 3 (its units), costs 0.5 (2 * 3 * 10 - 3^2): a
+    // detector's wrong point pulls with a bounded force.
+    std::mt19937 rng(62);
+    const BodyDimensions body(1.8);
+    const JointLimits limits;
+    const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 0.1);
+    const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+    ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.0, 1e9, -1, rng);
+    marks.keypoints[FEATURE_L_WRIST].y += 40.0;
+    cv::sportpose::detail::WholeBodyOptions o;
+    o.fit_body = false;
+    o.max_iterations = 0;
+    o.start_on_contacts = false;
+    o.point_sigma_px = 2.0;
+    o.proposed_sigma_scale = 2.0;
+    o.proposed_reprojection_huber = 3.0;
+    double cost[2];
+    for (int proposed = 0; proposed < 2; ++proposed)
+    {
+        marks.proposed = proposed != 0;
+        std::vector<cv::sportpose::detail::WholeBodyKeyframe> kfs(1);
+        kfs[0].marks = &marks;
+        kfs[0].camera = camera;
+        kfs[0].pose = pose;
+        BodyDimensions b = body;
+        cost[proposed] = cv::sportpose::detail::refineWholeBody(kfs, b, limits, o).initial_cost;
+    }
+    EXPECT_NEAR(cost[0], 0.5 * 20 * 20, 1e-3);
+    EXPECT_NEAR(cost[1], 0.5 * (2 * 3 * 10 - 9), 1e-3);
+}

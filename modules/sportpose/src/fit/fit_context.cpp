@@ -48,6 +48,8 @@ WholeBodyOptions FitContext::refinementOptions(const StaturePrior& prior, bool f
     o.fit_body = fit_body;
     o.point_sigma_px = params.point_sigma_px;
     o.proposed_sigma_scale = tuning.proposed_sigma_scale;
+    o.reprojection_huber = tuning.reprojection_huber;
+    o.proposed_reprojection_huber = tuning.proposed_reprojection_huber;
     o.proportion_sigma = tuning.proportion_sigma;
     o.trunk_proportion_sigma = prior.trunk_sigma;
     o.width_proportion_sigma = tuning.width_sigma;

@@ -19,6 +19,8 @@ void visit(T& t, F f)
     f("given_stature_trunk_sigma", t.given_stature_trunk_sigma);
     f("width_sigma", t.width_sigma);
     f("proposed_sigma_scale", t.proposed_sigma_scale);
+    f("reprojection_huber", t.reprojection_huber);
+    f("proposed_reprojection_huber", t.proposed_reprojection_huber);
     f("hint_margin", t.hint_margin);
     f("same_depth_tolerance", t.same_depth_tolerance);
     f("hip_rotation_sigma_deg", t.hip_rotation_sigma_deg);
@@ -74,6 +76,8 @@ void FitTuning::check() const
     positive(given_stature_trunk_sigma, "given_stature_trunk_sigma");
     positive(width_sigma, "width_sigma");
     within(proposed_sigma_scale, 1, 100, "proposed_sigma_scale");
+    within(reprojection_huber, 0, 100, "reprojection_huber");
+    within(proposed_reprojection_huber, 0, 100, "proposed_reprojection_huber");
     within(hint_margin, 0, 1, "hint_margin");
     within(same_depth_tolerance, 0, 1, "same_depth_tolerance");
     within(hip_rotation_sigma_deg, 0, 89.9, "hip_rotation_sigma_deg");

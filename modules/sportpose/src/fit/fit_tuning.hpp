@@ -26,6 +26,11 @@ struct FitTuning
     // The marks' readings in the refinement.
     //! a proposed key-frame's marks (carried by a tracker, imported from a detector) are this many times noisier
     double proposed_sigma_scale = 2.0;
+    //! noise units beyond which a user's mark costs linearly (Huber's loss), [0, 100], 0 squares alone: a user's
+    //! marks are read as Gaussian (the annotator shows each residual, so a wrong click is seen and mended)
+    double reprojection_huber = 0.0;
+    //! the same for a proposed key-frame's marks: a detector's or a tracker's outliers must not drag the pose
+    double proposed_reprojection_huber = 3.0;
     double hint_margin = 0.02;           //!< m along the line of sight a hinted joint lies on its side, at least
     double same_depth_tolerance = 0.03;  //!< m a joint marked at its parent's depth may lie off it, at most
 

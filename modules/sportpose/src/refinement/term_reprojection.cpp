@@ -1,5 +1,5 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
-// The reprojection of every marked key-point, in units of the point noise.
+// The reprojection of every marked key-point, in units of the point noise, under a Huber loss per point.
 #include "precomp.hpp"
 #include "refinement/terms.hpp"
 
@@ -15,7 +15,8 @@ const double kBehindCamera = 1e3;
 class ReprojectionTerm CV_FINAL : public KeyframeTerm
 {
 public:
-    ReprojectionTerm(const KeyframeView& view, double sigma_px) : view_(view), inv_sigma_(1.0 / sigma_px)
+    ReprojectionTerm(const KeyframeView& view, double sigma_px, double huber)
+        : view_(view), inv_sigma_(1.0 / sigma_px), huber_(huber)
     {
         for (int f = 0; f < FEATURE_COUNT; ++f)
             if (view.marks.marked[f])
@@ -52,22 +53,46 @@ public:
                 if (out.Jb.cols() > 0)
                     out.Jb.middleRows<2>(row).noalias() = dw * p.Jb;
             }
+            robustify(out, row, e.derivatives);
             row += 2;
         }
     }
 
 private:
+    // The point's two rows r (squared length s) become phi(s) r with phi^2 s = rho(s), Huber's loss of threshold
+    // h: rho(s) = s up to h^2, 2 h sqrt(s) - h^2 beyond. Their derivative is (phi I + 2 phi' r r^T) times the plain
+    // rows', so that Gauss-Newton sees the loss it is minimising.
+    void robustify(TermRows& out, int row, bool derivatives) const
+    {
+        Eigen::Map<Eigen::Vector2d> r(out.r + row);
+        const double s = r.squaredNorm();
+        if (!(huber_ > 0) || s <= huber_ * huber_)
+            return;
+        const double root = std::sqrt(s);
+        const double phi = std::sqrt((2 * huber_ * root - huber_ * huber_) / s);
+        const double dphi = (huber_ * huber_ / (s * s) - huber_ / (s * root)) / (2 * phi);
+        if (derivatives)
+        {
+            const Eigen::Matrix2d M = phi * Eigen::Matrix2d::Identity() + 2 * dphi * r * r.transpose();
+            out.J.middleRows<2>(row) = M * out.J.middleRows<2>(row);
+            if (out.Jb.cols() > 0)
+                out.Jb.middleRows<2>(row) = M * out.Jb.middleRows<2>(row);
+        }
+        r *= phi;
+    }
+
     const KeyframeView& view_;
     double inv_sigma_;
+    double huber_;
     std::vector<int> features_;
 };
 
 }  // namespace
 
-std::unique_ptr<KeyframeTerm> makeReprojectionTerm(const KeyframeView& view, double sigma_px)
+std::unique_ptr<KeyframeTerm> makeReprojectionTerm(const KeyframeView& view, double sigma_px, double huber)
 {
-    CV_Assert(sigma_px > 0);
-    return std::unique_ptr<KeyframeTerm>(new ReprojectionTerm(view, sigma_px));
+    CV_Assert(sigma_px > 0 && huber >= 0);
+    return std::unique_ptr<KeyframeTerm>(new ReprojectionTerm(view, sigma_px, huber));
 }
 
 }  // namespace detail

@@ -12,9 +12,10 @@ namespace cv {
 namespace sportpose {
 namespace detail {
 
-/** Every marked key-point's reprojection error, x and y, in units of the point noise @p sigma_px; a point behind
-the camera costs a large constant. */
-std::unique_ptr<KeyframeTerm> makeReprojectionTerm(const KeyframeView& view, double sigma_px);
+/** Every marked key-point's reprojection error, x and y, in units of the point noise @p sigma_px, under Huber's
+loss: a point more than @p huber of those units off costs linearly beyond (0: squares alone); a point behind the
+camera costs a large constant. */
+std::unique_ptr<KeyframeTerm> makeReprojectionTerm(const KeyframeView& view, double sigma_px, double huber = 0);
 
 /** Each depth hint as a one-sided bound: the joint at least @p margin metres on its side of its parent, both
 depths read along the joint's own line of sight (+1: nearer). */

@@ -53,7 +53,9 @@ WholeBodyProblem::WholeBodyProblem(const std::vector<WholeBodyKeyframe>& kfs, co
         k->base = toPoseQ(kf.pose);
         const KeyframeView& v = k->view;
         k->terms.push_back(
-            makeReprojectionTerm(v, o.point_sigma_px * (kf.marks->proposed ? o.proposed_sigma_scale : 1.0)));
+            kf.marks->proposed
+                ? makeReprojectionTerm(v, o.point_sigma_px * o.proposed_sigma_scale, o.proposed_reprojection_huber)
+                : makeReprojectionTerm(v, o.point_sigma_px, o.reprojection_huber));
         k->terms.push_back(makeDepthHintTerm(v, o.hint_margin));
         k->terms.push_back(makeSameDepthTerm(v, o.same_depth_tolerance));
         k->terms.push_back(makeContactTerm(v));

@@ -38,6 +38,10 @@ struct WholeBodyOptions
     double point_sigma_px = 2.0;     //!< key-point noise
     //! the noise of a proposed key-frame's marks (ScenePlayerKeyframe::proposed) as a multiple of point_sigma_px
     double proposed_sigma_scale = 2.0;
+    /** Huber's threshold of a mark's reprojection error, in units of its noise: beyond it the mark pulls with a
+    constant force rather than one growing with the error (0: squares alone) */
+    double reprojection_huber = 0;
+    double proposed_reprojection_huber = 0;  //!< the same for a proposed key-frame's marks
     double proportion_sigma = 0.08;  //!< relative spread of a limb segment around its share of the stature
     double trunk_proportion_sigma = 0.08;  //!< the same for the trunk's segments (BodyParameters::proportionSigmas)
     double width_proportion_sigma = 0.20;  //!< the same for the pelvis's and the shoulders' widths
