@@ -5,6 +5,8 @@
 
 #ifdef SPORTPOSE_HAVE_CLI
 
+#include <cmath>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -129,6 +131,47 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_with_the_stature_given)
     EXPECT_NEAR(j["stature_m"].get<double>(), given, 0.03 * given);
 }
 
+// --outliers moves the chosen marks by exactly their distance and leaves the others' noise as it was; --proposed
+// flags every key-frame as a tool's proposal.
+TEST(Sportpose_CliEvalMocap, wrong_clicks_and_proposals_are_marked_as_asked)
+{
+    const std::string dir = tempDir("eval_mocap_outliers");
+    auto marks = [&](const std::vector<std::string>& extra, const std::string& name) {
+        std::vector<std::string> args = {"eval-mocap", kClip, "--frames", "0", "8", "--keyframe-step", "4", "--noise",
+                                         "1", "--seed", "3", "--write-scene", dir + "/" + name, "--json"};
+        args.insert(args.end(), extra.begin(), extra.end());
+        const CliRun r = runCli(args);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        std::ifstream in(dir + "/" + name);
+        return json::parse(in)["players"][0]["keyframes"];
+    };
+    const json plain = marks({}, "plain.json");
+    const json wrong = marks({"--outliers", "0.5", "30", "--proposed"}, "wrong.json");
+    ASSERT_EQ(plain.size(), 3u);
+    ASSERT_EQ(wrong.size(), plain.size());
+    int moved = 0, kept = 0;
+    for (size_t k = 0; k < plain.size(); ++k)
+    {
+        EXPECT_FALSE(plain[k].contains("proposed"));
+        EXPECT_TRUE(wrong[k].value("proposed", false));
+        for (auto it = plain[k]["keypoints"].begin(); it != plain[k]["keypoints"].end(); ++it)
+        {
+            const json& a = it.value();
+            const json& b = wrong[k]["keypoints"][it.key()];
+            const double d = std::hypot(b[0].get<double>() - a[0].get<double>(), b[1].get<double>() - a[1].get<double>());
+            if (d < 1e-9)
+                ++kept;
+            else
+            {
+                EXPECT_NEAR(d, 30.0, 1e-3) << it.key();
+                ++moved;
+            }
+        }
+    }
+    EXPECT_GT(moved, 0);
+    EXPECT_GT(kept, 0);
+}
+
 TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
 {
     const std::string dir = tempDir("eval_mocap_bad");
@@ -158,6 +201,9 @@ TEST(Sportpose_CliEvalMocap, bad_input_exits_2_with_one_error_line)
         {{"eval-mocap", kClip, "--trunk-motion-prior", "nan"}, "NaN trunk motion prior"},
         {{"eval-mocap", kClip, "--guess-passes", "2.5"}, "fractional guess passes"},
         {{"eval-mocap", kClip, "--guess-passes", "1", "--no-inferred-contacts"}, "guess passes, nothing to guess"},
+        {{"eval-mocap", kClip, "--outliers", "1.5", "30"}, "a share of wrong clicks above 1"},
+        {{"eval-mocap", kClip, "--outliers", "0.1", "-30"}, "wrong clicks a negative distance off"},
+        {{"eval-mocap", kClip, "--outliers", "0.1"}, "wrong clicks without their distance"},
     };
     for (const Case& c : cases)
         expectOneErrorLine(runCli(c.args), 2, c.what);

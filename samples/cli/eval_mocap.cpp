@@ -51,6 +51,11 @@ const char* kUsage =
     "  --image-size W H      pixels (default 1920 1080)\n"
     "  --noise PX            key-point noise, sigma per coordinate, pixels (default 0)\n"
     "  --corner-noise PX     floor-corner noise, sigma per coordinate, pixels (default 1)\n"
+    "  --outliers P D        a share P of the key-point marks clicked wrongly, D pixels off their joint in a\n"
+    "                        random direction (drawn from a stream of their own: the other marks are the same;\n"
+    "                        default none)\n"
+    "  --proposed            the key-point marks flagged \"proposed\" (as a detector's or a tracker's, which the\n"
+    "                        solver reads as noisier, and under a robust loss)\n"
     "  --keyframe-step N     a key-frame every N frames (default 5)\n"
     "  --floor-step N        the floor marked every N frames instead (the clip is then cut after a whole step\n"
     "                        of both)\n"
@@ -175,6 +180,16 @@ Options parse(Args& args)
                 throw CliError(a + ": must be >= 0");
             (a == "--noise" ? s.noise_px : s.corner_noise_px) = v;
         }
+        else if (a == "--proposed")
+            s.proposed = true;
+        else if (a == "--outliers")
+        {
+            const std::vector<double> v = args.numbers(a, 2);
+            if (!(v[0] >= 0 && v[0] <= 1) || !(v[1] >= 0))
+                throw CliError(a + ": the share must be in [0, 1] and the distance >= 0");
+            s.outlier_share = v[0];
+            s.outlier_px = v[1];
+        }
         else if (a == "--keyframe-step")
             s.keyframe_step = integer(args.numbers(a, 1)[0], a, 1);
         else if (a == "--floor-step")
@@ -246,7 +261,10 @@ void printSummary(const Options& o, const MocapScene& ms, const nlohmann::json& 
               << s.image_size.height << "), player " << s.player_height_px << " px tall (stature "
               << std::setprecision(2) << ms.stature << " m), floor rectangle " << ms.rectangle.width << " x "
               << ms.rectangle.height << " m\n";
-    std::cout << "marks        noise " << s.noise_px << " px, corners " << s.corner_noise_px << " px, "
+    std::cout << "marks        noise " << s.noise_px << " px, corners " << s.corner_noise_px << " px, ";
+    if (s.outlier_share > 0)
+        std::cout << 100 * s.outlier_share << " % of the key-points " << s.outlier_px << " px off, ";
+    std::cout
               << (s.hints ? "depth hints and contacts" : "automatic (no hints, no contacts)") << ", seed "
               << s.seed << "\n";
     std::cout << "root-rel.    MPJPE " << num("rr_mpjpe_mm") << " mm all frames, " << num("keyframe_rr_mpjpe_mm")
@@ -313,6 +331,9 @@ int runEvalMocap(Args& args)
                   {"image_size", {s.image_size.width, s.image_size.height}},
                   {"noise_px", s.noise_px},
                   {"corner_noise_px", s.corner_noise_px},
+                  {"outlier_share", s.outlier_share},
+                  {"outlier_px", s.outlier_px},
+                  {"proposed", s.proposed},
                   {"keyframe_step", s.keyframe_step},
                   {"hints", s.hints},
                   {"same_depth", s.hints && s.same_depth},

@@ -270,6 +270,7 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
     // runs that differ only in the camera mark the player with the same noise (a paired comparison); otherwise the
     // floor's and the key-points' noise interleave as they always have.
     RNG own_floor_rng((uint64)o.seed * 7919 + 17);
+    RNG outlier_rng((uint64)o.seed * 104729 + 31);  // wrong clicks: the other marks' noise stays as it is
     RNG& floor_rng = o.floor_step > 0 || moving ? own_floor_rng : rng;
     const int floor_step = o.floor_step > 0 ? o.floor_step : o.keyframe_step;
     json floor_kf = json::array(), player_kf = json::array();
@@ -341,7 +342,13 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
         for (int i = 0; i < FEATURE_COUNT; ++i)
         {
             const Point2d u = cam.project(X[i]);
-            kp[posingFeatureName(i)] = jpoint(Point2d(u.x + rng.gaussian(o.noise_px), u.y + rng.gaussian(o.noise_px)));
+            Point2d m(u.x + rng.gaussian(o.noise_px), u.y + rng.gaussian(o.noise_px));
+            if (o.outlier_share > 0 && outlier_rng.uniform(0.0, 1.0) < o.outlier_share)
+            {
+                const double a = outlier_rng.uniform(0.0, 2 * CV_PI);
+                m += o.outlier_px * Point2d(std::cos(a), std::sin(a));
+            }
+            kp[posingFeatureName(i)] = jpoint(m);
         }
         if (o.hints)
         {
@@ -364,6 +371,8 @@ MocapScene synthesizeMocapScene(const EvalMocapSetup& o)
                     contacts.push_back(posingFeatureName(i));
         }
         json k = {{"frame", f}, {"keypoints", kp}};
+        if (o.proposed)
+            k["proposed"] = true;
         if (o.hints)
         {
             k["depth_hints"] = hints;
