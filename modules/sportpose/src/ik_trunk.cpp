@@ -7,6 +7,7 @@
 #include <Eigen/Cholesky>
 
 #include <algorithm>
+#include <array>
 #include <utility>
 
 namespace cv {
@@ -85,12 +86,19 @@ Eigen::Vector2d limitUse(const JointLimit& l, const Quat& q)
     return Eigen::Vector2d(std::hypot(c[0] / a1, c[1] / a2), t);
 }
 
-Eigen::Vector2d limitRows(const JointLimit& l, const Quat& q, bool with_twist, double start)
+Eigen::Vector2d limitRowsOfUse(const Eigen::Vector2d& u, bool with_twist, double start)
 {
-    const Eigen::Vector2d u = limitUse(l, q);
     const double e0 = std::max(0.0, u[0] - start), e1 = with_twist ? std::max(0.0, u[1] - start) : 0.0;
     return kLimitWeight * Eigen::Vector2d(e0 * e0, e1 * e1);
 }
+
+Eigen::Vector2d limitRows(const JointLimit& l, const Quat& q, bool with_twist, double start)
+{
+    return limitRowsOfUse(limitUse(l, q), with_twist, start);
+}
+
+// Each trunk joint's limitUse(), in kTrunkJoints order.
+using Uses = std::array<Eigen::Vector2d, kTrunkCount>;
 
 // The world-frame rotation delta of joint j as a new local rotation: parent_R_j' = exp(R_p^T d) parent_R_j.
 Quat rotatedLocal(const Kin& kin, const PoseQ& pose, int j, const Vec3& world_delta)
@@ -142,15 +150,20 @@ struct TrunkProblem
         return c;
     }
 
-    double residual(const PoseQ& pose, const Kin& kin, Residual& r) const
+    // The residuals at (pose, kin); @p uses receives each trunk joint's limitUse() (the pelvis's zero), which the
+    // damping reads too.
+    double residual(const PoseQ& pose, const Kin& kin, Residual& r, Uses& uses) const
     {
         r.resize(size());
         for (size_t i = 0; i < rows.size(); ++i)
             r.segment<3>(3 * (int)i) = featurePosition(model.table, kin, rows[i]) - targets.p[rows[i]];
         int row = featureRows();
+        uses[0].setZero();
         for (int v = 1; v < kTrunkCount; ++v, row += 2)
-            r.segment<2>(row) =
-                limitRows(model.limits[kTrunkJoints[v]], pose.q[kTrunkJoints[v]], true, limitStart());
+        {
+            uses[v] = limitUse(model.limits[kTrunkJoints[v]], pose.q[kTrunkJoints[v]]);
+            r.segment<2>(row) = limitRowsOfUse(uses[v], true, limitStart());
+        }
         for (const ImpliedLimb& l : limbs)
         {
             r.segment<2>(row) =
@@ -226,9 +239,10 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
 {
     const BodyTable& table = problem.model.table;
     Residual r, candidate_r;
+    Uses uses, candidate_uses;
     Step damping;
     Jacobian J;
-    double cost = problem.residual(pose, kin, r);
+    double cost = problem.residual(pose, kin, r, uses);
     const double tol2 = problem.model.params.trunk_tolerance * problem.model.params.trunk_tolerance;
     double mu = 1e-3;
     PoseQ candidate;
@@ -239,11 +253,8 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
         // With small damping the step tends to the damping-weighted least-norm step: joints that have used up
         // their range move least (joint-limit avoidance).
         for (int v = 0; v < kTrunkCount; ++v)
-        {
-            const int j = kTrunkJoints[v];
-            const Eigen::Vector2d u = v == 0 ? Eigen::Vector2d::Zero() : limitUse(problem.model.limits[j], pose.q[j]);
-            damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] * (1.0 + kAvoidance * std::pow(u.maxCoeff(), 8)));
-        }
+            damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] *
+                                                  (1.0 + kAvoidance * std::pow(uses[v].maxCoeff(), 8)));
         // At most 35 x 21: a coefficient-wise product beats the blocked one for matrices this small. Only the
         // lower triangle is computed (the fit's most expensive line): the mirror gives the same numbers, since each
         // coefficient is the same dot product.
@@ -270,7 +281,7 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
             candidate = pose;
             problem.apply(delta, kin, candidate);
             trunkForward(table, candidate, candidate_kin);
-            const double c = problem.residual(candidate, candidate_kin, candidate_r);
+            const double c = problem.residual(candidate, candidate_kin, candidate_r, candidate_uses);
             if (c < cost)
             {
                 accepted = true;
@@ -280,6 +291,7 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
                 pose = candidate;
                 kin = candidate_kin;
                 r = candidate_r;
+                uses = candidate_uses;
                 cost = c;
                 mu = std::max(mu * 0.2, 1e-12);
                 if (stalled)
