@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <functional>
 
 #include <opencv2/sportpose/player_fitter.hpp>
 
@@ -224,25 +226,24 @@ TEST(Sportpose_PlayerFitter, looseWidthsLetANarrowBodyFaceTheWayItFaces)
     EXPECT_LT(median(loose_mm), 1.15 * median(held_mm));
 }
 
-TEST(Sportpose_WholeBodyRefinement, proposedMarksWeighLessByTheirNoise)
+namespace {
+
+// The refinement's starting cost (no iteration) of one key-frame at its exact pose, its marks moved by @p move,
+// as a user's marks ([0]) and as a proposed key-frame's ([1]), under options @p o.
+std::array<double, 2> startingCosts(unsigned seed, const std::function<void(ScenePlayerKeyframe&)>& move,
+                                    cv::sportpose::detail::WholeBodyOptions o)
 {
-    // A key-frame's marks a tool proposed (ScenePlayerKeyframe::proposed) are read with a larger noise: every mark 1 px
-    // off the exact pose costs 0.5 (1 / sigma)^2 per mark as the user's, a quarter of it with twice the noise.
-    std::mt19937 rng(61);
+    std::mt19937 rng(seed);
     const BodyDimensions body(1.8);
     const JointLimits limits;
     const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 0.1);
     const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
     ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.0, 1e9, -1, rng);
-    for (Point2d& p : marks.keypoints)
-        p.x += 1.0;
-    cv::sportpose::detail::WholeBodyOptions o;
+    move(marks);
     o.fit_body = false;
     o.max_iterations = 0;
     o.start_on_contacts = false;
-    o.point_sigma_px = 2.0;
-    o.proposed_sigma_scale = 2.0;
-    double cost[2];
+    std::array<double, 2> cost;
     for (int proposed = 0; proposed < 2; ++proposed)
     {
         marks.proposed = proposed != 0;
@@ -253,6 +254,22 @@ TEST(Sportpose_WholeBodyRefinement, proposedMarksWeighLessByTheirNoise)
         BodyDimensions b = body;
         cost[proposed] = cv::sportpose::detail::refineWholeBody(kfs, b, limits, o).initial_cost;
     }
+    return cost;
+}
+
+}  // namespace
+
+TEST(Sportpose_WholeBodyRefinement, proposedMarksWeighLessByTheirNoise)
+{
+    // A key-frame's marks a tool proposed (ScenePlayerKeyframe::proposed) are read with a larger noise: every mark 1 px
+    // off the exact pose costs 0.5 (1 / sigma)^2 per mark as the user's, a quarter of it with twice the noise.
+    cv::sportpose::detail::WholeBodyOptions o;
+    o.point_sigma_px = 2.0;
+    o.proposed_sigma_scale = 2.0;
+    const std::array<double, 2> cost = startingCosts(61, [](ScenePlayerKeyframe& marks) {
+        for (Point2d& p : marks.keypoints)
+            p.x += 1.0;
+    }, o);
     EXPECT_NEAR(cost[0], 0.5 * FEATURE_COUNT / 4.0, 1e-3);
     EXPECT_NEAR(cost[1], 0.5 * FEATURE_COUNT / 16.0, 1e-3);
 }
@@ -262,31 +279,12 @@ TEST(Sportpose_WholeBodyRefinement, proposedMarksCostHubersLossBeyondItsThreshol
     // One mark 40 px off an exact pose. A user's mark under squares costs 0.5 (40 / 2)^2; a proposed key-frame's,
     // read with twice the noise and under Huber's loss of threshold 3 (its units), costs 0.5 (2 * 3 * 10 - 3^2): a
     // detector's wrong point pulls with a bounded force.
-    std::mt19937 rng(62);
-    const BodyDimensions body(1.8);
-    const JointLimits limits;
-    const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 0.1);
-    const PinholeCamera camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
-    ScenePlayerKeyframe marks = markPlayer(body, pose, camera, 0, 0.0, 1e9, -1, rng);
-    marks.keypoints[FEATURE_L_WRIST].y += 40.0;
     cv::sportpose::detail::WholeBodyOptions o;
-    o.fit_body = false;
-    o.max_iterations = 0;
-    o.start_on_contacts = false;
     o.point_sigma_px = 2.0;
     o.proposed_sigma_scale = 2.0;
     o.proposed_reprojection_huber = 3.0;
-    double cost[2];
-    for (int proposed = 0; proposed < 2; ++proposed)
-    {
-        marks.proposed = proposed != 0;
-        std::vector<cv::sportpose::detail::WholeBodyKeyframe> kfs(1);
-        kfs[0].marks = &marks;
-        kfs[0].camera = camera;
-        kfs[0].pose = pose;
-        BodyDimensions b = body;
-        cost[proposed] = cv::sportpose::detail::refineWholeBody(kfs, b, limits, o).initial_cost;
-    }
+    const std::array<double, 2> cost =
+        startingCosts(62, [](ScenePlayerKeyframe& marks) { marks.keypoints[FEATURE_L_WRIST].y += 40.0; }, o);
     EXPECT_NEAR(cost[0], 0.5 * 20 * 20, 1e-3);
     EXPECT_NEAR(cost[1], 0.5 * (2 * 3 * 10 - 9), 1e-3);
 }
