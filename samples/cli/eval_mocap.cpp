@@ -264,9 +264,10 @@ void printSummary(const Options& o, const MocapScene& ms, const nlohmann::json& 
     std::cout << "marks        noise " << s.noise_px << " px, corners " << s.corner_noise_px << " px, ";
     if (s.outlier_share > 0)
         std::cout << 100 * s.outlier_share << " % of the key-points " << s.outlier_px << " px off, ";
-    std::cout
-              << (s.hints ? "depth hints and contacts" : "automatic (no hints, no contacts)") << ", seed "
-              << s.seed << "\n";
+    if (s.proposed)
+        std::cout << "proposed, ";
+    std::cout << (s.hints ? "depth hints and contacts" : "automatic (no hints, no contacts)") << ", seed " << s.seed
+              << "\n";
     std::cout << "root-rel.    MPJPE " << num("rr_mpjpe_mm") << " mm all frames, " << num("keyframe_rr_mpjpe_mm")
               << " mm key-frames, " << num("inbetween_rr_mpjpe_mm") << " mm in between\n";
     std::cout << "PA-MPJPE     " << num("pa_mpjpe_mm") << " mm all frames, " << num("keyframe_pa_mpjpe_mm")

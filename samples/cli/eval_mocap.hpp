@@ -28,8 +28,8 @@ struct EvalMocapSetup
     double noise_px = 0;              //!< Gaussian sigma of the key-point marks, pixels per coordinate
     double corner_noise_px = 1;       //!< Gaussian sigma of the floor-corner marks
     double outlier_share = 0;         //!< share of the key-point marks clicked wrongly, [0, 1]
-    bool proposed = false;            //!< the key-points as a tool's proposals (the scene's "proposed"), not a user's
     double outlier_px = 30;           //!< how far a wrong click lies from its joint, pixels, in a random direction
+    bool proposed = false;            //!< the key-points as a tool's proposals (the scene's "proposed"), not a user's
     int keyframe_step = 5;            //!< a player (and floor) key-frame every N frames
     int floor_step = 0;               //!< a floor key-frame every N frames; 0: every key-frame
     bool follow = false;              //!< the camera turns on its head to keep the player in the middle
