@@ -3,8 +3,8 @@
 //     textured figures walking (or jogging) on a panning floor (test/synthetic_video.hpp): every joint carried
 //     N frames (default 5) from the first frame of each clip, against the truth there;
 //   sportpose_eval_propagation --write-clip DIR [--seed S]
-//     a walking clip of 26 frames as DIR/frame_%04d.png and DIR/scene.json marking both figures' true joints on
-//     every fifth frame (for `sportpose_annotate --measure-clicks`);
+//     a walking clip of 26 frames as DIR/frame_%04d.png and DIR/scene.json marking both figures' true joints and
+//     the floor rectangle (moving with the pan) on every fifth frame (for `sportpose_annotate --measure-clicks`);
 //   sportpose_eval_propagation --scene SCENE --video V
 //     each player's marks carried from each of its key-frames to the next, against the marks there.
 // Both with propagateSkeleton() and propagateKeypoints(). The figures of doc/annotator.md come from here.
@@ -173,8 +173,15 @@ int writeClip(const std::string& dir, uint64_t seed)
     std::ofstream scene(dir + "/scene.json");
     scene << "{\"format\": \"sportpose-scene\", \"version\": 1, \"image_size\": [640, 480], \"fps\": 25,\n"
              " \"video\": \"frame_%04d.png\", \"frame_range\": [0, 25],\n"
-             " \"floor\": {\"rectangle\": [20, 10], \"keyframes\": [{\"frame\": 0, \"corners\": "
-             "[[100, 400], [540, 400], [450, 250], [190, 250]]}]},\n \"players\": [";
+             " \"floor\": {\"rectangle\": [20, 10], \"keyframes\": [";
+    // The panning camera: the floor moves left by pan_px a frame, its corners with it.
+    for (int f = 0; f < spec.frames; f += 5)
+    {
+        const double x = -spec.pan_px * f;
+        scene << (f ? ",\n   " : "\n   ") << "{\"frame\": " << f << ", \"corners\": [["
+              << format("%.2f, 400], [%.2f, 400], [%.2f, 250], [%.2f, 250]]}", 100 + x, 540 + x, 450 + x, 190 + x);
+    }
+    scene << "]},\n \"players\": [";
     for (size_t k = 0; k < v.truth[0].size(); ++k)
     {
         scene << (k ? ",\n  " : "\n  ") << "{\"id\": \"p" << k + 1 << "\", \"keyframes\": [";

@@ -70,11 +70,11 @@ const char* kUsage =
     "  --measure-fit SCENE   no window: time the live fit of SCENE (or of a synthetic scene of N player\n"
     "                        key-frames) R times (default 10), each after moving one key-point, then the full\n"
     "                        solve once (not with --no-full), and print the figures\n"
-    "  --measure-clicks      no window: mark SCENE's players again as a user would, without and then with the\n"
-    "                        proposals, and print the clicks per key-frame (a proposed point more than\n"
-    "                        --tolerance PX, default 2, from its mark is dragged there); --events-out writes\n"
-    "                        the events of the run with proposals (a --replay from SCENE without its players'\n"
-    "                        key-frames)\n"
+    "  --measure-clicks      no window: mark SCENE's floor corners (every floor key-frame but the first) and\n"
+    "                        players again as a user would, without and then with the proposals, and print\n"
+    "                        the clicks per key-frame (a proposed point more than --tolerance PX, default 2,\n"
+    "                        from its mark is dragged there); --events-out writes the events of the run with\n"
+    "                        proposals (a --replay from SCENE without the marks it makes again)\n"
     "  --synthetic-scene N FILE  write the synthetic scene of --measure-fit synthetic:N (1280x720, frames\n"
     "                        0..5N-1, a 20 x 10 m floor, one walking player, a ball) to FILE\n\n"
     "Environment: SPORTPOSE_ANNOTATE_TRACE=1 prints every mouse and key event of the window on stderr.\n\n"
@@ -328,16 +328,27 @@ int measureClicks(const Options& o, FrameSource& frames)
     const ClickCount after = countClicks(target, frames.frameCount(), grey, o.tolerance, &events);
     const double t2 = seconds();
     auto line = [](const char* what, const ClickCount& c, double s) {
-        std::cout << cv::format("%-16s %d key-frames: %d clicks + %d drags = %.2f per key-frame, %d keys; %d proposed "
+        std::cout << cv::format("%-16s %d player and %d floor key-frames: %d clicks + %d drags, %d keys; %d proposed "
                                 "points kept; marks within %.2f px of the scene's, %d differences; %.1f s\n",
-                                what, c.keyframes, c.clicks, c.drags, c.perKeyframe(), c.keys, c.accepted, c.max_px,
-                                c.mismatches, s);
+                                what, c.keyframes, c.floor_keyframes, c.clicks, c.drags, c.keys, c.accepted,
+                                c.max_px, c.mismatches, s);
     };
-    std::cout << "marking the players of " << o.scene << " again (tolerance " << o.tolerance << " px):\n";
+    std::cout << "marking the floor and the players of " << o.scene << " again (tolerance " << o.tolerance << " px):\n";
     line("no proposals", before, t1 - t0);
     line("with proposals", after, t2 - t1);
-    std::cout << cv::format("clicks per key-frame: %.2f -> %.2f (%.2fx fewer)\n", before.perKeyframe(),
-                            after.perKeyframe(), after.perKeyframe() > 0 ? before.perKeyframe() / after.perKeyframe() : 0.0);
+    auto fewer = [](double a, double b) {
+        return b > 0 ? cv::format("%.2fx fewer", a / b) : std::string(a > 0 ? "none left" : "none either way");
+    };
+    std::cout << cv::format("clicks per player key-frame: %.2f -> %.2f (%s)\n", before.perKeyframe(),
+                            after.perKeyframe(), fewer(before.perKeyframe(), after.perKeyframe()).c_str());
+    if (before.floor_keyframes > 0)
+    {
+        std::cout << cv::format("clicks per floor key-frame (%d after the first): %.2f -> %.2f (%s)\n",
+                                before.floor_keyframes, before.perFloorKeyframe(), after.perFloorKeyframe(),
+                                fewer(before.perFloorKeyframe(), after.perFloorKeyframe()).c_str());
+        std::cout << cv::format("clicks per key-frame of either: %.2f -> %.2f (%s)\n", before.perAnyKeyframe(),
+                                after.perAnyKeyframe(), fewer(before.perAnyKeyframe(), after.perAnyKeyframe()).c_str());
+    }
     if (!o.events_out.empty())
         writeTextAtomically(o.events_out, nlohmann::json({{"events", events}}).dump(1) + "\n");
     return 0;

@@ -13,11 +13,27 @@ namespace sportpose_annotate {
 using namespace cv::sportpose;
 using Json = nlohmann::json;
 
-Scene withoutPlayerMarks(const Scene& target)
+namespace {
+
+// The floor key-frames countClicks() marks again: every one with corners and nothing else but the first (whose
+// corners and rectangle size are marked the same with or without proposals).
+bool remarkedFloor(const Scene& scene, size_t k)
+{
+    const SceneFloorKeyframe& f = scene.floor_keyframes[k];
+    return k > 0 && f.corners.size() == 4 && f.features.markCount() == 0;
+}
+
+}  // namespace
+
+Scene startingScene(const Scene& target)
 {
     Scene start = target;
     for (ScenePlayer& p : start.players)
         p.keyframes.clear();
+    start.floor_keyframes.clear();
+    for (size_t k = 0; k < target.floor_keyframes.size(); ++k)
+        if (!remarkedFloor(target, k))
+            start.floor_keyframes.push_back(target.floor_keyframes[k]);
     return start;
 }
 
@@ -76,6 +92,38 @@ private:
     ClickCount& count_;
     Json* events_;
 };
+
+// A floor key-frame's corners: accepted where the floor's corners alone are proposed (and the corners that are off
+// dragged), else clicked.
+void markFloor(User& u, const SceneFloorKeyframe& k, double tolerance, ClickCount& count)
+{
+    ++count.floor_keyframes;
+    u.frame(k.frame);
+    u.key("f");
+    const FloorProposal proposal = u.session().floorProposal();
+    // A proposal that carries lines or points here as well is not taken: the annotator cannot remove them one by one.
+    if (proposal.valid() && proposal.frame == k.frame && proposal.marks.corners.size() == 4 &&
+        proposal.marks.features.markCount() == 0)
+    {
+        u.key("Return");
+        for (int i = 0; i < 4; ++i)
+        {
+            if (cv::norm(proposal.marks.corners[i] - k.corners[i]) > tolerance)
+            {
+                u.drag(proposal.marks.corners[i], k.corners[i]);
+                ++count.floor_drags;
+            }
+            else
+                ++count.accepted;
+        }
+        return;
+    }
+    for (const cv::Point2d& c : k.corners)
+    {
+        u.click(c);
+        ++count.floor_clicks;
+    }
+}
 
 void markFromNothing(User& u, const ScenePlayerKeyframe& k)
 {
@@ -139,9 +187,12 @@ ClickCount countClicks(const Scene& target, int frame_count, Proposer::FrameSour
                        Json* events)
 {
     ClickCount count;
-    Session session(withoutPlayerMarks(target), frame_count, SessionPaths(), 0, LiveFit::FULL_ON_SAVE,
+    Session session(startingScene(target), frame_count, SessionPaths(), 0, LiveFit::FULL_ON_SAVE,
                     std::move(frames));
     User user(session, count, events);
+    for (size_t k = 0; k < target.floor_keyframes.size(); ++k)
+        if (remarkedFloor(target, k))
+            markFloor(user, target.floor_keyframes[k], tolerance_px, count);
     for (size_t p = 0; p < target.players.size(); ++p)
         for (const ScenePlayerKeyframe& k : target.players[p].keyframes)
         {
@@ -162,6 +213,20 @@ ClickCount countClicks(const Scene& target, int frame_count, Proposer::FrameSour
         }
     // How far what was marked is from the scene.
     const Scene& made = session.document().scene();
+    for (size_t k = 0; k < target.floor_keyframes.size(); ++k)
+    {
+        if (!remarkedFloor(target, k))
+            continue;
+        const SceneFloorKeyframe& want = target.floor_keyframes[k];
+        const int m = floorKeyframeIndex(made, want.frame);
+        if (m < 0 || made.floor_keyframes[m].corners.size() != 4 || made.floor_keyframes[m].features.markCount() != 0)
+        {
+            count.mismatches += 4;
+            continue;
+        }
+        for (int i = 0; i < 4; ++i)
+            count.max_px = std::max(count.max_px, cv::norm(made.floor_keyframes[m].corners[i] - want.corners[i]));
+    }
     for (size_t p = 0; p < target.players.size(); ++p)
         for (const ScenePlayerKeyframe& k : target.players[p].keyframes)
         {

@@ -122,7 +122,13 @@ std::string Editor::prompt() const
     switch (mode_)
     {
     case MODE_FLOOR:
-        o << "floor: click corner c" << step_ + 1 << " of 4 (in order around the rectangle); Esc: stop";
+        o << "floor: click corner c" << step_ + 1 << " of 4 (in order around the rectangle); ";
+        if (const FloorProposal* proposal = currentFloorProposal())
+            o << "Enter: accept the floor carried from frame " << proposal->from << " (hollow); ";
+        else if (wantsFloorProposal() && floor_proposal_ && floor_proposal_->frame == frame_ &&
+                 !floor_proposal_->why_not.empty())
+            o << "(nothing proposed: " << floor_proposal_->why_not << ") ";
+        o << "Esc: stop";
         break;
     case MODE_PLAYER:
         o << "player " << s.players[player_].id << ": click " << posingFeatureName(cursor_) << " (" << cursor_ + 1
@@ -350,6 +356,35 @@ void Editor::advanceCursor()
     // After an accept only the lost points are asked for, in order.
     auto it = std::upper_bound(fill_.begin(), fill_.end(), cursor_);
     cursor_ = it == fill_.end() ? static_cast<int>(FEATURE_COUNT) : *it;
+}
+
+bool Editor::wantsFloorProposal() const
+{
+    return mode_ == MODE_FLOOR && step_ == 0 && floorKeyframeIndex(doc_.scene(), frame_) < 0;
+}
+
+const FloorProposal* Editor::currentFloorProposal() const
+{
+    if (!wantsFloorProposal() || !floor_proposal_ || floor_proposal_->frame != frame_ || !floor_proposal_->valid())
+        return nullptr;
+    return floor_proposal_;
+}
+
+void Editor::acceptFloorProposal()
+{
+    const FloorProposal* proposal = currentFloorProposal();
+    if (!proposal)
+    {
+        status_ = "no floor proposed here: click the corners";
+        return;
+    }
+    Scene& scene = doc_.beginEdit();
+    SceneFloorKeyframe& kf = floorKeyframe(scene, frame_);
+    kf = proposal->marks;
+    kf.frame = frame_;
+    mode_ = MODE_NAVIGATE;
+    status_ = "floor carried from frame " + std::to_string(proposal->from) + " accepted at frame " +
+              std::to_string(frame_) + " (drag a point to correct it)";
 }
 
 std::vector<Proposal> Editor::currentProposals() const
@@ -828,6 +863,8 @@ void Editor::key(int k)
     case KEY_ENTER:
         if (mode_ == MODE_NAVIGATE)
             acceptProposals();
+        else if (mode_ == MODE_FLOOR && step_ == 0)
+            acceptFloorProposal();
         return;
     case 'h': cycleHint(); return;
     case 'c': toggleContact(); return;

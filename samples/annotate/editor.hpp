@@ -95,6 +95,13 @@ public:
     void setProposals(const std::vector<Proposal>* proposals) { proposals_ = proposals; }
     //! The proposals of the current frame (empty when there are none or they are of another frame).
     std::vector<Proposal> currentProposals() const;
+    /** The floor proposal of the current frame (owned by the session; may be null). In MODE_FLOOR before the first
+    corner, Enter accepts it: the frame becomes a floor key-frame with those marks, which drags then correct. */
+    void setFloorProposal(const FloorProposal* proposal) { floor_proposal_ = proposal; }
+    //! Whether a floor proposal is wanted: in MODE_FLOOR, no corner clicked yet, on a frame with no floor marks.
+    bool wantsFloorProposal() const;
+    //! The floor proposal of the current frame, or null (none, or of another frame, or not wanted now).
+    const FloorProposal* currentFloorProposal() const;
     //! In MODE_PLAYER after accepting proposals: only the points the tracker lost are asked for.
     bool fillingLostPoints() const { return !fill_.empty(); }
     //! How near (image pixels) a click must be to a point to pick it.
@@ -118,6 +125,7 @@ private:
     void toggleContact();
     void jumpKeyframe(int direction);
     void acceptProposals();
+    void acceptFloorProposal();
     void advanceCursor();
     bool proposalNear(const cv::Point2d& p, Proposal& proposal, int& feature) const;
     cv::Point2d clampToImage(int x, int y) const;
@@ -137,6 +145,7 @@ private:
     bool dragging_ = false, drag_moved_ = false;
     double pick_radius_ = 10;
     const std::vector<Proposal>* proposals_ = nullptr;
+    const FloorProposal* floor_proposal_ = nullptr;
     bool proposal_drag_ = false;  // the drag began on a proposal, not yet in the document
     Proposal dragged_;
     std::vector<int> fill_;       // the features still to mark after an accept (the lost ones), in order

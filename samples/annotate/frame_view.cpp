@@ -276,6 +276,38 @@ void drawProposals(const Painter& pt, const Editor& editor)
     }
 }
 
+// The floor proposal while the user is about to mark the floor: hollow rings at the carried corners on a thin
+// outline, hollow rings along the carried lines.
+void drawFloorProposal(const Painter& pt, const Editor& editor)
+{
+    const FloorProposal* proposal = editor.currentFloorProposal();
+    if (!proposal)
+        return;
+    const cv::Scalar colour(255, 0, 255);
+    const std::vector<cv::Point2d>& corners = proposal->marks.corners;
+    for (size_t i = 0; i < corners.size(); ++i)
+    {
+        cv::line(pt.img, px(corners[i]), px(corners[(i + 1) % corners.size()]), colour * 0.7, pt.thick(1),
+                 cv::LINE_AA);
+        cv::circle(pt.img, px(corners[i]), pt.thick(6), colour, pt.thick(1), cv::LINE_AA);
+        pt.text("c" + std::to_string(i + 1) + "?", px(corners[i]) + cv::Point(pt.thick(7), -pt.thick(7)), colour);
+    }
+    auto along = [&](const std::vector<cv::Point2d>& image) {
+        for (size_t i = 0; i < image.size(); ++i)
+        {
+            cv::circle(pt.img, px(image[i]), pt.thick(4), cv::Scalar(0, 255, 255), pt.thick(1), cv::LINE_AA);
+            if (i > 0)
+                cv::line(pt.img, px(image[i - 1]), px(image[i]), cv::Scalar(0, 180, 180), pt.thick(1), cv::LINE_AA);
+        }
+    };
+    for (const cv::sportpose::FloorLineFeature& l : proposal->marks.features.lines)
+        along(l.image);
+    for (const cv::sportpose::FloorCircleFeature& c : proposal->marks.features.circles)
+        along(c.image);
+    for (const cv::sportpose::FloorPointFeature& p : proposal->marks.features.points)
+        cv::circle(pt.img, px(p.image), pt.thick(4), cv::Scalar(0, 255, 255), pt.thick(1), cv::LINE_AA);
+}
+
 // The 14 key-points in PosingFeature order, the next one to click highlighted.
 void drawOrder(const Painter& pt, const Editor& editor)
 {
@@ -299,7 +331,8 @@ void drawOrder(const Painter& pt, const Editor& editor)
 
 const char* kHelp[] = {
     ". ,  (or Right/Left) next/previous frame    Up/Down  +-10 frames    ] [  next/previous key-frame",
-    "f  mark the floor corners c1..c4, then type the rectangle size (r: type it again)",
+    "f  mark the floor corners c1..c4, then type the rectangle size (r: type it again); on a frame with no floor",
+    "   marks, Enter accepts the nearest floor key-frame's marks carried here by the floor's motion (hollow)",
     "g  click points along field template lines: j/k pick which line, Enter: next line, BackSpace: undo a point",
     "p  mark the current player at this frame (a or P: add a player), Tab: next player, t: stature",
     "   click the key-points in the order shown; s: occluded (skip), BackSpace: back one",
@@ -324,6 +357,7 @@ cv::Mat drawFrameView(const cv::Mat& frame, const Editor& editor, const FitResul
     if (fit.ok)
         drawFit(pt, editor, fit);
     drawProposals(pt, editor);
+    drawFloorProposal(pt, editor);
     drawMarks(pt, editor);
     if (editor.mode() == MODE_PLAYER)
         drawOrder(pt, editor);

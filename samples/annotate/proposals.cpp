@@ -1,11 +1,16 @@
 // This file is part of sportpose. Proposals carried by optical flow (see proposals.hpp).
 #include "proposals.hpp"
 
+#include <algorithm>
+
 #include <cstdlib>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/body_model.hpp>
 #include <opencv2/sportpose/keypoint_propagation.hpp>
+
+#include "document.hpp"
 
 namespace sportpose_annotate {
 
@@ -14,6 +19,15 @@ using namespace cv::sportpose;
 namespace {
 const size_t kGreyFrames = 64;  // decoded frames kept: a run of key-frames 15 frames apart, a few times over
 const size_t kRuns = 256;       // carried runs kept
+// Frames the floor is carried over at most: each costs a floor tracking (~10 ms at 640 x 480), and a step that
+// would stall the window for seconds is not worth a proposal.
+const int kMaxFloorFrames = 150;
+// The band above the floor key-frame's highest mark left out of the tracked floor, as a fraction of the image
+// height: beyond the marked floor may be stands, which do not move with it.
+const double kFloorTopMargin = 0.08;
+// Each player's marks are masked out of the floor by their bounding box grown by this fraction of its height on
+// every side (FloorTracker::Params::player_margin's default): a body and its shadow reach past its joints.
+const double kPlayerMargin = 0.35;
 
 // The marks of a key-frame as text: a run is valid while they are the same.
 std::string marksKey(const ScenePlayerKeyframe& k)
@@ -62,6 +76,79 @@ std::vector<cv::Point2d> fittedAt(const Reconstruction* r, const std::string& id
                     return out;
                 }
     return {};
+}
+// Every image point of a floor key-frame, in a fixed order (corners, points, lines, circles), for carrying.
+std::vector<cv::Point2d*> imagePoints(SceneFloorKeyframe& k)
+{
+    std::vector<cv::Point2d*> out;
+    for (cv::Point2d& c : k.corners)
+        out.push_back(&c);
+    for (FloorPointFeature& p : k.features.points)
+        out.push_back(&p.image);
+    for (FloorLineFeature& l : k.features.lines)
+        for (cv::Point2d& q : l.image)
+            out.push_back(&q);
+    for (FloorCircleFeature& c : k.features.circles)
+        for (cv::Point2d& q : c.image)
+            out.push_back(&q);
+    return out;
+}
+
+// Where the floor may be tracked on `frame`: below the floor key-frame's highest mark (less a band), outside every
+// player's marks on its key-frames either side of the frame.
+cv::Mat floorMask(const Scene& scene, const SceneFloorKeyframe& source, int frame)
+{
+    const cv::Size size = scene.image_size;
+    cv::Mat mask(size, CV_8U, cv::Scalar(0));
+    double top = size.height;
+    SceneFloorKeyframe copy = source;
+    for (const cv::Point2d* q : imagePoints(copy))
+        top = std::min(top, q->y);
+    const int from_row = std::max(0, (int)std::floor(top - kFloorTopMargin * size.height));
+    if (from_row < size.height)
+        mask.rowRange(from_row, size.height).setTo(255);
+    for (const ScenePlayer& player : scene.players)
+    {
+        const ScenePlayerKeyframe *before = nullptr, *after = nullptr;
+        for (const ScenePlayerKeyframe& k : player.keyframes)
+        {
+            if (k.markedCount() == 0)
+                continue;
+            if (k.frame <= frame && (!before || k.frame > before->frame))
+                before = &k;
+            if (k.frame >= frame && (!after || k.frame < after->frame))
+                after = &k;
+        }
+        for (const ScenePlayerKeyframe* k : {before, after})
+        {
+            if (!k)
+                continue;
+            std::vector<cv::Point2f> marks;
+            for (int f = 0; f < FEATURE_COUNT; ++f)
+                if (k->marked[f])
+                    marks.emplace_back((float)k->keypoints[f].x, (float)k->keypoints[f].y);
+            const cv::Rect box = cv::boundingRect(marks);
+            const int grow = std::max(10, (int)std::ceil(kPlayerMargin * box.height));
+            cv::rectangle(mask, cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
+                          cv::Scalar(0), cv::FILLED);
+        }
+    }
+    return mask;
+}
+
+// The floor key-frame nearest `frame` that has any marks (the earlier on a tie), -1 when there is none.
+int nearestFloorKeyframe(const Scene& scene, int frame)
+{
+    int best = -1;
+    for (size_t k = 0; k < scene.floor_keyframes.size(); ++k)
+    {
+        SceneFloorKeyframe copy = scene.floor_keyframes[k];
+        if (!imagePoints(copy).empty() &&
+            (best < 0 ||
+             std::abs(scene.floor_keyframes[k].frame - frame) < std::abs(scene.floor_keyframes[best].frame - frame)))
+            best = (int)k;
+    }
+    return best;
 }
 }  // namespace
 
@@ -199,6 +286,91 @@ std::vector<Proposal> Proposer::propose(const Scene& scene, int frame, const Rec
         out.push_back(proposal);
     }
     return out;
+}
+
+const FloorMotion& Proposer::floorMotion(const Scene& scene, const SceneFloorKeyframe& source, int frame)
+{
+    auto it = floor_motions_.find(frame);
+    if (it != floor_motions_.end())
+        return it->second;
+    FloorMotion motion;
+    motion.frame = frame;
+    const cv::Mat previous = grey(frame - 1), next = grey(frame);
+    if (!previous.empty() && !next.empty() && previous.size() == next.size() && previous.size() == scene.image_size)
+    {
+        if (!floor_tracker_)
+            floor_tracker_ = FloorTracker::create();
+        motion = floor_tracker_->track(previous, next, floorMask(scene, source, frame - 1));
+        motion.frame = frame;
+    }
+    return floor_motions_[frame] = motion;
+}
+
+FloorProposal Proposer::proposeFloor(const Scene& scene, int frame)
+{
+    FloorProposal proposal;
+    proposal.frame = frame;
+    if (!enabled() || floorKeyframeIndex(scene, frame) >= 0)
+        return proposal;
+    const int k = nearestFloorKeyframe(scene, frame);
+    if (k < 0)
+        return proposal;
+    const SceneFloorKeyframe& source = scene.floor_keyframes[k];
+    if (std::abs(frame - source.frame) > kMaxFloorFrames)
+    {
+        proposal.why_not = cv::format("the nearest floor key-frame (%d) is more than %d frames away", source.frame,
+                                      kMaxFloorFrames);
+        return proposal;
+    }
+    // next_H_source, chained one frame at a time (a backward run through the inverses).
+    cv::Matx33d H = cv::Matx33d::eye();
+    const int step = frame > source.frame ? 1 : -1;
+    for (int f = source.frame + step; f != frame + step; f += step)
+    {
+        const FloorMotion& m = floorMotion(scene, source, step > 0 ? f : f + 1);
+        if (!m.ok)
+        {
+            proposal.why_not = cv::format("the floor was lost between frames %d and %d", step > 0 ? f - 1 : f,
+                                          step > 0 ? f : f + 1);
+            return proposal;
+        }
+        H = (step > 0 ? m.next_H_previous : m.next_H_previous.inv()) * H;
+    }
+    // Every mark carried; one the reader would refuse (far outside the image, or beyond the horizon) is dropped.
+    const double W = scene.image_size.width, Hh = scene.image_size.height;
+    auto carry = [&](cv::Point2d& q) {
+        const cv::Vec3d x = H * cv::Vec3d(q.x, q.y, 1.0);
+        if (!(x[2] > 1e-12))
+            return false;
+        q = cv::Point2d(x[0] / x[2], x[1] / x[2]);
+        return q.x >= -2 * W && q.x <= 3 * W && q.y >= -2 * Hh && q.y <= 3 * Hh;
+    };
+    SceneFloorKeyframe marks = source;
+    marks.frame = frame;
+    bool corners_ok = true;
+    for (cv::Point2d& c : marks.corners)
+        corners_ok = carry(c) && corners_ok;
+    if (!corners_ok)
+        marks.corners.clear();
+    auto keep = [&](auto& items, auto carried) {
+        items.erase(std::remove_if(items.begin(), items.end(), [&](auto& item) { return !carried(item); }),
+                    items.end());
+    };
+    keep(marks.features.points, [&](FloorPointFeature& p) { return carry(p.image); });
+    auto along = [&](auto& item) {
+        keep(item.image, [&](cv::Point2d& q) { return carry(q); });
+        return !item.image.empty();
+    };
+    keep(marks.features.lines, along);
+    keep(marks.features.circles, along);
+    if (imagePoints(marks).empty())
+    {
+        proposal.why_not = "the floor's marks are carried out of the image";
+        return proposal;
+    }
+    proposal.from = source.frame;
+    proposal.marks = marks;
+    return proposal;
 }
 
 }  // namespace sportpose_annotate

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <opencv2/sportpose/floor_tracking.hpp>
 #include <opencv2/sportpose/reconstruction.hpp>
 #include <opencv2/sportpose/scene.hpp>
 
@@ -36,6 +37,17 @@ struct Proposal
     int placedCount() const;
 };
 
+/** The proposal for the floor marks at one frame: every image point of the nearest floor key-frame (corners, points,
+points along lines and circles) carried there by the floor's tracked motion. */
+struct FloorProposal
+{
+    int frame = 0;
+    int from = -1;                               //!< the floor key-frame it was carried from; -1: nothing proposed
+    cv::sportpose::SceneFloorKeyframe marks;     //!< those marks as they are seen at `frame` (its `frame` set so)
+    std::string why_not;                         //!< when nothing is proposed although a floor key-frame exists
+    bool valid() const { return from >= 0; }
+};
+
 /** @brief Computes and caches the proposals of a frame.
 
 A player gets one on a frame where it has no key-frame, from its nearest key-frame that the user marked (not a
@@ -57,7 +69,18 @@ public:
     std::vector<Proposal> propose(const cv::sportpose::Scene& scene, int frame,
                                   const cv::sportpose::Reconstruction* fit);
 
+    /** The floor proposal at @p frame: the marks of the floor key-frame nearest it carried by the homographies
+    cv::sportpose::FloorTracker measures frame by frame in between (the floor below its marks, the players' marks
+    masked). Nothing where the frame is a floor key-frame, or the floor is lost on the way; a point carried far
+    outside the image (where the scene reader refuses it) is left out, and a corner so carried leaves out all
+    four. A motion once measured is kept: the frames do not change. */
+    FloorProposal proposeFloor(const cv::sportpose::Scene& scene, int frame);
+
 private:
+    // The floor's motion from frame - 1 to @p frame, measured outside floorMask() of @p source's marks.
+    const cv::sportpose::FloorMotion& floorMotion(const cv::sportpose::Scene& scene,
+                                                  const cv::sportpose::SceneFloorKeyframe& source, int frame);
+
     struct Run
     {
         std::vector<cv::Point2f> points;  // the source marks, in `features` order
@@ -71,6 +94,8 @@ private:
     bool enabled_ = true;
     std::map<std::tuple<std::string, int, std::string>, Run> runs_;
     std::map<int, cv::Mat> grey_;  // a few decoded frames
+    std::map<int, cv::sportpose::FloorMotion> floor_motions_;
+    cv::Ptr<cv::sportpose::FloorTracker> floor_tracker_;  // frame -> the floor's motion from frame - 1
 };
 
 }  // namespace sportpose_annotate

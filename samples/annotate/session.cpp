@@ -14,6 +14,7 @@ Session::Session(const cv::sportpose::Scene& scene, int frame_count, const Sessi
       proposer_(std::move(frames)), autosaver_(autosave_seconds), paths_(paths)
 {
     editor_.setProposals(&proposals_);
+    editor_.setFloorProposal(&floor_proposal_);
 }
 
 void Session::update(double now_seconds)
@@ -36,6 +37,18 @@ void Session::update(double now_seconds)
         proposed_frame_ = editor_.frame();
         proposed_solves_ = fit.solves;
     }
+    // The floor's, only while the user is about to mark the floor (tracking the floor costs a few milliseconds a
+    // frame, and a fixed camera's floor needs no second key-frame).
+    if (editor_.wantsFloorProposal())
+    {
+        if (document_.revision() != floor_revision_ || editor_.frame() != floor_proposal_.frame)
+        {
+            floor_proposal_ = proposer_.proposeFloor(document_.scene(), editor_.frame());
+            floor_revision_ = document_.revision();
+        }
+    }
+    else
+        floor_revision_ = -1;
     if (editor_.takeSaveRequest())
         save();
     if (!paths_.autosave.empty() && autosaver_.due(now_seconds, document_.revision()))

@@ -48,6 +48,8 @@ public:
     LiveFit& liveFit() { return fit_; }
     //! The proposals of the current frame (see Proposer), brought up to date by update().
     const std::vector<Proposal>& proposals() const { return proposals_; }
+    //! The floor proposal of the current frame, brought up to date by update() while the editor wants one.
+    const FloorProposal& floorProposal() const { return floor_proposal_; }
     Proposer& proposer() { return proposer_; }
     //! The last error for the screen (a failed save, an unreadable frame); empty when none.
     const std::string& error() const { return error_; }
@@ -65,6 +67,8 @@ private:
     std::vector<Proposal> proposals_;
     long proposed_revision_ = -1;
     int proposed_frame_ = -1, proposed_solves_ = -1;
+    FloorProposal floor_proposal_;
+    long floor_revision_ = -1;  // the revision floor_proposal_ was made for; -1: none made
     OrbitView orbit_;
     Autosaver autosaver_;
     SessionPaths paths_;

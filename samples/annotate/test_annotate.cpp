@@ -17,6 +17,7 @@
 #include <opencv2/sportpose/body_model.hpp>
 #include <opencv2/sportpose/reconstruction_io.hpp>
 
+#include "click_count.hpp"
 #include "document.hpp"
 #include "editor.hpp"
 #include "frame_view.hpp"
@@ -523,6 +524,108 @@ TEST(Sportpose_Annotate, a_drag_corrects_one_proposed_point_and_the_proposal_wai
     Fixture plain(ProposalFixture::scene());
     plain.replay(R"([{"frame": 3}])");
     EXPECT_TRUE(plain.session.proposals().empty());
+}
+
+// The proposal fixture's clip with the floor rectangle marked at frame @p floor_frame.
+Scene floorMarkedAt(int floor_frame)
+{
+    Scene s = ProposalFixture::scene();
+    s.rectangle = cv::Size2d(20, 10);
+    SceneFloorKeyframe floor;
+    floor.frame = floor_frame;
+    const double shift = 2.0 * floor_frame;
+    floor.corners = {{100 + shift, 400}, {540 + shift, 400}, {450 + shift, 250}, {190 + shift, 250}};
+    FloorLineFeature line;
+    line.floor_a = cv::Point2d(0, 5);
+    line.floor_b = cv::Point2d(20, 5);
+    line.image = {{200 + shift, 330}, {420 + shift, 330}};
+    floor.features.lines.push_back(line);
+    s.floor_keyframes.push_back(floor);
+    return s;
+}
+
+TEST(Sportpose_Annotate, the_floor_is_carried_to_a_frame_without_floor_marks_and_enter_accepts_it)
+{
+    Session session(floorMarkedAt(0), 50, SessionPaths(), 0, LiveFit::FULL_ON_SAVE, &ProposalFixture::frame);
+    auto replay = [&](const std::string& events) { replayEvents(session, events, "test events"); };
+    replay(R"([{"frame": 3}])");
+    EXPECT_FALSE(session.floorProposal().valid()) << "proposed only when the floor is about to be marked";
+    replay(R"([{"key": "f"}])");
+    const FloorProposal& proposal = session.floorProposal();
+    ASSERT_TRUE(proposal.valid()) << proposal.why_not;
+    EXPECT_EQ(proposal.from, 0);
+    ASSERT_EQ(proposal.marks.corners.size(), 4u);
+    const cv::Point2d expected[] = {{106, 400}, {546, 400}, {456, 250}, {196, 250}};
+    for (int i = 0; i < 4; ++i)
+        EXPECT_LT(cv::norm(proposal.marks.corners[i] - expected[i]), 0.3) << "c" << i + 1;
+    ASSERT_EQ(proposal.marks.features.lines.size(), 1u);
+    EXPECT_LT(cv::norm(proposal.marks.features.lines[0].image[1] - cv::Point2d(426, 330)), 0.3);
+    EXPECT_NE(session.editor().prompt().find("Enter: accept the floor carried from frame 0"), std::string::npos);
+    const cv::Mat view = drawFrameView(cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)), session.editor(),
+                                       session.fit());
+    EXPECT_GT(cv::countNonZero(view.reshape(1)), 0);
+    // Enter makes the frame a floor key-frame with the carried marks, one undo step.
+    replay(R"([{"key": "Return"}])");
+    const Scene& scene = session.document().scene();
+    const int k = floorKeyframeIndex(scene, 3);
+    ASSERT_GE(k, 0);
+    EXPECT_EQ(session.editor().mode(), MODE_NAVIGATE);
+    EXPECT_LT(cv::norm(scene.floor_keyframes[k].corners[2] - expected[2]), 0.3);
+    EXPECT_EQ(scene.floor_keyframes[k].features.lines.size(), 1u);
+    EXPECT_FALSE(session.editor().currentFloorProposal()) << "a floor key-frame now: nothing to propose";
+    replay(R"([{"key": "u"}])");
+    EXPECT_LT(floorKeyframeIndex(session.document().scene(), 3), 0);
+}
+
+TEST(Sportpose_Annotate, the_floor_is_carried_backwards_and_not_where_it_cannot_be_tracked)
+{
+    Session session(floorMarkedAt(6), 50, SessionPaths(), 0, LiveFit::FULL_ON_SAVE, &ProposalFixture::frame);
+    replayEvents(session, R"([{"frame": 2}, {"key": "f"}])", "test events");
+    ASSERT_TRUE(session.floorProposal().valid()) << session.floorProposal().why_not;
+    EXPECT_EQ(session.floorProposal().from, 6);
+    EXPECT_LT(cv::norm(session.floorProposal().marks.corners[0] - cv::Point2d(104, 400)), 0.3);
+    // A clip with nothing on the floor to follow: no proposal, and the prompt says why.
+    Session flat(floorMarkedAt(0), 50, SessionPaths(), 0, LiveFit::FULL_ON_SAVE,
+                 [](int) { return cv::Mat(480, 640, CV_8U, cv::Scalar(90)); });
+    replayEvents(flat, R"([{"frame": 2}, {"key": "f"}])", "test events");
+    EXPECT_FALSE(flat.floorProposal().valid());
+    EXPECT_NE(flat.editor().prompt().find("the floor was lost between frames 0 and 1"), std::string::npos)
+        << flat.editor().prompt();
+    replayEvents(flat, R"([{"key": "Return"}])", "test events");
+    EXPECT_LT(floorKeyframeIndex(flat.document().scene(), 2), 0);
+    EXPECT_EQ(flat.editor().mode(), MODE_FLOOR) << "the corners are still to be clicked";
+}
+
+TEST(Sportpose_Annotate, click_counting_marks_later_floor_corners_again_and_accepts_them_where_proposed)
+{
+    Scene target = floorMarkedAt(0);
+    const Scene with_line = target;
+    target.floor_keyframes[0].features = FloorFeatures();
+    SceneFloorKeyframe later;
+    later.frame = 3;
+    later.corners = {{106, 400}, {546, 400}, {456, 250}, {197, 250}};  // c4 a pixel off the floor's motion
+    target.floor_keyframes.push_back(later);
+    const Scene start = startingScene(target);
+    ASSERT_EQ(start.floor_keyframes.size(), 1u) << "the first floor key-frame is kept, the later one marked again";
+    EXPECT_TRUE(start.players[0].keyframes.empty());
+    const ClickCount plain = countClicks(target, 50, Proposer::FrameSourceFn(), 0.5);
+    EXPECT_EQ(plain.floor_keyframes, 1);
+    EXPECT_EQ(plain.floor_clicks, 4);
+    EXPECT_EQ(plain.keyframes, 1);
+    EXPECT_EQ(plain.mismatches, 0);
+    const ClickCount proposed = countClicks(target, 50, &ProposalFixture::frame, 0.5);
+    EXPECT_EQ(proposed.floor_clicks, 0);
+    EXPECT_EQ(proposed.floor_drags, 1) << "c4, a pixel from where the floor carried it";
+    EXPECT_EQ(proposed.mismatches, 0);
+    EXPECT_LE(proposed.max_px, 0.5 + 1e-9);
+    EXPECT_DOUBLE_EQ(proposed.perFloorKeyframe(), 1.0);
+    EXPECT_DOUBLE_EQ(proposed.perKeyframe(), plain.perKeyframe()) << "the first key-frame of a player has no proposal";
+    // Where the proposal would bring a line the scene does not have there, the corners are clicked.
+    Scene lined = with_line;
+    lined.floor_keyframes.push_back(later);
+    const ClickCount clicked = countClicks(lined, 50, &ProposalFixture::frame, 0.5);
+    EXPECT_EQ(clicked.floor_clicks, 4);
+    EXPECT_EQ(clicked.mismatches, 0);
 }
 
 TEST(Sportpose_Annotate, the_scene_writer_round_trips_through_the_library_reader)
