@@ -25,7 +25,10 @@ struct ClickCount
     int floor_clicks = 0;     //!< of `clicks`, those on floor corners
     int floor_drags = 0;      //!< of `drags`, proposed floor corners dragged to their mark
     //! Clicks and drags per player key-frame.
-    double perKeyframe() const { return keyframes ? (double)(clicks - floor_clicks + drags - floor_drags) / keyframes : 0; }
+    double perKeyframe() const
+    {
+        return keyframes ? (double)(clicks - floor_clicks + drags - floor_drags) / keyframes : 0;
+    }
     //! Clicks and drags per floor key-frame.
     double perFloorKeyframe() const
     {
