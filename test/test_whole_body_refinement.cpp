@@ -288,3 +288,35 @@ TEST(Sportpose_WholeBodyRefinement, proposedMarksCostHubersLossBeyondItsThreshol
     EXPECT_NEAR(cost[0], 0.5 * 20 * 20, 1e-3);
     EXPECT_NEAR(cost[1], 0.5 * (2 * 3 * 10 - 9), 1e-3);
 }
+
+TEST(Sportpose_WholeBodyRefinement, levelledFootFacesTheShanksHeadingOnTheFloorPlane)
+{
+    RNG rng(11);
+    int levelled = 0;
+    for (int trial = 0; trial < 200; ++trial)
+    {
+        const Vec3d rvec(rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0));
+        Matx33d world_R_knee;
+        Rodrigues(rvec, world_R_knee);
+        Vec4d q;
+        if (!cv::sportpose::detail::levelFootRotation(world_R_knee, q))
+            continue;
+        ++levelled;
+        EXPECT_NEAR(norm(q), 1.0, 1e-12);
+        EXPECT_GE(q[0], 0.0) << "the angle in [0, pi]";
+        // The foot's frame in the world: its Z vertical, its Y along the shank's forward axis seen from above.
+        Matx33d knee_R_foot;
+        Rodrigues(rvecFromQuaternion(q), knee_R_foot);
+        const Matx33d world_R_foot = world_R_knee * knee_R_foot;
+        const Vec3d up(world_R_foot(0, 2), world_R_foot(1, 2), world_R_foot(2, 2));
+        EXPECT_LT(norm(up - Vec3d(0, 0, 1)), 1e-9) << "trial " << trial;
+        const Vec3d forward = world_R_knee * Vec3d(0, 1, 0);
+        const Vec3d foot_forward(world_R_foot(0, 1), world_R_foot(1, 1), world_R_foot(2, 1));
+        const Vec3d heading = normalize(Vec3d(forward[0], forward[1], 0));
+        EXPECT_LT(norm(foot_forward - heading), 1e-9) << "trial " << trial;
+    }
+    EXPECT_GT(levelled, 190);
+    Vec4d q;
+    EXPECT_FALSE(cv::sportpose::detail::levelFootRotation(Matx33d(1, 0, 0, 0, 0, -1, 0, 1, 0), q))
+        << "a shank whose forward axis is vertical has no heading";
+}

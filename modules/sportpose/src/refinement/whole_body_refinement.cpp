@@ -6,6 +6,8 @@
 
 #include "opencv2/sportpose/interpolation.hpp"
 
+#include <Eigen/Geometry>
+
 namespace cv {
 namespace sportpose {
 namespace detail {
@@ -13,14 +15,22 @@ namespace detail {
 bool levelFootRotation(const Matx33d& world_R_knee, Vec4d& knee_R_ankle)
 {
     const Vec3d forward = world_R_knee * Vec3d(0, 1, 0);
-    if (std::hypot(forward[0], forward[1]) < 1e-6)
+    const double horizontal = std::hypot(forward[0], forward[1]);
+    if (horizontal < 1e-6)
         return false;
-    const double heading = std::atan2(-forward[0], forward[1]);
-    Matx33d world_R_foot;
-    Rodrigues(Vec3d(0, 0, heading), world_R_foot);
-    Vec3d local;
-    Rodrigues(Matx33d(world_R_knee.t() * world_R_foot), local);
-    knee_R_ankle = quaternionFromRvec(local);
+    // The foot turned about the vertical by the shank's heading atan2(-f_x, f_y), in closed form (this runs for
+    // both feet on every evaluation of the floor term).
+    const double c = forward[1] / horizontal, s = -forward[0] / horizontal;
+    const Matx33d knee_R_foot = world_R_knee.t() * Matx33d(c, -s, 0, s, c, 0, 0, 0, 1);
+    Eigen::Matrix3d m;
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            m(a, b) = knee_R_foot(a, b);
+    Eigen::Quaterniond q(m);
+    q.normalize();
+    if (q.w() < 0)
+        q.coeffs() = -q.coeffs();  // the angle in [0, pi], as quaternionFromRvec() gives it
+    knee_R_ankle = Vec4d(q.w(), q.x(), q.y(), q.z());
     return true;
 }
 
