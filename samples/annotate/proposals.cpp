@@ -77,21 +77,22 @@ std::vector<cv::Point2d> fittedAt(const Reconstruction* r, const std::string& id
                 }
     return {};
 }
-// Every image point of a floor key-frame, in a fixed order (corners, points, lines, circles), for carrying.
-std::vector<cv::Point2d*> imagePoints(SceneFloorKeyframe& k)
+
+// Calls @p f on every image point of a floor key-frame (corners, points, points along lines and circles), const or
+// not.
+template <class FloorKeyframe, class F>
+void forEachImagePoint(FloorKeyframe& k, F f)
 {
-    std::vector<cv::Point2d*> out;
-    for (cv::Point2d& c : k.corners)
-        out.push_back(&c);
-    for (FloorPointFeature& p : k.features.points)
-        out.push_back(&p.image);
-    for (FloorLineFeature& l : k.features.lines)
-        for (cv::Point2d& q : l.image)
-            out.push_back(&q);
-    for (FloorCircleFeature& c : k.features.circles)
-        for (cv::Point2d& q : c.image)
-            out.push_back(&q);
-    return out;
+    for (auto& c : k.corners)
+        f(c);
+    for (auto& p : k.features.points)
+        f(p.image);
+    for (auto& l : k.features.lines)
+        for (auto& q : l.image)
+            f(q);
+    for (auto& c : k.features.circles)
+        for (auto& q : c.image)
+            f(q);
 }
 
 // Where the floor may be tracked on `frame`: below the floor key-frame's highest mark (less a band), outside every
@@ -101,9 +102,7 @@ cv::Mat floorMask(const Scene& scene, const SceneFloorKeyframe& source, int fram
     const cv::Size size = scene.image_size;
     cv::Mat mask(size, CV_8U, cv::Scalar(0));
     double top = size.height;
-    SceneFloorKeyframe copy = source;
-    for (const cv::Point2d* q : imagePoints(copy))
-        top = std::min(top, q->y);
+    forEachImagePoint(source, [&](const cv::Point2d& q) { top = std::min(top, q.y); });
     const int from_row = std::max(0, (int)std::floor(top - kFloorTopMargin * size.height));
     if (from_row < size.height)
         mask.rowRange(from_row, size.height).setTo(255);
@@ -142,8 +141,8 @@ int nearestFloorKeyframe(const Scene& scene, int frame)
     int best = -1;
     for (size_t k = 0; k < scene.floor_keyframes.size(); ++k)
     {
-        SceneFloorKeyframe copy = scene.floor_keyframes[k];
-        if (!imagePoints(copy).empty() &&
+        const SceneFloorKeyframe& floor = scene.floor_keyframes[k];
+        if (floor.corners.size() + floor.features.markCount() > 0 &&
             (best < 0 ||
              std::abs(scene.floor_keyframes[k].frame - frame) < std::abs(scene.floor_keyframes[best].frame - frame)))
             best = (int)k;
@@ -363,7 +362,7 @@ FloorProposal Proposer::proposeFloor(const Scene& scene, int frame)
     };
     keep(marks.features.lines, along);
     keep(marks.features.circles, along);
-    if (imagePoints(marks).empty())
+    if (marks.corners.size() + marks.features.markCount() == 0)
     {
         proposal.why_not = "the floor's marks are carried out of the image";
         return proposal;
