@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <sstream>
 
-#include <opencv2/imgproc.hpp>
 #include <opencv2/sportpose/body_model.hpp>
 #include <opencv2/sportpose/keypoint_propagation.hpp>
 
@@ -22,12 +21,6 @@ const size_t kRuns = 256;       // carried runs kept
 // Frames the floor is carried over at most: each costs a floor tracking (~10 ms at 640 x 480), and a step that
 // would stall the window for seconds is not worth a proposal.
 const int kMaxFloorFrames = 150;
-// The band above the floor key-frame's highest mark left out of the tracked floor, as a fraction of the image
-// height: beyond the marked floor may be stands, which do not move with it.
-const double kFloorTopMargin = 0.08;
-// Each player's marks are masked out of the floor by their bounding box grown by this fraction of its height on
-// every side (FloorTracker::Params::player_margin's default): a body and its shadow reach past its joints.
-const double kPlayerMargin = 0.35;
 
 // The marks of a key-frame as text: a run is valid while they are the same.
 std::string marksKey(const ScenePlayerKeyframe& k)
@@ -76,63 +69,6 @@ std::vector<cv::Point2d> fittedAt(const Reconstruction* r, const std::string& id
                     return out;
                 }
     return {};
-}
-
-// Calls @p f on every image point of a floor key-frame (corners, points, points along lines and circles), const or
-// not.
-template <class FloorKeyframe, class F>
-void forEachImagePoint(FloorKeyframe& k, F f)
-{
-    for (auto& c : k.corners)
-        f(c);
-    for (auto& p : k.features.points)
-        f(p.image);
-    for (auto& l : k.features.lines)
-        for (auto& q : l.image)
-            f(q);
-    for (auto& c : k.features.circles)
-        for (auto& q : c.image)
-            f(q);
-}
-
-// Where the floor may be tracked on `frame`: below the floor key-frame's highest mark (less a band), outside every
-// player's marks on its key-frames either side of the frame.
-cv::Mat floorMask(const Scene& scene, const SceneFloorKeyframe& source, int frame)
-{
-    const cv::Size size = scene.image_size;
-    cv::Mat mask(size, CV_8U, cv::Scalar(0));
-    double top = size.height;
-    forEachImagePoint(source, [&](const cv::Point2d& q) { top = std::min(top, q.y); });
-    const int from_row = std::max(0, (int)std::floor(top - kFloorTopMargin * size.height));
-    if (from_row < size.height)
-        mask.rowRange(from_row, size.height).setTo(255);
-    for (const ScenePlayer& player : scene.players)
-    {
-        const ScenePlayerKeyframe *before = nullptr, *after = nullptr;
-        for (const ScenePlayerKeyframe& k : player.keyframes)
-        {
-            if (k.markedCount() == 0)
-                continue;
-            if (k.frame <= frame && (!before || k.frame > before->frame))
-                before = &k;
-            if (k.frame >= frame && (!after || k.frame < after->frame))
-                after = &k;
-        }
-        for (const ScenePlayerKeyframe* k : {before, after})
-        {
-            if (!k)
-                continue;
-            std::vector<cv::Point2f> marks;
-            for (int f = 0; f < FEATURE_COUNT; ++f)
-                if (k->marked[f])
-                    marks.emplace_back((float)k->keypoints[f].x, (float)k->keypoints[f].y);
-            const cv::Rect box = cv::boundingRect(marks);
-            const int grow = std::max(10, (int)std::ceil(kPlayerMargin * box.height));
-            cv::rectangle(mask, cv::Rect(box.x - grow, box.y - grow, box.width + 2 * grow, box.height + 2 * grow),
-                          cv::Scalar(0), cv::FILLED);
-        }
-    }
-    return mask;
 }
 
 // The floor key-frame nearest `frame` that has any marks (the earlier on a tie), -1 when there is none.
@@ -287,7 +223,7 @@ std::vector<Proposal> Proposer::propose(const Scene& scene, int frame, const Rec
     return out;
 }
 
-const FloorMotion& Proposer::floorMotion(const Scene& scene, const SceneFloorKeyframe& source, int frame)
+const FloorMotion& Proposer::floorMotion(const Scene& scene, const KeyframeCameras& cameras, int frame)
 {
     auto it = floor_motions_.find(frame);
     if (it != floor_motions_.end())
@@ -299,7 +235,7 @@ const FloorMotion& Proposer::floorMotion(const Scene& scene, const SceneFloorKey
     {
         if (!floor_tracker_)
             floor_tracker_ = FloorTracker::create();
-        motion = floor_tracker_->track(previous, next, floorMask(scene, source, frame - 1));
+        motion = floor_tracker_->track(previous, next, floorTrackingMask(scene, cameras, frame - 1));
         motion.frame = frame;
     }
     return floor_motions_[frame] = motion;
@@ -321,12 +257,23 @@ FloorProposal Proposer::proposeFloor(const Scene& scene, int frame)
                                       kMaxFloorFrames);
         return proposal;
     }
+    // The cameras place the horizon of the floor to track (what sportpose fit tracks the floor within).
+    KeyframeCameras cameras;
+    try
+    {
+        cameras = solveKeyframeCameras(scene);
+    }
+    catch (const cv::Exception& e)
+    {
+        proposal.why_not = "the floor's cameras cannot be solved yet (" + e.err + ")";
+        return proposal;
+    }
     // next_H_source, chained one frame at a time (a backward run through the inverses).
     cv::Matx33d H = cv::Matx33d::eye();
     const int step = frame > source.frame ? 1 : -1;
     for (int f = source.frame + step; f != frame + step; f += step)
     {
-        const FloorMotion& m = floorMotion(scene, source, step > 0 ? f : f + 1);
+        const FloorMotion& m = floorMotion(scene, cameras, step > 0 ? f : f + 1);
         if (!m.ok)
         {
             proposal.why_not = cv::format("the floor was lost between frames %d and %d", step > 0 ? f - 1 : f,

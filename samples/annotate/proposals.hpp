@@ -70,16 +70,17 @@ public:
                                   const cv::sportpose::Reconstruction* fit);
 
     /** The floor proposal at @p frame: the marks of the floor key-frame nearest it carried by the homographies
-    cv::sportpose::FloorTracker measures frame by frame in between (the floor below its marks, the players' marks
-    masked). Nothing where the frame is a floor key-frame, or the floor is lost on the way; a point carried far
+    cv::sportpose::FloorTracker measures frame by frame in between, within cv::sportpose::floorTrackingMask() (below
+    the horizon of the scene's cameras, the players' and balls' marks masked). Nothing where the frame is a floor
+    key-frame, the cameras cannot be solved, or the floor is lost on the way; a point carried far
     outside the image (where the scene reader refuses it) is left out, and a corner so carried leaves out all
     four. A motion once measured is kept: the frames do not change. */
     FloorProposal proposeFloor(const cv::sportpose::Scene& scene, int frame);
 
 private:
-    // The floor's motion from frame - 1 to @p frame, measured outside floorMask() of @p source's marks.
+    // The floor's motion from frame - 1 to @p frame, measured within cv::sportpose::floorTrackingMask().
     const cv::sportpose::FloorMotion& floorMotion(const cv::sportpose::Scene& scene,
-                                                  const cv::sportpose::SceneFloorKeyframe& source, int frame);
+                                                  const cv::sportpose::KeyframeCameras& cameras, int frame);
 
     struct Run
     {
