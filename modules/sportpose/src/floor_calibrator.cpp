@@ -4,6 +4,7 @@
 #include "floor_feature_calibration.hpp"
 #include "floor_homography.hpp"
 #include "floor_single_view.hpp"
+#include "floor_view_reprojection.hpp"
 
 #include <Eigen/Dense>
 
@@ -176,16 +177,15 @@ private:
 class SharedFocalCallback CV_FINAL : public LMSolver::Callback
 {
 public:
-    SharedFocalCallback(const std::vector<std::vector<Vec3d>>& world, const std::vector<std::vector<Point2d>>& image,
-                        const Point2d& pp, double focal_unit, const std::vector<Mat>& poses, int max_iterations)
-        : pp_(pp), focal_unit_(focal_unit), poses_(poses), max_iterations_(max_iterations)
+    using PoseProblem = detail::FloorViewReprojection<6>;
+
+    SharedFocalCallback(const std::vector<FloorView>& views, int floor_y_sign, const Point2d& pp, double focal_unit,
+                        const std::vector<PoseProblem::Vector>& poses, int max_iterations)
+        : views_(views), floor_y_sign_(floor_y_sign), pp_(pp), focal_unit_(focal_unit), poses_(poses),
+          max_iterations_(max_iterations)
     {
-        for (size_t v = 0; v < world.size(); ++v)
-        {
-            world_.push_back({world[v]});
-            image_.push_back({image[v]});
-            n_residuals_ += 2 * (int)image[v].size();
-        }
+        for (const FloorView& v : views)
+            n_residuals_ += 2 * (int)v.image_points.size();
     }
 
     bool compute(InputArray param_in, OutputArray err_out, OutputArray J_out) const CV_OVERRIDE
@@ -202,47 +202,53 @@ public:
             J = J_out.getMat();
         }
         int row = 0;
-        for (size_t v = 0; v < world_.size(); ++v)
+        Eigen::VectorXd err_v;
+        PoseProblem::Rows J_v;
+        for (size_t v = 0; v < views_.size(); ++v)
         {
-            const Ptr<FloorReprojectionCallback> inner =
-                makePtr<FloorReprojectionCallback>(world_[v], image_[v], pp_, 0, std::vector<double>{f});
-            Mat pose = poses_[v].clone();
-            LMSolver::create(inner, max_iterations_, 1e-12)->run(pose);
+            const FloorView& view = views_[v];
+            const int n_points = (int)view.image_points.size();
+            const PoseProblem inner(view.floor_points.data(), view.image_points.data(), n_points, floor_y_sign_,
+                                    pp_, f);
+            PoseProblem::Vector pose = poses_[v];
+            detail::NormalEquations<6> at_pose;
+            detail::runFixedSizeLM(inner, pose, max_iterations_, 1e-12, at_pose);
             // A trial focal far off may throw the pose away: keep warm starts finite.
-            if (checkRange(pose))
+            if (pose.allFinite())
                 poses_[v] = pose;
-            Mat err_v, J_v;
-            inner->compute(poses_[v], err_v, J_v);
-            const int n = err_v.rows;
-            err_v.copyTo(err.rowRange(row, row + n));
+            inner.residualsAndJacobian(poses_[v], err_v, J_v);
+            const int n = (int)err_v.size();
+            for (int i = 0; i < n; ++i)
+                err.at<double>(row + i) = err_v(i);
             if (!J.empty())
             {
                 // d(u, v)/df = (x/z, y/z) = (u - cx, v - cy) / f, in units of the focal parameter.
-                Mat J_f(n, 1, CV_64F);
+                Eigen::VectorXd J_f(n);
                 for (int i = 0; i < n; i += 2)
                 {
-                    const Point2d& x = image_[v][0][i / 2];
-                    J_f.at<double>(i) = (err_v.at<double>(i) + x.x - pp_.x) / f * focal_unit_;
-                    J_f.at<double>(i + 1) = (err_v.at<double>(i + 1) + x.y - pp_.y) / f * focal_unit_;
+                    const Point2d& x = view.image_points[i / 2];
+                    J_f(i) = (err_v(i) + x.x - pp_.x) / f * focal_unit_;
+                    J_f(i + 1) = (err_v(i + 1) + x.y - pp_.y) / f * focal_unit_;
                 }
-                Mat coef;
-                solve(J_v.t() * J_v, J_v.t() * J_f, coef, DECOMP_SVD);
-                Mat reduced = J_f - J_v * coef;
-                reduced.copyTo(J.rowRange(row, row + n));
+                const Eigen::Matrix<double, 6, 6> JtJ = J_v.transpose() * J_v;
+                const Eigen::Matrix<double, 6, 1> coef = detail::solveSymmetric<6>(JtJ, J_v.transpose() * J_f);
+                const Eigen::VectorXd reduced = J_f - J_v * coef;
+                for (int i = 0; i < n; ++i)
+                    J.at<double>(row + i) = reduced(i);
             }
             row += n;
         }
         return true;
     }
 
-    const std::vector<Mat>& poses() const { return poses_; }
+    const std::vector<PoseProblem::Vector>& poses() const { return poses_; }
 
 private:
-    std::vector<std::vector<std::vector<Vec3d>>> world_;     // per view, as a one-view problem
-    std::vector<std::vector<std::vector<Point2d>>> image_;
+    const std::vector<FloorView>& views_;
+    int floor_y_sign_;
     Point2d pp_;
     double focal_unit_;
-    mutable std::vector<Mat> poses_;  // rvec, tvec of every view at the last focal seen: the warm starts
+    mutable std::vector<PoseProblem::Vector> poses_;  // rvec, tvec of every view at the last focal seen: warm starts
     int max_iterations_;
     int n_residuals_ = 0;
 };
@@ -442,11 +448,12 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
     std::vector<bool> converged(n_views);
     if (n_focals == 1 && n_views > 1)
     {
-        std::vector<Mat> poses;
+        std::vector<SharedFocalCallback::PoseProblem::Vector> poses(n_views);
         for (int v = 0; v < n_views; ++v)
-            poses.push_back(param.rowRange(1 + 6 * v, 7 + 6 * v).clone());
-        const Ptr<SharedFocalCallback> shared_cb =
-            makePtr<SharedFocalCallback>(world, image, pp, focal_units[0], poses, params_.max_iterations);
+            for (int k = 0; k < 6; ++k)
+                poses[v](k) = param.at<double>(1 + 6 * v + k);
+        const Ptr<SharedFocalCallback> shared_cb = makePtr<SharedFocalCallback>(
+            views, results[0].floor_y_sign, pp, focal_units[0], poses, params_.max_iterations);
         Mat focal_param(1, 1, CV_64F, Scalar(1.0));
         const int it = LMSolver::create(shared_cb, params_.max_iterations, 1e-12)->run(focal_param);
         // The poses of the focal LM settled on (its last call may have been a rejected trial).
@@ -454,7 +461,8 @@ std::vector<FloorCalibration> FloorCalibratorImpl::solve(const std::vector<Floor
         shared_cb->compute(focal_param, err_reduced, J_reduced);
         param.at<double>(0) = focal_param.at<double>(0);
         for (int v = 0; v < n_views; ++v)
-            shared_cb->poses()[v].copyTo(param.rowRange(1 + 6 * v, 7 + 6 * v));
+            for (int k = 0; k < 6; ++k)
+                param.at<double>(1 + 6 * v + k) = shared_cb->poses()[v](k);
         // The reduced column's squared norm is the Schur complement of the poses in J'J.
         const double information = J_reduced.dot(J_reduced) / (focal_units[0] * focal_units[0]);
         std::fill(focal_std.begin(), focal_std.end(), params_.point_noise_px / std::sqrt(information));
@@ -546,16 +554,13 @@ std::vector<FloorCalibration> FloorCalibratorImpl::calibrateFeatureViews(const s
         CV_Error_(Error::StsOutOfRange, ("model: %d is not a CameraModel", model));
     const Point2d pp = principalPoint();
     const int n = (int)views.size();
-    std::vector<FloorCalibration> starts(n);
-    std::vector<int> unobserved;
-    std::vector<double> focals;
+    std::vector<FloorCalibration> alone(n);
+    std::vector<bool> observed(n, true);
     for (int v = 0; v < n; ++v)
     {
-        const std::string what = format("view %d", v);
         try
         {
-            starts[v] = detail::calibrateFeatureView(views[v], params_, pp, what.c_str());
-            focals.push_back(starts[v].camera.fx);
+            alone[v] = detail::calibrateFeatureView(views[v], params_, pp, format("view %d", v).c_str());
         }
         catch (const cv::Exception& e)
         {
@@ -563,22 +568,10 @@ std::vector<FloorCalibration> FloorCalibratorImpl::calibrateFeatureViews(const s
             const bool shared = params_.focal == 0 && (!params_.per_view_focal || model == CAMERA_MODEL_STATIC);
             if (!(shared && n > 1 && e.code == ERROR_UNSOLVABLE_GEOMETRY))
                 throw;
-            unobserved.push_back(v);
+            observed[v] = false;
         }
     }
-    if (focals.empty())
-        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "views: the focal length is observable in none of the views; give it");
-    std::sort(focals.begin(), focals.end());
-    for (int v : unobserved)
-        starts[v] = detail::calibrateFeatureView(views[v], params_, pp, format("view %d", v).c_str(),
-                                                 focals[focals.size() / 2]);
-    for (int v = 1; v < n; ++v)
-        if (starts[v].floor_y_sign != starts[0].floor_y_sign)
-            CV_Error_(Error::StsBadArg, ("view %d: the floor is seen from the other side than in view 0 (its floor "
-                                         "coordinates turn the other way round)", v));
-    if (n == 1 && unobserved.empty())
-        return starts;
-    return detail::refineFeatureViews(views, starts, model, params_, pp, "views");
+    return detail::calibrateFeatureViewsFrom(views, alone, observed, model, params_, pp);
 }
 
 }  // namespace

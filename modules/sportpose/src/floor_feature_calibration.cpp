@@ -376,6 +376,33 @@ std::vector<FloorCalibration> refineFeatureViews(const std::vector<FloorFeatures
     return out;
 }
 
+std::vector<FloorCalibration> calibrateFeatureViewsFrom(const std::vector<FloorFeatures>& views,
+                                                        std::vector<FloorCalibration> alone,
+                                                        const std::vector<bool>& observed, int model,
+                                                        const FloorCalibrator::Params& params, const Point2d& pp)
+{
+    CV_Assert(!views.empty() && alone.size() == views.size() && observed.size() == views.size());
+    const int n = (int)views.size();
+    std::vector<double> focals;
+    for (int v = 0; v < n; ++v)
+        if (observed[v])
+            focals.push_back(alone[v].camera.fx);
+    if (focals.empty())
+        CV_Error(ERROR_UNSOLVABLE_GEOMETRY, "views: the focal length is observable in none of the views; give it");
+    std::sort(focals.begin(), focals.end());
+    for (int v = 0; v < n; ++v)
+        if (!observed[v])
+            alone[v] = calibrateFeatureView(views[v], params, pp, format("view %d", v).c_str(),
+                                            focals[focals.size() / 2]);
+    for (int v = 1; v < n; ++v)
+        if (alone[v].floor_y_sign != alone[0].floor_y_sign)
+            CV_Error_(Error::StsBadArg, ("view %d: the floor is seen from the other side than in view 0 (its floor "
+                                         "coordinates turn the other way round)", v));
+    if (n == 1 && observed[0])
+        return alone;
+    return refineFeatureViews(views, alone, model, params, pp, "views");
+}
+
 FloorCalibration calibrateFeatureView(const FloorFeatures& features, const FloorCalibrator::Params& params,
                                       const Point2d& pp, const char* what, double focal_hint)
 {

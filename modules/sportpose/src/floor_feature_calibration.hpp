@@ -19,6 +19,15 @@ documents. */
 FloorCalibration calibrateFeatureView(const FloorFeatures& features, const FloorCalibrator::Params& params,
                                       const Point2d& pp, const char* what, double focal_hint = 0);
 
+/** FloorCalibrator::calibrateFeatureViews from each view's own calibration (calibrateFeatureView, in @p alone):
+a view whose focal is not observable alone (@p observed false there) is placed with the median focal of the
+others, then all are refined together (refineFeatureViews); one view alone is returned as it is. Throws as
+FloorCalibrator documents, naming views by their index. */
+std::vector<FloorCalibration> calibrateFeatureViewsFrom(const std::vector<FloorFeatures>& views,
+                                                        std::vector<FloorCalibration> alone,
+                                                        const std::vector<bool>& observed, int model,
+                                                        const FloorCalibrator::Params& params, const Point2d& pp);
+
 /** Several views of one floor refined together under @p model (a CameraModel): each view starts from
 @p starts (its own calibration, all with the same floor_y_sign); the focal is shared unless
 Params::per_view_focal (or fixed by Params::focal); the centre is shared by CAMERA_MODEL_PTZ and

@@ -1,5 +1,6 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
+#include "floor_feature_calibration.hpp"
 
 #include <map>
 
@@ -183,15 +184,19 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
     params.floor_y_sign = scene.floor_template.empty() ? 0 : 1;
     const Ptr<FloorCalibrator> calibrator = FloorCalibrator::create(params);
 
+    // Each view alone, once: the starts of every joint refinement below and the measure of a view that does not
+    // fit the shared centre.
     std::vector<FloorFeatures> views;
     std::vector<int> frames;
-    std::vector<double> alone_rms;
+    std::vector<FloorCalibration> alone;
+    std::vector<bool> observed;
     for (const SceneFloorKeyframe& k : scene.floor_keyframes)
     {
         const FloorFeatures f = squarePixels(k.allFeatures(scene.rectangle), aspect);
         try
         {
-            alone_rms.push_back(calibrator->calibrateFeatures(f).rms_px);
+            alone.push_back(calibrator->calibrateFeatures(f));
+            observed.push_back(true);
             views.push_back(f);
             frames.push_back(k.frame);
         }
@@ -201,7 +206,8 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
             if (isUnsolvableGeometry(e) && scene.intrinsics == Scene::INTRINSICS_FIXED && scene.focal == 0 &&
                 e.err.find("focal") != std::string::npos)
             {
-                alone_rms.push_back(std::numeric_limits<double>::infinity());
+                alone.emplace_back();
+                observed.push_back(false);
                 views.push_back(f);
                 frames.push_back(k.frame);
                 continue;
@@ -215,7 +221,8 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
     {
         try
         {
-            calibrations = calibrator->calibrateFeatureViews(views, scene.camera_model);
+            calibrations = detail::calibrateFeatureViewsFrom(views, alone, observed, scene.camera_model, params,
+                                                             params.principal_point);
         }
         catch (const cv::Exception& e)
         {
@@ -228,8 +235,8 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
         double worst_ratio = 3;
         for (size_t v = 0; v < views.size() && views.size() > 2; ++v)
         {
-            const double ratio = calibrations[v].rms_px / std::max(alone_rms[v], 1e-9);
-            if (calibrations[v].rms_px > 2.0 && std::isfinite(alone_rms[v]) && ratio > worst_ratio)
+            const double ratio = calibrations[v].rms_px / std::max(alone[v].rms_px, 1e-9);
+            if (calibrations[v].rms_px > 2.0 && observed[v] && ratio > worst_ratio)
             {
                 worst = (int)v;
                 worst_ratio = ratio;
@@ -242,10 +249,11 @@ void solveOnModel(const Scene& scene, KeyframeCameras& out, std::map<int, Keyfra
                                       "camera.model \"%s\", %.1f px alone): the camera moved (camera.model "
                                       "\"free\"), or a mark is wrong",
                                       frames[worst], calibrations[worst].rms_px,
-                                      scene.camera_model == CAMERA_MODEL_PTZ ? "ptz" : "static", alone_rms[worst]));
+                                      scene.camera_model == CAMERA_MODEL_PTZ ? "ptz" : "static", alone[worst].rms_px));
         views.erase(views.begin() + worst);
         frames.erase(frames.begin() + worst);
-        alone_rms.erase(alone_rms.begin() + worst);
+        alone.erase(alone.begin() + worst);
+        observed.erase(observed.begin() + worst);
         calibrations.clear();
     }
     for (size_t i = 0; i < calibrations.size(); ++i)
