@@ -93,6 +93,22 @@ Scene clipScene(size_t keyframes)
     return s;
 }
 
+// The cameras of the same clip alone (its floor key-frames on the default "ptz" model), the first stage of the
+// clip fits below.
+void keyframeCameras(benchmark::State& state, size_t keyframes)
+{
+    const Scene scene = clipScene(keyframes);
+    for (auto _ : state)
+    {
+        const KeyframeCameras cameras = solveKeyframeCameras(scene);
+        benchmark::DoNotOptimize(cameras.cameras.data());
+    }
+}
+void BM_KeyframeCameras_Clip_50Keyframes(benchmark::State& state) { keyframeCameras(state, 50); }
+void BM_KeyframeCameras_Clip_25Keyframes(benchmark::State& state) { keyframeCameras(state, 25); }
+BENCHMARK(BM_KeyframeCameras_Clip_50Keyframes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_KeyframeCameras_Clip_25Keyframes)->Unit(benchmark::kMillisecond);
+
 // A whole clip as `sportpose fit` solves it with its defaults: cameras, the player, every frame interpolated.
 void fitClip(benchmark::State& state, size_t keyframes)
 {

@@ -241,6 +241,40 @@ TEST(Sportpose_FloorFeatures, ptzViewsRecoverTheSharedCentre)
     EXPECT_LT(worst_ptz, worst_free);
 }
 
+// The views' own parameters are refined alone under the shared ones (variable projection): the minimum is the
+// joint one, so the order of the views does not change it, with the focal shared and with one per view.
+TEST(Sportpose_FloorFeatures, viewsRefinedTogetherEndTheSameInAnyOrder)
+{
+    const FieldTemplate soccer = shippedField("soccer");
+    const Vec3d centre(52.5, -45, 17);
+    std::mt19937 rng(8);
+    std::vector<FloorFeatures> views;
+    const double targets[][2] = {{90, 30}, {70, 40}, {55, 25}, {35, 40}, {15, 30}};
+    for (int v = 0; v < 5; ++v)
+        views.push_back(fieldFeatures(soccer, broadcastCamera(2400 + 200 * v, Vec3d(targets[v][0], targets[v][1], 0),
+                                                              centre), kImage, 6, 1.0, rng));
+    const std::vector<FloorFeatures> reversed(views.rbegin(), views.rend());
+    for (bool per_view_focal : {false, true})
+        for (int model : {CAMERA_MODEL_PTZ, CAMERA_MODEL_FREE})
+        {
+            FloorCalibrator::Params p;
+            p.image_size = kImage;
+            p.per_view_focal = per_view_focal;
+            const Ptr<FloorCalibrator> cal = FloorCalibrator::create(p);
+            const std::vector<FloorCalibration> a = cal->calibrateFeatureViews(views, model);
+            const std::vector<FloorCalibration> b = cal->calibrateFeatureViews(reversed, model);
+            for (int v = 0; v < 5; ++v)
+            {
+                const FloorCalibration& r = b[4 - v];
+                SCOPED_TRACE(cv::format("model %d, per-view focal %d, view %d", model, (int)per_view_focal, v));
+                EXPECT_NEAR(a[v].camera.fx, r.camera.fx, 1e-6 * a[v].camera.fx);
+                EXPECT_LT(norm(a[v].camera.position() - r.camera.position()), 1e-6);
+                EXPECT_LT(norm(a[v].camera.rvec - r.camera.rvec), 1e-7);
+                EXPECT_NEAR(a[v].rms_px, r.rms_px, 1e-6);
+            }
+        }
+}
+
 TEST(Sportpose_FloorFeatures, floorYSignTellsAMidfieldViewFromItsMirrorImage)
 {
     const FieldTemplate soccer = shippedField("soccer");
