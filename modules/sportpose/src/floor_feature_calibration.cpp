@@ -44,11 +44,18 @@ ViewCamera viewCamera(const PinholeCamera& c)
     return v;
 }
 
+// cameraFloorHomography(pinhole(v, pp), floor_y_sign) with the rotation built once and in closed form: two
+// cv::Rodrigues calls through InputArray cost more than the residuals themselves.
 void residuals(const FloorFeatures& f, int floor_y_sign, const ViewCamera& v, const Point2d& pp,
                std::vector<double>& out)
 {
+    const Eigen::Matrix3d R = rotationFromRvec(Eigen::Vector3d(v.rvec[0], v.rvec[1], v.rvec[2]));
+    const Eigen::Vector3d t = -(R * Eigen::Vector3d(v.centre[0], v.centre[1], v.centre[2]));
+    const Matx33d Rt(R(0, 0), floor_y_sign * R(0, 1), t(0), R(1, 0), floor_y_sign * R(1, 1), t(1), R(2, 0),
+                     floor_y_sign * R(2, 1), t(2));
+    const Matx33d K(v.focal, 0, pp.x, 0, v.focal, pp.y, 0, 0, 1);
     out.clear();
-    homographyResiduals(f, cameraFloorHomography(pinhole(v, pp), floor_y_sign), out);
+    homographyResiduals(f, K * Rt, out);
 }
 
 /* The joint problem. Parameters: [focal factors | centres (3 each) | rotations (3 each) | principal point (2)]; a
@@ -521,9 +528,90 @@ int runProjected(const Ptr<FeatureViewsCallback>& cb, Mat& param, int max_iterat
     return it;
 }
 
-// The joint LM: by variable projection where the views' own parameters are a block of a size it has, else dense.
+/* One view's N parameters (and the principal point's prior rows) as FeatureViewsCallback gives them, for
+runFixedSizeLM: the same residuals and Jacobian as cv::LMSolver would see, its rules, fixed-size damped solves. */
+template <int N>
+class SingleViewProblem
+{
+public:
+    static constexpr int kParams = N;
+    using Vector = Eigen::Matrix<double, N, 1>;
+
+    explicit SingleViewProblem(const FeatureViewsCallback& cb) : cb_(cb) { CV_Assert(cb.paramCount() == N); }
+
+    double cost(const Vector& x, double* max_abs_residual) const
+    {
+        cb_.compute(asMat(x), err_, noArray());
+        return sum(err_, max_abs_residual);
+    }
+
+    void normalEquations(const Vector& x, NormalEquations<N>& ne) const
+    {
+        cb_.compute(asMat(x), err_, J_);
+        ne.cost = sum(err_, &ne.max_abs_residual);
+        const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, N, Eigen::RowMajor>> J(J_.ptr<double>(), J_.rows,
+                                                                                            N);
+        const Eigen::Map<const Eigen::VectorXd> e(err_.ptr<double>(), err_.rows);
+        ne.JtJ = J.transpose() * J;
+        ne.Jtr = J.transpose() * e;
+    }
+
+private:
+    static Mat asMat(const Vector& x)
+    {
+        Mat p(N, 1, CV_64F);
+        for (int k = 0; k < N; ++k)
+            p.at<double>(k) = x(k);
+        return p;
+    }
+
+    static double sum(const Mat& err, double* max_abs_residual)
+    {
+        double c = 0, m = 0;
+        for (int i = 0; i < err.rows; ++i)
+        {
+            const double e = err.at<double>(i);
+            c += e * e;
+            m = std::max(m, std::abs(e));
+        }
+        if (max_abs_residual)
+            *max_abs_residual = m;
+        return c;
+    }
+
+    const FeatureViewsCallback& cb_;
+    mutable Mat err_, J_;
+};
+
+// One view by the fixed-size LM; returns what cv::LMSolver::run would (iterations, or -max_iterations when it
+// stopped on the cap), `param` in place.
+template <int N>
+int runSingleView(const Ptr<FeatureViewsCallback>& cb, Mat& param, int max_iterations)
+{
+    const SingleViewProblem<N> problem(*cb);
+    Eigen::Matrix<double, N, 1> x;
+    for (int k = 0; k < N; ++k)
+        x(k) = param.at<double>(k);
+    NormalEquations<N> at_x;
+    const LMOutcome outcome = runFixedSizeLM(problem, x, max_iterations, kFloorStepTolerance, at_x);
+    for (int k = 0; k < N; ++k)
+        param.at<double>(k) = x(k);
+    return outcome.converged ? outcome.iterations : -max_iterations;
+}
+
+// The LM of refineFeatureViews: one view by the fixed-size LM; several by variable projection where the views' own
+// parameters are a block of a size it has; else cv::LMSolver on the whole problem at once.
 int runJointLM(const Ptr<FeatureViewsCallback>& cb, Mat& param, int max_iterations)
 {
+    if (cb->viewCount() == 1)
+        switch (cb->paramCount())
+        {
+        case 6: return runSingleView<6>(cb, param, max_iterations);  // focal given
+        case 7: return runSingleView<7>(cb, param, max_iterations);
+        case 8: return runSingleView<8>(cb, param, max_iterations);  // focal given, principal point estimated
+        case 9: return runSingleView<9>(cb, param, max_iterations);
+        default: break;
+        }
     switch (cb->viewCount() > 1 ? (int)cb->ownParameters(0).size() : 0)
     {
     case 3: return runProjected<3>(cb, param, max_iterations);  // "ptz": a rotation each
