@@ -82,28 +82,37 @@ TEST(Sportpose_CliEvalMocap, cmu_jump_excerpt_scores_within_regression_threshold
 }
 
 /* Automatic mode on the same excerpt (no hints, no contacts): the solver takes each key-frame's lower ankle as
-on the floor (FitterSettings::infer_contacts), which pins the player's depth. Measured: pelvis
-183 mm off, rr-MPJPE 144.4 mm, PA 111.9 mm; without the guess (--no-inferred-contacts) 539, 197.8 and 129.1 mm.
-Release suite only: two fits of 5-8 s. */
+on the floor (FitterSettings::infer_contacts), which pins the player's depth. Without the guess the depth is
+loosely held and where it ends swings with the marks' noise (from 0.26 to 3.2 m off over seeds 1-6), so the
+comparison is of means over three seeds. Measured (seeds 1-3): pelvis 181 mm off and rr-MPJPE 163 mm with the
+guess; 505 mm and 237 mm without it (--no-inferred-contacts). Release suite only: six fits of about a second. */
 TEST(Sportpose_CliEvalMocap, automatic_mode_guesses_the_contacts_that_pin_the_depth)
 {
     if (!longTests())
-        GTEST_SKIP() << "two automatic-mode fits; set SPORTPOSE_LONG_TESTS=1 to run them";
-    const std::vector<std::string> run = {"eval-mocap", kClip, "--frames", "0", "4", "--keyframe-step", "4",
-                                          "--noise", "1", "--seed", "1", "--json"};
-    const CliRun with = runCli(run);
-    std::vector<std::string> off = run;
-    off.push_back("--no-inferred-contacts");
-    const CliRun without = runCli(off);
-    ASSERT_EQ(with.exit_code, 0) << with.err;
-    ASSERT_EQ(without.exit_code, 0) << without.err;
-    const json a = json::parse(with.out), b = json::parse(without.out);
-    EXPECT_TRUE(a["setup"]["inferred_contacts"].get<bool>());
-    EXPECT_FALSE(b["setup"]["inferred_contacts"].get<bool>());
-    EXPECT_EQ(a["setup"]["guess_passes"].get<int>(), 1);  // the solver's default, echoed
-    EXPECT_LT(a["root_error_mm"].get<double>(), 250.0);
-    EXPECT_LT(a["root_error_mm"].get<double>(), 0.5 * b["root_error_mm"].get<double>());
-    EXPECT_LT(a["rr_mpjpe_mm"].get<double>(), b["rr_mpjpe_mm"].get<double>());
+        GTEST_SKIP() << "six automatic-mode fits; set SPORTPOSE_LONG_TESTS=1 to run them";
+    double root_with = 0, root_without = 0, rr_with = 0, rr_without = 0;
+    for (const char* seed : {"1", "2", "3"})
+    {
+        const std::vector<std::string> run = {"eval-mocap", kClip, "--frames", "0", "4", "--keyframe-step", "4",
+                                              "--noise", "1", "--seed", seed, "--json"};
+        const CliRun with = runCli(run);
+        std::vector<std::string> off = run;
+        off.push_back("--no-inferred-contacts");
+        const CliRun without = runCli(off);
+        ASSERT_EQ(with.exit_code, 0) << with.err;
+        ASSERT_EQ(without.exit_code, 0) << without.err;
+        const json a = json::parse(with.out), b = json::parse(without.out);
+        EXPECT_TRUE(a["setup"]["inferred_contacts"].get<bool>());
+        EXPECT_FALSE(b["setup"]["inferred_contacts"].get<bool>());
+        EXPECT_EQ(a["setup"]["guess_passes"].get<int>(), 1);  // the solver's default, echoed
+        EXPECT_LT(a["root_error_mm"].get<double>(), 250.0) << "seed " << seed;
+        root_with += a["root_error_mm"].get<double>() / 3;
+        root_without += b["root_error_mm"].get<double>() / 3;
+        rr_with += a["rr_mpjpe_mm"].get<double>() / 3;
+        rr_without += b["rr_mpjpe_mm"].get<double>() / 3;
+    }
+    EXPECT_LT(root_with, 0.5 * root_without);
+    EXPECT_LT(rr_with, rr_without);
 }
 
 /* The same run with the capture's standing height given (--stature): a stature the user knows must not make the
