@@ -2,6 +2,7 @@
 // The multibody fit of one player (paper section 3.3): the list of its stages, each in its own file under fit/.
 #include "precomp.hpp"
 #include "fit/body_fit.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/body_passes.hpp"
 #include "fit/guess_passes.hpp"
 #include "fit/keyframe_solve.hpp"
@@ -40,10 +41,11 @@ void solveWithBody(const FitContext& ctx, const ScenePlayer& player, const std::
                    const std::vector<KeyframeChoices>& choices, PlayerFit& out)
 {
     const std::vector<double> at = ctx.standDistances(player, cameras, out.body);
-    for (size_t k = 0; k < player.keyframes.size(); ++k)
+    forEachKeyframe(player.keyframes.size(), [&](size_t k) {
         if (out.keyframes[k].ok)
             out.keyframes[k] = solveKeyframe(ctx, player.keyframes[k], cameras[k], out.body, out.keyframes[k].pose,
                                              &choices[k], nullptr, nullptr, at[k]);
+    });
     if (solvedInTimeOrder(player, out.keyframes).empty())
         noneSolved(player, out.keyframes, " with the fitted body");
 }

@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/body_fit.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "refinement/body_parameters.hpp"
 
 namespace cv {
@@ -60,11 +61,16 @@ public:
         }
         int row = 0;
         const std::vector<double> stand = ctx_.standDistances(player_, all_cameras_, body);
+        // The key-frames solved on OpenCV's threads, their rows written in order.
+        std::vector<PlayerKeyframeFit> fits(keyframes_.size());
+        forEachKeyframe(keyframes_.size(), [&](size_t i) {
+            fits[i] = solveKeyframe(ctx_, player_.keyframes[keyframes_[i]], cameras_[i], body, poses_[i], &choices_[i],
+                                    nullptr, nullptr, stand[keyframes_[i]]);
+        });
         for (size_t i = 0; i < keyframes_.size(); ++i)
         {
             const ScenePlayerKeyframe& kf = player_.keyframes[keyframes_[i]];
-            const PlayerKeyframeFit fit = solveKeyframe(ctx_, kf, cameras_[i], body, poses_[i], &choices_[i], nullptr,
-                                                        nullptr, stand[keyframes_[i]]);
+            const PlayerKeyframeFit& fit = fits[i];
             if (!fit.ok)
                 return false;
             for (int f = 0; f < FEATURE_COUNT; ++f)

@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/body_passes.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/sequence_refinement.hpp"
 
 namespace cv {
@@ -38,15 +39,14 @@ void solveAgainWithBody(const FitContext& ctx, const ScenePlayer& player, const 
     {
         const PlayerFit before = out;
         const std::vector<double> stand = ctx.standDistances(player, cameras, out.body);
-        for (size_t k = 0; k < player.keyframes.size(); ++k)
-        {
+        forEachKeyframe(player.keyframes.size(), [&](size_t k) {
             if (!out.keyframes[k].ok)
-                continue;
+                return;
             const PlayerKeyframeFit f = solveKeyframe(ctx, player.keyframes[k], cameras[k], out.body,
                                                       out.keyframes[k].pose, &choices[k], nullptr, nullptr, stand[k]);
             if (f.ok)
                 out.keyframes[k] = f;
-        }
+        });
         refineSequence(ctx, kfs, cameras, out.keyframes, out.body, prior, true, fps, told, 0,
                        pass + 1 < ctx.tuning.body_passes);
         // The passes alternate (the sequence with the body, then the refinement); they are not a descent, and a pass

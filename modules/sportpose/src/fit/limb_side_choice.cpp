@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/limb_side_choice.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/limb_sides.hpp"
 #include "fit/player_marks.hpp"
 #include "fit/sequence_refinement.hpp"
@@ -27,12 +28,12 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
     options.tolerance = ctx.tuning.alone_tolerance;
     options.start_on_contacts = false;  // the fit already stands on them
     const BodyDimensions& body = out.body;
-    Ptr<ConstrainedIKSkeleton> ik, floor_ik;
-    for (size_t k = 0; k < out.keyframes.size(); ++k)
-    {
+    const Ptr<ConstrainedIKSkeleton> ik = ctx.ik(body);
+    // Each key-frame reads and writes its own fit alone.
+    forEachKeyframe(out.keyframes.size(), [&](size_t k) {
         PlayerKeyframeFit& fit = out.keyframes[k];
         if (!fit.ok || fit.features.size() != (size_t)FEATURE_COUNT)
-            continue;
+            return;
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         const ScenePlayerKeyframe& said = told ? told->keyframes[k] : kf;
         const PinholeCamera& camera = cameras[k];
@@ -52,7 +53,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
         const std::vector<std::vector<Vec3d> > starts =
             mirroredLimbTargets(fit.features, camera.position(), rays, kf.marked, may_turn, held);
         if (starts.empty())
-            continue;  // every side marked: nothing to turn
+            return;  // every side marked: nothing to turn
         // An optional step: whatever fails in it leaves the key-frame as the refinement had it.
         try
         {
@@ -72,8 +73,6 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
             if (screen)
                 refine(screening, own);
             const double own_cost = refine(options, own);
-            if (!ik)
-                ik = ctx.ik(body);
             std::vector<BodyPose> poses(starts.size());
             std::vector<std::pair<double, size_t> > ranked;
             for (size_t i = 0; i < starts.size(); ++i)
@@ -90,6 +89,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
                 }
             }
             std::sort(ranked.begin(), ranked.end());  // by cost, ties in the order of the starts
+            Ptr<ConstrainedIKSkeleton> floor_ik;
             const size_t finished =
                 screen ? std::min(ranked.size(), (size_t)ctx.tuning.limb_sides_finished) : ranked.size();
             const PlayerKeyframeFit best = cheapestStart(
@@ -113,7 +113,7 @@ void chooseLimbSides(const FitContext& ctx, const ScenePlayer& player, const std
         {
             // the key-frame alone cannot be refined, or its feet not levelled: leave it
         }
-    }
+    });
 }
 
 

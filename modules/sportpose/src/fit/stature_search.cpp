@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/stature_search.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/keyframe_solve.hpp"
 
 namespace cv {
@@ -22,10 +23,16 @@ double searchStature(const FitContext& ctx, const ScenePlayer& player, const std
     auto cost = [&](double log_stature) {
         const BodyDimensions body(std::exp(log_stature));
         double c = std::pow((log_stature - log_prior) / sigma, 2);
-        for (size_t k : voters)
+        // The voters solved on OpenCV's threads, their residuals summed in order.
+        std::vector<PlayerKeyframeFit> fits(voters.size());
+        forEachKeyframe(voters.size(), [&](size_t v) {
+            fits[v] = solveKeyframe(ctx, player.keyframes[voters[v]], cameras[voters[v]], body, BodyPose(), nullptr,
+                                    nullptr);
+        });
+        for (size_t v = 0; v < voters.size(); ++v)
         {
-            const ScenePlayerKeyframe& kf = player.keyframes[k];
-            const PlayerKeyframeFit f = solveKeyframe(ctx, kf, cameras[k], body, BodyPose(), nullptr, nullptr);
+            const ScenePlayerKeyframe& kf = player.keyframes[voters[v]];
+            const PlayerKeyframeFit& f = fits[v];
             if (!f.ok)
                 continue;
             for (int i = 0; i < FEATURE_COUNT; ++i)

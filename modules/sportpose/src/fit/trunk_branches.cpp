@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/trunk_branches.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/sequence_refinement.hpp"
 
 namespace cv {
@@ -23,10 +24,10 @@ void chooseTrunkBranches(const FitContext& ctx, const ScenePlayer& player, const
     alone.tolerance = ctx.tuning.alone_tolerance;
     alone.hip_twist_sigma = alone.shoulder_twist_sigma = 0;
     alone.pose_prior = nullptr;
-    for (size_t k = 0; k < fits.size(); ++k)
-    {
+    // Each key-frame reads and writes its own fit and choices alone.
+    forEachKeyframe(fits.size(), [&](size_t k) {
         if (!fits[k].ok)
-            continue;
+            return;
         const ScenePlayerKeyframe& kf = player.keyframes[k];
         std::vector<TrunkFit> candidates;
         try
@@ -35,10 +36,10 @@ void chooseTrunkBranches(const FitContext& ctx, const ScenePlayer& player, const
         }
         catch (const cv::Exception&)
         {
-            continue;
+            return;
         }
         if (candidates.size() < 2)
-            continue;  // the image decides
+            return;  // the image decides
         double best_cost = std::numeric_limits<double>::infinity();
         for (size_t c = 0; c < candidates.size(); ++c)
         {
@@ -70,7 +71,7 @@ void chooseTrunkBranches(const FitContext& ctx, const ScenePlayer& player, const
                 }
             }
         }
-    }
+    });
 }
 
 }  // namespace detail

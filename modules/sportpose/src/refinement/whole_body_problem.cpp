@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "refinement/whole_body_problem.hpp"
 #include "refinement/normal_equations.hpp"
+#include "fit/keyframe_parallel.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -139,17 +140,22 @@ double WholeBodyProblem::cost(const RefinementState& s) const
 {
     const BodyDimensions body = bodyOf(s.body);
     const BodyTable table(body);
-    double c = 0;
-    Eigen::VectorXd r;
-    PosedBody posed;
-    std::vector<TrunkMotionTerm::Points> points;
-    for (size_t k = 0; k < keyframes_.size(); ++k)
-    {
+    // The key-frames' rows are independent: evaluated on OpenCV's threads, summed in order.
+    const size_t K = keyframes_.size();
+    std::vector<double> squared(K);
+    std::vector<TrunkMotionTerm::Points> points(trunk_motion_.empty() ? 0 : K);
+    forEachKeyframe(K, [&](size_t k) {
+        Eigen::VectorXd r;
+        PosedBody posed;
         evaluate(s, k, table, body, nullptr, r, nullptr, nullptr, posed);
-        c += r.squaredNorm();
+        squared[k] = r.squaredNorm();
         if (!trunk_motion_.empty())
-            points.push_back(TrunkMotionTerm::pointsOf(posed));
-    }
+            points[k] = TrunkMotionTerm::pointsOf(posed);
+    });
+    double c = 0;
+    for (double q : squared)
+        c += q;
+    Eigen::VectorXd r;
     c += root_motion_.squaredNorm(s) + root_anchors_.squaredNorm(s);
     if (!trunk_motion_.empty())
         c += trunk_motion_.squaredNorm(points);
@@ -171,16 +177,21 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
     Linearisation L;
     L.C = Eigen::MatrixXd::Zero(nb, nb);
     L.g_body = Eigen::VectorXd::Zero(nb);
+    // The key-frames' rows are independent: evaluated on OpenCV's threads, their products summed in order.
+    const size_t K = keyframes_.size();
+    std::vector<Eigen::VectorXd> rows(K);
+    std::vector<Eigen::MatrixXd> J(K), Jb(K);
+    std::vector<PosedBody> posed(K);
+    forEachKeyframe(K, [&](size_t k) { evaluate(s, k, table, body, nb > 0 ? &bj : nullptr, rows[k], &J[k], &Jb[k],
+                                                posed[k]); });
     Eigen::VectorXd r;
-    Eigen::MatrixXd J, Jb, E;
-    PosedBody posed;
-    for (size_t k = 0; k < keyframes_.size(); ++k)
+    Eigen::MatrixXd E;
+    for (size_t k = 0; k < K; ++k)
     {
-        evaluate(s, k, table, body, nb > 0 ? &bj : nullptr, r, &J, &Jb, posed);
-        const int n = (int)J.cols();
+        const int n = (int)J[k].cols();
         L.B.push_back(Eigen::MatrixXd::Zero(n, n));
         L.g.push_back(Eigen::VectorXd::Zero(n));
-        normalEquations(r, J, Jb, L.B.back(), L.g.back(), L.C, L.g_body, E);
+        normalEquations(rows[k], J[k], Jb[k], L.B.back(), L.g.back(), L.C, L.g_body, E);
         L.E.push_back(E);
         // The shared unknowns are the body and the first stride_ of the key-frame's own.
         const int own = n - stride_;
@@ -188,10 +199,10 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
         L.W.back() << L.E.back().bottomRows(own), L.B.back().bottomLeftCorner(own, stride_);
         if (!trunk_motion_.empty())
         {
-            L.P.push_back(TrunkMotionTerm::pointsOf(posed));
+            L.P.push_back(TrunkMotionTerm::pointsOf(posed[k]));
             L.D.emplace_back();
             L.Db.emplace_back();
-            TrunkMotionTerm::jacobianOf(posed, stride_, L.D.back(), L.Db.back());
+            TrunkMotionTerm::jacobianOf(posed[k], stride_, L.D.back(), L.Db.back());
         }
     }
     if (nb > 0)
@@ -224,20 +235,31 @@ bool WholeBodyProblem::step(const RefinementState& s, const Linearisation& L, do
     if (!trunk_motion_.empty())
         trunk_motion_.addNormalEquations(L.P, L.D, L.Db, S);
     S.damp(lambda);
-    // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W).
+    // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W): each key-frame's block on
+    // OpenCV's threads, subtracted in order.
     std::vector<Eigen::LLT<Eigen::MatrixXd> > B_inv(K);
-    for (int k = 0; k < K; ++k)
-    {
+    std::vector<Eigen::MatrixXd> WtBiW_of(K);
+    std::vector<Eigen::VectorXd> WtBig_of(K);
+    std::vector<uchar> factored(K, 0);
+    forEachKeyframe((size_t)K, [&](size_t k) {
         const int n = (int)L.B[k].rows() - m;
         Eigen::MatrixXd B = L.B[k].bottomRightCorner(n, n);
         ReducedSystem::dampDiagonal(B, lambda);
         B_inv[k].compute(B);
         if (B_inv[k].info() != Eigen::Success)
-            return false;
+            return;
+        factored[k] = 1;
         const Eigen::MatrixXd BiW = B_inv[k].solve(L.W[k]);
         const Eigen::VectorXd Big = B_inv[k].solve(L.g[k].tail(n));
-        const Eigen::MatrixXd WtBiW = L.W[k].transpose() * BiW;
-        const Eigen::VectorXd WtBig = L.W[k].transpose() * Big;
+        WtBiW_of[k] = L.W[k].transpose() * BiW;
+        WtBig_of[k] = L.W[k].transpose() * Big;
+    });
+    for (int k = 0; k < K; ++k)
+    {
+        if (!factored[k])
+            return false;
+        const Eigen::MatrixXd& WtBiW = WtBiW_of[k];
+        const Eigen::VectorXd& WtBig = WtBig_of[k];
         S.body() -= WtBiW.topLeftCorner(nb, nb);
         S.bodyKeyframe(k) -= WtBiW.topRightCorner(nb, m);
         S.keyframe(k) -= WtBiW.bottomRightCorner(m, m);
