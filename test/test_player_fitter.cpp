@@ -151,6 +151,29 @@ TEST(Sportpose_PlayerFitter, onePhotoWithoutStature)
     }
 }
 
+// The stages whose key-frames are independent run on OpenCV's threads and sum in key-frame order: the fit is the
+// same to the bit whatever the number of threads.
+TEST(Sportpose_PlayerFitter, fitIsTheSameOnOneThreadAndOnSeveral)
+{
+    std::mt19937 rng(31);
+    const SyntheticPlayer s = makePlayer(rng, 4, 1.0, 0.5, false);
+    const int threads = cv::getNumThreads();
+    cv::setNumThreads(1);
+    const PlayerFit one = PlayerFitter::create()->fit(s.player, s.cameras);
+    cv::setNumThreads(4);
+    const PlayerFit several = PlayerFitter::create()->fit(s.player, s.cameras);
+    cv::setNumThreads(threads);
+    ASSERT_EQ(one.keyframes.size(), several.keyframes.size());
+    EXPECT_EQ(one.body.stature(), several.body.stature());
+    for (size_t k = 0; k < one.keyframes.size(); ++k)
+    {
+        ASSERT_EQ(one.keyframes[k].ok, several.keyframes[k].ok);
+        for (int f = 0; f < FEATURE_COUNT && one.keyframes[k].ok; ++f)
+            EXPECT_EQ(one.keyframes[k].features[f], several.keyframes[k].features[f])
+                << "key-frame " << k << ", " << posingFeatureName(f);
+    }
+}
+
 TEST(Sportpose_PlayerFitter, occludedPointsAndFailedKeyframes)
 {
     std::mt19937 rng(24);
