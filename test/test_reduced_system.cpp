@@ -128,7 +128,10 @@ TEST(Sportpose_ReducedSystem, normalEquationsAreTheDenseProducts)
     }
     Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n, n), C = Eigen::MatrixXd::Identity(nb, nb), E;
     Eigen::VectorXd g = Eigen::VectorXd::Zero(n), g_body = Eigen::VectorXd::Ones(nb);
-    cv::sportpose::detail::normalEquations(r, J, Jb, B, g, C, g_body, E);
+    Eigen::MatrixXd Jbd;
+    Eigen::VectorXd rd;
+    cv::sportpose::detail::keyframeNormalEquations(r, J, Jb, B, g, E, Jbd, rd);
+    cv::sportpose::detail::bodyNormalEquations(Jbd, rd, C, g_body);
     EXPECT_LT((B - J.transpose() * J).norm(), 1e-12 * B.norm());
     EXPECT_LT((g - J.transpose() * r).norm(), 1e-12 * g.norm());
     EXPECT_LT((E - J.transpose() * Jb).norm(), 1e-12 * E.norm());

@@ -11,12 +11,13 @@ namespace cv {
 namespace sportpose {
 namespace detail {
 
-/** A key-frame's Gauss-Newton terms from its rows r, J (by its own unknowns), Jb (by the body's): B += J^T J,
-g += J^T r, E = J^T Jb, C += Jb^T Jb, g_body += Jb^T r. Most rows are zero where they are inactive bounds, and many
-others touch one coordinate (a prior, a limit): those go straight to the diagonal, and the products are made over
-the rest alone. */
-inline void normalEquations(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Jb, Eigen::MatrixXd& B,
-                     Eigen::VectorXd& g, Eigen::MatrixXd& C, Eigen::VectorXd& g_body, Eigen::MatrixXd& E)
+/** A key-frame's own Gauss-Newton terms from its rows r, J (by its own unknowns), Jb (by the body's): B += J^T J,
+g += J^T r, E = J^T Jb; its rows that touch the body, Jbd and rd, for bodyNormalEquations(). Most rows are zero
+where they are inactive bounds, and many others touch one coordinate (a prior, a limit): those go straight to the
+diagonal, and the products are made over the rest alone. */
+inline void keyframeNormalEquations(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, const Eigen::MatrixXd& Jb,
+                                    Eigen::MatrixXd& B, Eigen::VectorXd& g, Eigen::MatrixXd& E, Eigen::MatrixXd& Jbd,
+                                    Eigen::VectorXd& rd)
 {
     const int n = (int)J.cols(), nb = (int)Jb.cols();
     std::vector<int> dense;
@@ -41,8 +42,9 @@ inline void normalEquations(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, 
             dense.push_back(i);
     }
     const int m = (int)dense.size();
-    Eigen::MatrixXd Jd(m, n), Jbd(m, nb);
-    Eigen::VectorXd rd(m);
+    Eigen::MatrixXd Jd(m, n);
+    Jbd.resize(m, nb);
+    rd.resize(m);
     for (int i = 0; i < m; ++i)
     {
         Jd.row(i) = J.row(dense[i]);
@@ -53,12 +55,18 @@ inline void normalEquations(const Eigen::VectorXd& r, const Eigen::MatrixXd& J, 
     B.triangularView<Eigen::StrictlyUpper>() = B.transpose();
     g.noalias() += Jd.transpose() * rd;
     E.noalias() = Jd.transpose() * Jbd;
-    if (nb > 0)
-    {
-        C.selfadjointView<Eigen::Lower>().rankUpdate(Jbd.transpose());
-        C.triangularView<Eigen::StrictlyUpper>() = C.transpose();
-        g_body.noalias() += Jbd.transpose() * rd;
-    }
+}
+
+/** The body's share of a key-frame's terms (keyframeNormalEquations()'s Jbd and rd): C += Jbd^T Jbd,
+g_body += Jbd^T rd. */
+inline void bodyNormalEquations(const Eigen::MatrixXd& Jbd, const Eigen::VectorXd& rd, Eigen::MatrixXd& C,
+                                Eigen::VectorXd& g_body)
+{
+    if (Jbd.cols() == 0)
+        return;
+    C.selfadjointView<Eigen::Lower>().rankUpdate(Jbd.transpose());
+    C.triangularView<Eigen::StrictlyUpper>() = C.transpose();
+    g_body.noalias() += Jbd.transpose() * rd;
 }
 
 }  // namespace detail

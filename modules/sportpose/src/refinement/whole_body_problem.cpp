@@ -177,34 +177,43 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
     Linearisation L;
     L.C = Eigen::MatrixXd::Zero(nb, nb);
     L.g_body = Eigen::VectorXd::Zero(nb);
-    // The key-frames' rows are independent: evaluated on OpenCV's threads, their products summed in order.
+    // The key-frames' rows and own terms are independent: made on OpenCV's threads, the body's shares summed in
+    // key-frame order.
     const size_t K = keyframes_.size();
-    std::vector<Eigen::VectorXd> rows(K);
-    std::vector<Eigen::MatrixXd> J(K), Jb(K);
-    std::vector<PosedBody> posed(K);
-    forEachKeyframe(K, [&](size_t k) { evaluate(s, k, table, body, nb > 0 ? &bj : nullptr, rows[k], &J[k], &Jb[k],
-                                                posed[k]); });
-    Eigen::VectorXd r;
-    Eigen::MatrixXd E;
-    for (size_t k = 0; k < K; ++k)
+    L.B.resize(K);
+    L.g.resize(K);
+    L.E.resize(K);
+    L.W.resize(K);
+    if (!trunk_motion_.empty())
     {
-        const int n = (int)J[k].cols();
-        L.B.push_back(Eigen::MatrixXd::Zero(n, n));
-        L.g.push_back(Eigen::VectorXd::Zero(n));
-        normalEquations(rows[k], J[k], Jb[k], L.B.back(), L.g.back(), L.C, L.g_body, E);
-        L.E.push_back(E);
+        L.P.resize(K);
+        L.D.resize(K);
+        L.Db.resize(K);
+    }
+    std::vector<Eigen::MatrixXd> Jbd(K);
+    std::vector<Eigen::VectorXd> rd(K);
+    forEachKeyframe(K, [&](size_t k) {
+        Eigen::VectorXd rows;
+        Eigen::MatrixXd J, Jb;
+        PosedBody posed;
+        evaluate(s, k, table, body, nb > 0 ? &bj : nullptr, rows, &J, &Jb, posed);
+        const int n = (int)J.cols();
+        L.B[k] = Eigen::MatrixXd::Zero(n, n);
+        L.g[k] = Eigen::VectorXd::Zero(n);
+        keyframeNormalEquations(rows, J, Jb, L.B[k], L.g[k], L.E[k], Jbd[k], rd[k]);
         // The shared unknowns are the body and the first stride_ of the key-frame's own.
         const int own = n - stride_;
-        L.W.emplace_back(own, nb + stride_);
-        L.W.back() << L.E.back().bottomRows(own), L.B.back().bottomLeftCorner(own, stride_);
+        L.W[k].resize(own, nb + stride_);
+        L.W[k] << L.E[k].bottomRows(own), L.B[k].bottomLeftCorner(own, stride_);
         if (!trunk_motion_.empty())
         {
-            L.P.push_back(TrunkMotionTerm::pointsOf(posed[k]));
-            L.D.emplace_back();
-            L.Db.emplace_back();
-            TrunkMotionTerm::jacobianOf(posed[k], stride_, L.D.back(), L.Db.back());
+            L.P[k] = TrunkMotionTerm::pointsOf(posed);
+            TrunkMotionTerm::jacobianOf(posed, stride_, L.D[k], L.Db[k]);
         }
-    }
+    });
+    for (size_t k = 0; k < K; ++k)
+        bodyNormalEquations(Jbd[k], rd[k], L.C, L.g_body);
+    Eigen::VectorXd r;
     if (nb > 0)
     {
         r.resize(body_prior_.rows());
