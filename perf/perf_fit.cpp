@@ -62,7 +62,9 @@ void BM_Fit_Keyframe(benchmark::State& state)
         benchmark::DoNotOptimize(fit.features.data());
     }
 }
-BENCHMARK(BM_Fit_Keyframe)->Unit(benchmark::kMillisecond);
+// The fit's benchmarks time the wall clock (the fit runs independent key-frames on OpenCV's threads) and the
+// process's CPU time (every thread's).
+BENCHMARK(BM_Fit_Keyframe)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // Ten key-frames, body estimated (stature unknown), hints and contacts marked.
 void BM_Fit_Player_10Keyframes(benchmark::State& state)
@@ -75,7 +77,7 @@ void BM_Fit_Player_10Keyframes(benchmark::State& state)
         benchmark::DoNotOptimize(fit.keyframes.data());
     }
 }
-BENCHMARK(BM_Fit_Player_10Keyframes)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fit_Player_10Keyframes)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
 
 // perf/data/cmu_131_02_auto.json, cut to its first `keyframes` key-frames (of the floor and of the player).
 Scene clipScene(size_t keyframes)
@@ -121,7 +123,15 @@ void fitClip(benchmark::State& state, size_t keyframes)
 }
 void BM_Fit_Clip_50Keyframes_Auto(benchmark::State& state) { fitClip(state, 50); }
 void BM_Fit_Clip_25Keyframes_Auto(benchmark::State& state) { fitClip(state, 25); }
-BENCHMARK(BM_Fit_Clip_50Keyframes_Auto)->Unit(benchmark::kMillisecond)->Iterations(1);
-BENCHMARK(BM_Fit_Clip_25Keyframes_Auto)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_Fit_Clip_50Keyframes_Auto)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
+BENCHMARK(BM_Fit_Clip_25Keyframes_Auto)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 }  // namespace
