@@ -1,6 +1,7 @@
 // This file is part of sportpose, a module in the style of OpenCV contrib.
 #include "precomp.hpp"
 #include "fit/root_choice.hpp"
+#include "fit/keyframe_parallel.hpp"
 #include "fit/player_limbs.hpp"
 
 namespace cv {
@@ -38,10 +39,11 @@ void chooseRootsOverTime(const FitContext& ctx, const ScenePlayer& player, const
             }
         }
     }
-    for (size_t k : order)
-    {
+    // Each key-frame solved again reads and writes its own fit and choices alone.
+    forEachKeyframe(order.size(), [&](size_t i) {
+        const size_t k = order[i];
         if (!changed[k])
-            continue;
+            return;
         const KeyframeChoices fixed = choices[k];
         const PlayerKeyframeFit f =
             solveKeyframe(ctx, player.keyframes[k], cameras[k], body, fits[k].pose, &fixed, &choices[k], nullptr,
@@ -51,7 +53,7 @@ void chooseRootsOverTime(const FitContext& ctx, const ScenePlayer& player, const
             fits[k] = f;
         else
             choices[k] = fixed;  // keep the key-frame's own choice
-    }
+    });
 }
 
 }  // namespace detail
