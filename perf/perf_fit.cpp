@@ -95,34 +95,27 @@ Scene clipScene(size_t keyframes)
     return s;
 }
 
-// The cameras of the same clip alone (its floor key-frames on the default "ptz" model), the first stage of the
-// clip fits below.
-void keyframeCameras(benchmark::State& state, size_t keyframes)
+// `solve` on the clip of `keyframes` key-frames, once per iteration.
+template <typename Solve>
+void onClip(benchmark::State& state, size_t keyframes, Solve solve)
 {
     const Scene scene = clipScene(keyframes);
     for (auto _ : state)
-    {
-        const KeyframeCameras cameras = solveKeyframeCameras(scene);
-        benchmark::DoNotOptimize(cameras.cameras.data());
-    }
+        benchmark::DoNotOptimize(solve(scene));
 }
-void BM_KeyframeCameras_Clip_50Keyframes(benchmark::State& state) { keyframeCameras(state, 50); }
-void BM_KeyframeCameras_Clip_25Keyframes(benchmark::State& state) { keyframeCameras(state, 25); }
+
+// The cameras of the same clip alone (its floor key-frames on the default "ptz" model), the first stage of the
+// clip fits below.
+size_t cameraCount(const Scene& scene) { return solveKeyframeCameras(scene).cameras.size(); }
+void BM_KeyframeCameras_Clip_50Keyframes(benchmark::State& state) { onClip(state, 50, cameraCount); }
+void BM_KeyframeCameras_Clip_25Keyframes(benchmark::State& state) { onClip(state, 25, cameraCount); }
 BENCHMARK(BM_KeyframeCameras_Clip_50Keyframes)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_KeyframeCameras_Clip_25Keyframes)->Unit(benchmark::kMillisecond);
 
 // A whole clip as `sportpose fit` solves it with its defaults: cameras, the player, every frame interpolated.
-void fitClip(benchmark::State& state, size_t keyframes)
-{
-    const Scene scene = clipScene(keyframes);
-    for (auto _ : state)
-    {
-        const Reconstruction r = reconstructScene(scene);
-        benchmark::DoNotOptimize(r.players.data());
-    }
-}
-void BM_Fit_Clip_50Keyframes_Auto(benchmark::State& state) { fitClip(state, 50); }
-void BM_Fit_Clip_25Keyframes_Auto(benchmark::State& state) { fitClip(state, 25); }
+size_t playerCount(const Scene& scene) { return reconstructScene(scene).players.size(); }
+void BM_Fit_Clip_50Keyframes_Auto(benchmark::State& state) { onClip(state, 50, playerCount); }
+void BM_Fit_Clip_25Keyframes_Auto(benchmark::State& state) { onClip(state, 25, playerCount); }
 BENCHMARK(BM_Fit_Clip_50Keyframes_Auto)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)

@@ -38,6 +38,19 @@ double gridError(const PinholeCamera& truth, const FloorCalibration& c)
     return floorGridError(truth, c.camera, kImage, Size2d(105, 68));
 }
 
+// A camera on a fixed head at `centre` panning over the soccer pitch and zooming: view v looks at targets[v] with
+// focal focal0 + v * focal_step, pixels; its features at 1 px of noise.
+void panningViews(std::mt19937& rng, const Vec3d& centre, const std::vector<Point2d>& targets, double focal0,
+                  double focal_step, std::vector<FloorFeatures>& views, std::vector<PinholeCamera>& truth)
+{
+    const FieldTemplate soccer = shippedField("soccer");
+    for (size_t v = 0; v < targets.size(); ++v)
+    {
+        truth.push_back(broadcastCamera(focal0 + focal_step * v, Vec3d(targets[v].x, targets[v].y, 0), centre));
+        views.push_back(fieldFeatures(soccer, truth.back(), kImage, 6, 1.0, rng));
+    }
+}
+
 }  // namespace
 
 TEST(Sportpose_FloorFeatures, partialPenaltyAreaLinesGiveTheCamera)
@@ -211,17 +224,11 @@ TEST(Sportpose_FloorFeatures, malformedFeaturesAreBadInput)
 
 TEST(Sportpose_FloorFeatures, ptzViewsRecoverTheSharedCentre)
 {
-    const FieldTemplate soccer = shippedField("soccer");
     const Vec3d centre(52.5, -45, 17);
     std::mt19937 rng(5);
     std::vector<FloorFeatures> views;
     std::vector<PinholeCamera> truth;
-    const double targets[][2] = {{90, 30}, {75, 40}, {60, 25}, {40, 40}, {20, 30}, {10, 34}};
-    for (int v = 0; v < 6; ++v)
-    {
-        truth.push_back(broadcastCamera(2200 + 300 * v, Vec3d(targets[v][0], targets[v][1], 0), centre));
-        views.push_back(fieldFeatures(soccer, truth.back(), kImage, 6, 1.0, rng));
-    }
+    panningViews(rng, centre, {{90, 30}, {75, 40}, {60, 25}, {40, 40}, {20, 30}, {10, 34}}, 2200, 300, views, truth);
     FloorCalibrator::Params p;
     p.image_size = kImage;
     p.per_view_focal = true;
@@ -245,14 +252,11 @@ TEST(Sportpose_FloorFeatures, ptzViewsRecoverTheSharedCentre)
 // joint one, so the order of the views does not change it, with the focal shared and with one per view.
 TEST(Sportpose_FloorFeatures, viewsRefinedTogetherEndTheSameInAnyOrder)
 {
-    const FieldTemplate soccer = shippedField("soccer");
-    const Vec3d centre(52.5, -45, 17);
     std::mt19937 rng(8);
     std::vector<FloorFeatures> views;
-    const double targets[][2] = {{90, 30}, {70, 40}, {55, 25}, {35, 40}, {15, 30}};
-    for (int v = 0; v < 5; ++v)
-        views.push_back(fieldFeatures(soccer, broadcastCamera(2400 + 200 * v, Vec3d(targets[v][0], targets[v][1], 0),
-                                                              centre), kImage, 6, 1.0, rng));
+    std::vector<PinholeCamera> truth;
+    panningViews(rng, Vec3d(52.5, -45, 17), {{90, 30}, {70, 40}, {55, 25}, {35, 40}, {15, 30}}, 2400, 200, views,
+                 truth);
     const std::vector<FloorFeatures> reversed(views.rbegin(), views.rend());
     for (bool per_view_focal : {false, true})
         for (int model : {CAMERA_MODEL_PTZ, CAMERA_MODEL_FREE})
