@@ -25,10 +25,11 @@ PinholeCamera broadcastCamera(double focal, const Vec3d& target, const Vec3d& po
     return lookAtCamera(focal, kCentre, position, target, 0.01);
 }
 
-Ptr<FloorCalibrator> calibrator()
+Ptr<FloorCalibrator> calibrator(bool per_view_focal = false)
 {
     FloorCalibrator::Params p;
     p.image_size = kImage;
+    p.per_view_focal = per_view_focal;
     return FloorCalibrator::create(p);
 }
 
@@ -229,10 +230,7 @@ TEST(Sportpose_FloorFeatures, ptzViewsRecoverTheSharedCentre)
     std::vector<FloorFeatures> views;
     std::vector<PinholeCamera> truth;
     panningViews(rng, centre, {{90, 30}, {75, 40}, {60, 25}, {40, 40}, {20, 30}, {10, 34}}, 2200, 300, views, truth);
-    FloorCalibrator::Params p;
-    p.image_size = kImage;
-    p.per_view_focal = true;
-    const Ptr<FloorCalibrator> cal = FloorCalibrator::create(p);
+    const Ptr<FloorCalibrator> cal = calibrator(true);
     const std::vector<FloorCalibration> ptz = cal->calibrateFeatureViews(views, CAMERA_MODEL_PTZ);
     const std::vector<FloorCalibration> free = cal->calibrateFeatureViews(views, CAMERA_MODEL_FREE);
     ASSERT_EQ(ptz.size(), 6u);
@@ -261,10 +259,7 @@ TEST(Sportpose_FloorFeatures, viewsRefinedTogetherEndTheSameInAnyOrder)
     for (bool per_view_focal : {false, true})
         for (int model : {CAMERA_MODEL_PTZ, CAMERA_MODEL_FREE})
         {
-            FloorCalibrator::Params p;
-            p.image_size = kImage;
-            p.per_view_focal = per_view_focal;
-            const Ptr<FloorCalibrator> cal = FloorCalibrator::create(p);
+            const Ptr<FloorCalibrator> cal = calibrator(per_view_focal);
             const std::vector<FloorCalibration> a = cal->calibrateFeatureViews(views, model);
             const std::vector<FloorCalibration> b = cal->calibrateFeatureViews(reversed, model);
             for (int v = 0; v < 5; ++v)
