@@ -2,6 +2,7 @@
 // The prior on the trunk's motion relative to the pelvis between key-frames.
 #include "precomp.hpp"
 #include "refinement/sequence_terms.hpp"
+#include "fit/keyframe_parallel.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -61,20 +62,36 @@ void TrunkMotionTerm::addNormalEquations(const std::vector<Points>& points, cons
     using PointsByShared = Eigen::Matrix<double, 3 * kPoints, Eigen::Dynamic, 0, 3 * kPoints, kMaxPoseParameters>;
     using PointsByBody = Eigen::Matrix<double, 3 * kPoints, Eigen::Dynamic, 0, 3 * kPoints, kMaxBodyParameters>;
     using SharedBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoseParameters, kMaxPoseParameters>;
-    for (const AccelerationWeights& t : terms_)
+    using BodyBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBodyParameters, kMaxBodyParameters>;
+    using BodyByShared = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBodyParameters, kMaxPoseParameters>;
+    using SharedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoseParameters, 1>;
+    using BodyVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBodyParameters, 1>;
+    // One term's share of the normal equations, J = [J_body, c_a D_a for its three key-frames], block by block.
+    struct Share
     {
-        // J = [J_body, c_a D_a for the term's three key-frames]: its normal equations block by block.
+        BodyBlock body;
+        BodyVector body_gradient;
+        BodyByShared body_keyframe[3];
+        SharedVector gradient[3];
+        SharedBlock keyframes[3][3];  // [a][b] for b >= a; S(b, a) is S(a, b)'s transpose
+    };
+    // The products on OpenCV's threads, term by term; summed below in the terms' order, so the same for any number
+    // of threads.
+    std::vector<Share> shares(terms_.size());
+    forEachKeyframe(terms_.size(), [&](size_t i) {
+        const AccelerationWeights& t = terms_[i];
+        Share& share = shares[i];
         Points r = Points::Zero();
         for (int a = 0; a < 3; ++a)
             r += t.c[a] * points[t.k[a]];
-        const int nb = (int)Db[t.k[0]].cols(), m = (int)D[t.k[0]].cols();
+        const int nb = (int)Db[t.k[0]].cols();
         PointsByBody J_body = PointsByBody::Zero(3 * kPoints, nb);
         for (int a = 0; a < 3 && nb > 0; ++a)
             J_body += t.c[a] * Db[t.k[a]];
         if (nb > 0)
         {
-            S.body().noalias() += J_body.transpose() * J_body;
-            S.gradient().head(nb).noalias() += J_body.transpose() * r;
+            share.body.noalias() = J_body.transpose() * J_body;
+            share.body_gradient.noalias() = J_body.transpose() * r;
         }
         PointsByShared J[3];
         for (int a = 0; a < 3; ++a)
@@ -82,13 +99,29 @@ void TrunkMotionTerm::addNormalEquations(const std::vector<Points>& points, cons
         for (int a = 0; a < 3; ++a)
         {
             if (nb > 0)
-                S.bodyKeyframe(t.k[a]).noalias() += J_body.transpose() * J[a];
-            S.gradient().segment(S.at(t.k[a]), m).noalias() += J[a].transpose() * r;
-            for (int b = a; b < 3; ++b)  // S(b, a) is S(a, b)'s transpose
-            {
-                const SharedBlock X = J[a].transpose() * J[b];
-                S.addKeyframes(t.k[a], t.k[b], X);
-            }
+                share.body_keyframe[a].noalias() = J_body.transpose() * J[a];
+            share.gradient[a].noalias() = J[a].transpose() * r;
+            for (int b = a; b < 3; ++b)
+                share.keyframes[a][b].noalias() = J[a].transpose() * J[b];
+        }
+    });
+    for (size_t i = 0; i < terms_.size(); ++i)
+    {
+        const AccelerationWeights& t = terms_[i];
+        const Share& share = shares[i];
+        const int nb = (int)Db[t.k[0]].cols(), m = (int)D[t.k[0]].cols();
+        if (nb > 0)
+        {
+            S.body() += share.body;
+            S.gradient().head(nb) += share.body_gradient;
+        }
+        for (int a = 0; a < 3; ++a)
+        {
+            if (nb > 0)
+                S.bodyKeyframe(t.k[a]) += share.body_keyframe[a];
+            S.gradient().segment(S.at(t.k[a]), m) += share.gradient[a];
+            for (int b = a; b < 3; ++b)
+                S.addKeyframes(t.k[a], t.k[b], share.keyframes[a][b]);
         }
     }
 }
