@@ -22,6 +22,7 @@ Schur complement): about K m^3 operations, where a dense matrix of K key-frames 
 class ReducedSystem
 {
 public:
+    ReducedSystem() : ReducedSystem(0, 0, 0) {}
     ReducedSystem(int nb, int m, int K)
         : nb_(nb), m_(m), K_(K), body_(Eigen::MatrixXd::Zero(nb, nb)), body_kf_(K, Eigen::MatrixXd::Zero(nb, m)),
           band_(1, std::vector<Eigen::MatrixXd>(K, Eigen::MatrixXd::Zero(m, m))), g_(Eigen::VectorXd::Zero(nb + m * K))

@@ -222,11 +222,11 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
         L.C.noalias() += Jp.transpose() * Jp;
         L.g_body.noalias() += Jp.transpose() * r;
     }
+    L.shared = sharedNormalEquations(s, L);
     return L;
 }
 
-bool WholeBodyProblem::step(const RefinementState& s, const Linearisation& L, double lambda,
-                            RefinementState& next) const
+ReducedSystem WholeBodyProblem::sharedNormalEquations(const RefinementState& s, const Linearisation& L) const
 {
     const int m = stride_, nb = (int)L.C.rows(), K = (int)keyframes_.size();
     ReducedSystem S(nb, m, K);
@@ -243,6 +243,15 @@ bool WholeBodyProblem::step(const RefinementState& s, const Linearisation& L, do
     root_anchors_.addNormalEquations(s, S);
     if (!trunk_motion_.empty())
         trunk_motion_.addNormalEquations(L.P, L.D, L.Db, S);
+    return S;
+}
+
+bool WholeBodyProblem::step(const RefinementState& s, const Linearisation& L, double lambda,
+                            RefinementState& next) const
+{
+    const int m = stride_, nb = (int)L.C.rows(), K = (int)keyframes_.size();
+    ReducedSystem S = L.shared;
+    Eigen::VectorXd& g = S.gradient();
     S.damp(lambda);
     // Eliminate each key-frame's own unknowns (their coupling to the shared ones: L.W): each key-frame's block on
     // OpenCV's threads, subtracted in order.

@@ -43,6 +43,9 @@ public:
         Eigen::VectorXd g_body;
         std::vector<TrunkMotionTerm::Points> P;
         std::vector<Eigen::MatrixXd> D, Db;
+        //! The normal equations of the shared unknowns before damping and before the own unknowns are eliminated:
+        //! the same for every damped step from this state.
+        ReducedSystem shared;
     };
     Linearisation linearise(const RefinementState& s) const;
 
@@ -53,6 +56,9 @@ public:
     bool step(const RefinementState& s, const Linearisation& L, double lambda, RefinementState& next) const;
 
 private:
+    // Linearisation::shared at @p s, from the rest of @p L.
+    ReducedSystem sharedNormalEquations(const RefinementState& s, const Linearisation& L) const;
+
     struct Keyframe
     {
         Keyframe(const WholeBodyKeyframe& kf) : view(*kf.marks, kf.camera) {}
