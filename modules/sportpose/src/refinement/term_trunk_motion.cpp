@@ -69,6 +69,7 @@ void TrunkMotionTerm::addNormalEquations(const std::vector<Points>& points, cons
     // One term's share of the normal equations, J = [J_body, c_a D_a for its three key-frames], block by block.
     struct Share
     {
+        Share() {}  // not value-initialised: std::vector would zero every block's whole capacity (MBs per call)
         BodyBlock body;
         BodyVector body_gradient;
         BodyByShared body_keyframe[3];
