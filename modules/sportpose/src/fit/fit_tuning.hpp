@@ -66,7 +66,9 @@ struct FitTuning
     int ik_trunk_iterations = 60;       //!< of each phase of the sequence's trunk solve (ConstrainedIKSkeleton)
     int refinement_iterations = 200;    //!< of the whole sequence at most
     int alone_iterations = 60;          //!< of a key-frame refined alone (branches, spikes, sides)
-    double refinement_tolerance = 0;    //!< stop where five iterations lower the cost by less than this share (0: never)
+    //! Stop where five iterations lower the cost by less than this share (0: never). With a pose prior the cost
+    //! moves a little with its held trunk at every iteration, so without a tolerance the refinement runs to its cap.
+    double refinement_tolerance = 1e-4;
     double interim_tolerance = 1e-4;    //!< the same for a refinement the sequence is solved again after
     double alone_tolerance = 1e-4;      //!< the same for a key-frame refined alone
 
