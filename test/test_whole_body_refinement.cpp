@@ -320,3 +320,46 @@ TEST(Sportpose_WholeBodyRefinement, levelledFootFacesTheShanksHeadingOnTheFloorP
     EXPECT_FALSE(cv::sportpose::detail::levelFootRotation(Matx33d(1, 0, 0, 0, 0, -1, 0, 1, 0), q))
         << "a shank whose forward axis is vertical has no heading";
 }
+
+TEST(Sportpose_WholeBodyRefinement, toleranceStopsWhereFiveIterationsHardlyLowerTheCost)
+{
+    // Four key-frames marked with 2 px of noise, each started from the rest pose at its true root. Without a tolerance
+    // the LM runs until a single step hardly lowers the cost; with one, it stops where five iterations lower the cost
+    // by less than that share of it: sooner, and at nearly the same cost.
+    std::mt19937 rng(71);
+    const BodyDimensions body(1.8);
+    const JointLimits limits;
+    PinholeCamera camera;
+    std::vector<ScenePlayerKeyframe> marks;
+    std::vector<BodyPose> starts;
+    for (int k = 0; k < 4; ++k)
+    {
+        const BodyPose pose = rigidTrunkPose(body, limits, rng, 0.4, 0.1);
+        if (k == 0)
+            camera = cameraOnPlayer(pose.root_position, body.stature(), 250, rng);
+        marks.push_back(markPlayer(body, pose, camera, 5 * k, 2.0, 1e9, -1, rng));
+        BodyPose start = BodyPose::rest(body);
+        start.root_position = pose.root_position;
+        starts.push_back(start);
+    }
+    auto refine = [&](double tolerance) {
+        cv::sportpose::detail::WholeBodyOptions o;
+        o.fit_body = false;
+        o.start_on_contacts = false;
+        o.tolerance = tolerance;
+        std::vector<cv::sportpose::detail::WholeBodyKeyframe> kfs(marks.size());
+        for (size_t k = 0; k < kfs.size(); ++k)
+        {
+            kfs[k].marks = &marks[k];
+            kfs[k].camera = camera;
+            kfs[k].pose = starts[k];
+        }
+        BodyDimensions b = body;
+        return cv::sportpose::detail::refineWholeBody(kfs, b, limits, o);
+    };
+    const cv::sportpose::detail::WholeBodySummary to_the_end = refine(0), stopped = refine(1e-3);
+    EXPECT_GT(to_the_end.iterations, 10);
+    EXPECT_LT(stopped.iterations, to_the_end.iterations);
+    EXPECT_LT(stopped.final_cost, 0.1 * stopped.initial_cost);
+    EXPECT_LT(stopped.final_cost, 1.02 * to_the_end.final_cost);
+}
