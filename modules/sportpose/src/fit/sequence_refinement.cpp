@@ -2,6 +2,7 @@
 #include "precomp.hpp"
 #include "fit/sequence_refinement.hpp"
 #include "fit/keyframe_solve.hpp"
+#include "fit/keyframe_parallel.hpp"
 
 namespace cv {
 namespace sportpose {
@@ -152,26 +153,31 @@ PlayerKeyframeFit cheapestStart(const FitContext& ctx, const ScenePlayerKeyframe
                                 const std::function<bool(size_t, PlayerKeyframeFit&)>& make,
                                 const std::function<double(BodyPose&)>& refine, Ptr<ConstrainedIKSkeleton>& floor_ik)
 {
+    // The starts are independent: each made and refined on OpenCV's threads, then taken in their order.
+    std::vector<PlayerKeyframeFit> fits(count);
+    std::vector<double> costs(count);
+    std::vector<uchar> refined(count, 0);
+    forEachKeyframe(count, [&](size_t i) {
+        try
+        {
+            if (!make(i, fits[i]))
+                return;
+            costs[i] = refine(fits[i].pose);
+            refined[i] = 1;
+        }
+        catch (const cv::Exception&)
+        {
+            // not taken
+        }
+    });
     PlayerKeyframeFit best;
     double best_cost = own_cost;
     for (size_t i = 0; i < count; ++i)
     {
-        PlayerKeyframeFit f;
-        double cost;
-        try
+        if (refined[i] && costs[i] < best_cost && finishRefinedPose(ctx, kf, camera, body, fits[i], floor_ik))
         {
-            if (!make(i, f))
-                continue;
-            cost = refine(f.pose);
-        }
-        catch (const cv::Exception&)
-        {
-            continue;
-        }
-        if (cost < best_cost && finishRefinedPose(ctx, kf, camera, body, f, floor_ik))
-        {
-            best_cost = cost;
-            best = f;
+            best_cost = costs[i];
+            best = fits[i];
         }
     }
     return best;

@@ -46,7 +46,7 @@ bool finishRefinedPose(const FitContext& ctx, const ScenePlayerKeyframe& kf, con
 /** Of @p count starts for key-frame @p kf, each made by @p make (into the fit it is given; false: no such start)
 and refined by @p refine (from and into the pose; returns the cost it ends at), the one that ends cheapest and below
 @p own_cost, made final by finishRefinedPose(); not ok where none does. A start whose making or refinement throws is
-not taken. */
+not taken. The starts are made and refined on OpenCV's threads: @p make and @p refine must not share what they write. */
 PlayerKeyframeFit cheapestStart(const FitContext& ctx, const ScenePlayerKeyframe& kf, const PinholeCamera& camera,
                                 const BodyDimensions& body, size_t count, double own_cost,
                                 const std::function<bool(size_t, PlayerKeyframeFit&)>& make,
