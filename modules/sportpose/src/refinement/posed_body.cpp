@@ -6,8 +6,8 @@ namespace cv {
 namespace sportpose {
 namespace detail {
 
-const std::array<int, 14> kPosedJoints = {JOINT_LUMBAR,     JOINT_THORACIC,   JOINT_NECK,    JOINT_HEAD,
-                                          JOINT_L_CLAVICLE, JOINT_R_CLAVICLE, JOINT_L_SHOULDER, JOINT_L_ELBOW,
+const std::array<int, 14> kPosedJoints = {JOINT_LUMBAR,     JOINT_THORACIC,   JOINT_L_CLAVICLE, JOINT_R_CLAVICLE,
+                                          JOINT_NECK,       JOINT_HEAD,       JOINT_L_SHOULDER, JOINT_L_ELBOW,
                                           JOINT_R_SHOULDER, JOINT_R_ELBOW,    JOINT_L_HIP,   JOINT_L_KNEE,
                                           JOINT_R_HIP,      JOINT_R_KNEE};
 
@@ -96,7 +96,7 @@ PoseLayout::PoseLayout(const JointLimits& limits)
         block_of_[j] = (int)blocks_.size();
         blocks_.push_back({j, type, offset, size});
         offset += size;
-        if ((int)i + 1 == kPosedTrunkJoints)
+        if ((int)i + 1 == kPosedShoulderJoints)
             trunk_count_ = offset;
     }
     count_ = offset;

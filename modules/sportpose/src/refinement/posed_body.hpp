@@ -29,7 +29,7 @@ using PointBodyJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxBod
 /** Where a key-frame's parameters sit: the root position (3), a rotation of the root applied on the left of its
 orientation (3, zero at every linearisation), then the swing–twist coordinates of each posed joint (3 for a ball
 joint, 1 for a hinge; JointLimit::decompose()). The posed joints are those whose rotation moves a posing feature,
-the trunk's first: the wrists and ankles move only the hands and feet, which no feature sees. */
+the trunk's first (kPosedJoints): the wrists and ankles move only the hands and feet, which no feature sees. */
 class PoseLayout
 {
 public:
@@ -45,7 +45,8 @@ public:
 
     const std::vector<Block>& blocks() const { return blocks_; }
     int count() const { return count_; }
-    //! The root's 6 and the trunk joints' coordinates: the parameters that move the trunk's points, first.
+    //! The root's 6 and the spine's and clavicles' coordinates: the parameters that move the trunk's shoulders and
+    //! hips (TrunkMotionTerm's points), first.
     int trunkCount() const { return trunk_count_; }
     //! The block of @p joint, or -1 when it is not posed.
     int blockOf(int joint) const { return block_of_[joint]; }
@@ -62,10 +63,11 @@ private:
     int count_ = 0, trunk_count_ = 0;
 };
 
-//! The posed joints (PoseLayout), the trunk's first.
+//! The posed joints (PoseLayout): the spine and clavicles first, then the neck and head, then the limbs.
 extern const std::array<int, 14> kPosedJoints;
-//! How many of kPosedJoints belong to the trunk (spine, neck, head, clavicles).
-const int kPosedTrunkJoints = 6;
+/** How many of kPosedJoints move the shoulders and hips relative to the pelvis (the spine and the clavicles; the
+neck and head hang beside them): the trunk motion prior's unknowns, shared between neighbouring key-frames. */
+const int kPosedShoulderJoints = 4;
 
 /** The derivatives of the body's rest offsets by the body parameters (BodyParameters: free log-lengths, then the
 log-stature) at a body. The offsets are linear in the lengths, and each length the exponential of its parameter

@@ -89,7 +89,7 @@ private:
 };
 
 // The factorisation for key-frame blocks of M unknowns (Eigen::Dynamic: any), so that the common sizes (the root's
-// 3, the trunk's 24) run on fixed-size blocks: no allocation and unrolled products.
+// 3, the trunk's 18) run on fixed-size blocks: no allocation and unrolled products.
 template <int M>
 inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
 {
@@ -167,8 +167,8 @@ inline bool ReducedSystem::solveWith(Eigen::VectorXd& x) const
 
 inline bool ReducedSystem::solve(Eigen::VectorXd& x) const
 {
-    if (m_ == 24)
-        return solveWith<24>(x);
+    if (m_ == 18)
+        return solveWith<18>(x);
     if (m_ == 3)
         return solveWith<3>(x);
     return solveWith<Eigen::Dynamic>(x);
