@@ -63,7 +63,8 @@ void TrunkMotionTerm::addNormalEquations(const std::vector<Points>& points, cons
     using PointsByBody = Eigen::Matrix<double, 3 * kPoints, Eigen::Dynamic, 0, 3 * kPoints, kMaxBodyParameters>;
     using SharedBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxPoseParameters, kMaxPoseParameters>;
     using BodyBlock = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBodyParameters, kMaxBodyParameters>;
-    using BodyByShared = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBodyParameters, kMaxPoseParameters>;
+    using BodyByShared =
+        Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBodyParameters, kMaxPoseParameters>;
     using SharedVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxPoseParameters, 1>;
     using BodyVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBodyParameters, 1>;
     // One term's share of the normal equations, J = [J_body, c_a D_a for its three key-frames], block by block.

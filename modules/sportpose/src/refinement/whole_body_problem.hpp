@@ -52,7 +52,8 @@ public:
     /** The state after the step damped by @p lambda; false when the damped system cannot be solved. Each key-frame's
     own unknowns are eliminated first (Schur complement): what is solved is the body and, per key-frame, the
     unknowns a motion prior shares with its neighbours (the root position; with the trunk's motion prior also the
-    root's rotation and the spine's and clavicles' coordinates: PoseLayout::trunkCount()), a sparse system whose factorisation costs about linearly in the key-frames. */
+    root's rotation and the spine's and clavicles' coordinates: PoseLayout::trunkCount()), a sparse system whose
+    factorisation costs about linearly in the key-frames. */
     bool step(const RefinementState& s, const Linearisation& L, double lambda, RefinementState& next) const;
 
 private:
