@@ -184,11 +184,13 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
     L.g.resize(K);
     L.E.resize(K);
     L.W.resize(K);
+    // With the trunk's motion prior: each key-frame's trunk points and their derivatives, for the shared system.
+    TrunkLinearisation trunk;
     if (!trunk_motion_.empty())
     {
-        L.P.resize(K);
-        L.D.resize(K);
-        L.Db.resize(K);
+        trunk.P.resize(K);
+        trunk.D.resize(K);
+        trunk.Db.resize(K);
     }
     std::vector<Eigen::MatrixXd> Jbd(K);
     std::vector<Eigen::VectorXd> rd(K);
@@ -207,8 +209,8 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
         L.W[k] << L.E[k].bottomRows(own), L.B[k].bottomLeftCorner(own, stride_);
         if (!trunk_motion_.empty())
         {
-            L.P[k] = TrunkMotionTerm::pointsOf(posed);
-            TrunkMotionTerm::jacobianOf(posed, stride_, L.D[k], L.Db[k]);
+            trunk.P[k] = TrunkMotionTerm::pointsOf(posed);
+            TrunkMotionTerm::jacobianOf(posed, stride_, trunk.D[k], trunk.Db[k]);
         }
     });
     for (size_t k = 0; k < K; ++k)
@@ -222,11 +224,12 @@ WholeBodyProblem::Linearisation WholeBodyProblem::linearise(const RefinementStat
         L.C.noalias() += Jp.transpose() * Jp;
         L.g_body.noalias() += Jp.transpose() * r;
     }
-    L.shared = sharedNormalEquations(s, L);
+    L.shared = sharedNormalEquations(s, L, trunk);
     return L;
 }
 
-ReducedSystem WholeBodyProblem::sharedNormalEquations(const RefinementState& s, const Linearisation& L) const
+ReducedSystem WholeBodyProblem::sharedNormalEquations(const RefinementState& s, const Linearisation& L,
+                                                      const TrunkLinearisation& trunk) const
 {
     const int m = stride_, nb = (int)L.C.rows(), K = (int)keyframes_.size();
     ReducedSystem S(nb, m, K);
@@ -242,7 +245,7 @@ ReducedSystem WholeBodyProblem::sharedNormalEquations(const RefinementState& s, 
     root_motion_.addNormalEquations(s, S);
     root_anchors_.addNormalEquations(s, S);
     if (!trunk_motion_.empty())
-        trunk_motion_.addNormalEquations(L.P, L.D, L.Db, S);
+        trunk_motion_.addNormalEquations(trunk.P, trunk.D, trunk.Db, S);
     return S;
 }
 

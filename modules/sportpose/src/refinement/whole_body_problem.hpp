@@ -33,7 +33,7 @@ public:
     double cost(const RefinementState& s) const;
 
     /** The Gauss–Newton terms at a state: per key-frame its own residuals' J^T J, J^T J_body and J^T r, and the
-    body's; with the trunk's motion prior each key-frame's trunk points and their derivatives. */
+    body's; and the shared unknowns' system they make with the motion priors. */
     struct Linearisation
     {
         std::vector<Eigen::MatrixXd> B, E;  // per key-frame: J_k^T J_k, J_k^T J_kb
@@ -41,8 +41,6 @@ public:
         std::vector<Eigen::VectorXd> g;     // per key-frame: J_k^T r_k
         Eigen::MatrixXd C;                  // body: sum J_kb^T J_kb + J_b^T J_b
         Eigen::VectorXd g_body;
-        std::vector<TrunkMotionTerm::Points> P;
-        std::vector<Eigen::MatrixXd> D, Db;
         //! The normal equations of the shared unknowns before damping and before the own unknowns are eliminated:
         //! the same for every damped step from this state.
         ReducedSystem shared;
@@ -57,8 +55,15 @@ public:
     bool step(const RefinementState& s, const Linearisation& L, double lambda, RefinementState& next) const;
 
 private:
-    // Linearisation::shared at @p s, from the rest of @p L.
-    ReducedSystem sharedNormalEquations(const RefinementState& s, const Linearisation& L) const;
+    // The trunk motion prior's points of every key-frame and their derivatives (by the shared unknowns, the body).
+    struct TrunkLinearisation
+    {
+        std::vector<TrunkMotionTerm::Points> P;
+        std::vector<Eigen::MatrixXd> D, Db;
+    };
+    // Linearisation::shared at @p s, from the rest of @p L and the trunk's points.
+    ReducedSystem sharedNormalEquations(const RefinementState& s, const Linearisation& L,
+                                        const TrunkLinearisation& trunk) const;
 
     struct Keyframe
     {
