@@ -48,6 +48,75 @@ using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, kTrunkVars, 0, kMaxRows, 
 using Normal = Eigen::Matrix<double, kTrunkVars, kTrunkVars>;
 using Step = Eigen::Matrix<double, kTrunkVars, 1>;
 
+// Which trunk joints a band of the Jacobian's rows (a feature's three, a limit's two) depends on: most blocks of the
+// Jacobian are zero (a hip hangs from the pelvis alone), and the normal equations skip them.
+struct RowBand
+{
+    int row;
+    int rows;
+    unsigned joints;  // bit v: the band has non-zero columns at kTrunkJoints[v]
+};
+// A band per trunk feature, per limited trunk joint and per implied limb at most.
+using RowBands = std::array<RowBand, 5 + (kTrunkCount - 1) + 4>;
+
+/* Where Eigen's dot product of two m-row columns puts row k (SSE2, the x86-64 default: packets of two doubles,
+unrolled twice): the rows below 4 (m / 4) in four interleaved partial sums, the next two in two more, the last one
+alone; total() adds them up in Eigen's order. The normal equations summed so over the non-zero blocks alone equal
+the dense product's to the last bit (a zero product adds nothing): skipping the zero blocks changes no result. */
+struct DotLanes
+{
+    explicit DotLanes(int m) : quads(m / 4 * 4), pairs(m / 2 * 2) {}
+    int of(int k) const { return k < quads ? k % 4 : k < pairs ? 4 + k - quads : 6; }
+    template <int N>
+    static void total(const double (&lanes)[7][N], double (&sum)[N])
+    {
+        for (int i = 0; i < N; ++i)
+            sum[i] = (((lanes[0][i] + lanes[2][i]) + lanes[4][i]) + ((lanes[1][i] + lanes[3][i]) + lanes[5][i])) +
+                     lanes[6][i];
+    }
+    int quads, pairs;
+};
+
+// J^T J and J^T r from the bands' non-zero blocks (A's lower block triangle, then mirrored).
+void normalEquations(const Jacobian& J, const Residual& r, const RowBands& bands, int band_count, Normal& A, Step& g)
+{
+    const DotLanes lanes((int)J.rows());
+    for (int v = 0; v < kTrunkCount; ++v)
+    {
+        double g_lanes[7][3] = {};
+        for (int w = v; w < kTrunkCount; ++w)
+        {
+            double A_lanes[7][9] = {};  // block (w, v), row-major
+            const unsigned both = 1u << v | 1u << w;
+            for (int b = 0; b < band_count; ++b)
+            {
+                if ((bands[b].joints & both) != both)
+                    continue;
+                for (int k = bands[b].row; k < bands[b].row + bands[b].rows; ++k)
+                {
+                    const int lane = lanes.of(k);
+                    for (int i = 0; i < 3; ++i)
+                        for (int j = 0; j < 3; ++j)
+                            A_lanes[lane][3 * i + j] += J(k, 3 * w + i) * J(k, 3 * v + j);
+                    if (w == v)
+                        for (int j = 0; j < 3; ++j)
+                            g_lanes[lane][j] += J(k, 3 * v + j) * r[k];
+                }
+            }
+            double block[9];
+            DotLanes::total(A_lanes, block);
+            for (int i = 0; i < 3; ++i)
+                for (int j = 0; j < 3; ++j)
+                    A(3 * w + i, 3 * v + j) = block[3 * i + j];
+        }
+        double gv[3];
+        DotLanes::total(g_lanes, gv);
+        for (int j = 0; j < 3; ++j)
+            g[3 * v + j] = gv[j];
+    }
+    A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
+}
+
 void trunkForward(const BodyTable& table, const PoseQ& pose, Kin& kin)
 {
     for (int j : kTrunkFK)
@@ -173,18 +242,23 @@ struct TrunkProblem
         return r.squaredNorm();
     }
 
-    void jacobian(const PoseQ& pose, const Kin& kin, const Residual& r, Jacobian& J) const
+    //! Fills @p J and its non-zero bands; returns how many bands.
+    int jacobian(const PoseQ& pose, const Kin& kin, const Residual& r, Jacobian& J, RowBands& bands) const
     {
-        J.setZero(size(), kTrunkVars);
+        J.resize(size(), kTrunkVars);  // only the bands' blocks are written, and read
+        int band_count = 0;
         // d p / d(world rotation at joint j) = -[p - p_j]x, for every joint the feature hangs from.
         for (size_t i = 0; i < rows.size(); ++i)
         {
             const Vec3 p = featurePosition(model.table, kin, rows[i]);
+            RowBand& band = bands[band_count++];
+            band = {3 * (int)i, 3, 0u};
             for (int v = 0; v < kTrunkCount; ++v)
             {
                 const int j = kTrunkJoints[v];
                 if (!dependsOn(rows[i], j))
                     continue;
+                band.joints |= 1u << v;
                 const Vec3 l = p - kin.p[j];
                 Mat3 cross;
                 cross << 0, l.z(), -l.y(), -l.z(), 0, l.x(), l.y(), -l.x(), 0;
@@ -199,6 +273,7 @@ struct TrunkProblem
         {
             if (r.segment<2>(row).isZero())
                 continue;
+            bands[band_count++] = {row, 2, 1u << v};
             const int j = kTrunkJoints[v];
             for (int k = 0; k < 3; ++k)
                 J.block<2, 1>(row, 3 * v + k) =
@@ -213,12 +288,18 @@ struct TrunkProblem
                 for (int k = 0; k < 3; ++k)
                     d.col(k) = (limitRows(model.limits[l.root], impliedLocal(kin, l, h * Vec3::Unit(k)),
                                           l.twist_defined, limitStart()) - r.segment<2>(row)) / h;
+                RowBand& band = bands[band_count++];
+                band = {row, 2, 0u};
                 for (int v = 0; v < kTrunkCount; ++v)
                     if (isAncestorOrSelf(kTrunkJoints[v], l.parent))
+                    {
                         J.block<2, 3>(row, 3 * v) = d;
+                        band.joints |= 1u << v;
+                    }
             }
             row += 2;
         }
+        return band_count;
     }
 
     void apply(const Step& delta, const Kin& kin, PoseQ& pose) const
@@ -242,6 +323,7 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
     Uses uses, candidate_uses;
     Step damping;
     Jacobian J;
+    RowBands bands;
     double cost = problem.residual(pose, kin, r, uses);
     const double tol2 = problem.model.params.trunk_tolerance * problem.model.params.trunk_tolerance;
     double mu = 1e-3;
@@ -249,19 +331,15 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
     Kin candidate_kin = kin;
     for (int it = 0; it < max_iterations && cost > tol2; ++it)
     {
-        problem.jacobian(pose, kin, r, J);
+        const int band_count = problem.jacobian(pose, kin, r, J, bands);
         // With small damping the step tends to the damping-weighted least-norm step: joints that have used up
         // their range move least (joint-limit avoidance).
         for (int v = 0; v < kTrunkCount; ++v)
             damping.segment<3>(3 * v).setConstant(kTrunkStiffness[v] *
                                                   (1.0 + kAvoidance * std::pow(uses[v].maxCoeff(), 8)));
-        // At most 35 x 21: a coefficient-wise product beats the blocked one for matrices this small. Only the
-        // lower triangle is computed (the fit's most expensive line): the mirror gives the same numbers, since each
-        // coefficient is the same dot product.
         Normal A;
-        A.triangularView<Eigen::Lower>() = J.transpose().lazyProduct(J);
-        A.triangularView<Eigen::StrictlyUpper>() = A.transpose();
-        const Step g = J.transpose().lazyProduct(r);
+        Step g;
+        normalEquations(J, r, bands, band_count, A, g);
         bool accepted = false;
         for (int attempt = 0; !accepted && attempt < 6; ++attempt)
         {
