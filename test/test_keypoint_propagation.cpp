@@ -63,17 +63,40 @@ SyntheticVideoSpec walk()
     return spec;
 }
 
-// Regression floors on clips never looked at while the defaults were chosen (seeds 1000 on; the window size was
-// compared on seeds 1-10 only). They are what the trackers reach, below the 90 % within 3 px that
-// doc/annotator.md holds them against: a swinging limb moves 10-25 px a frame and legs cross, so a share of the
-// joints is lost or misplaced on the way.
+// Regression floors on clips never looked at while the defaults were chosen (seeds 1000 on; the parameters were
+// compared on seeds 1-30). doc/annotator.md holds the carried joints against 90 % within 3 px; of all the joints a
+// share is hidden on the far side of the body, which no tracker carries.
 TEST(Sportpose_KeypointPropagation, carriesMostJointsOfWalkingAndJoggingFiguresWithinThreePixelsOverFiveFrames)
 {
-    EXPECT_GE(shareWithin(walk(), 1000, 12, SKELETON, 3.0), 0.68);
-    EXPECT_GE(shareWithin(SyntheticVideoSpec(), 1000, 12, SKELETON, 3.0), 0.55);  // a jog
-    // Each joint alone carries fewer, but what it carries is more often right.
+    EXPECT_GE(shareWithin(walk(), 1000, 12, SKELETON, 3.0), 0.75);
+    EXPECT_GE(shareWithin(walk(), 1000, 12, SKELETON, 3.0, false, true), 0.86);
+    EXPECT_GE(shareWithin(SyntheticVideoSpec(), 1000, 12, SKELETON, 3.0), 0.72);  // a jog
+    EXPECT_GE(shareWithin(SyntheticVideoSpec(), 1000, 12, SKELETON, 3.0, false, true), 0.90);
+    // Each joint alone carries fewer.
     EXPECT_GE(shareWithin(walk(), 1000, 12, KEYPOINTS, 3.0), 0.62);
     EXPECT_GE(shareWithin(walk(), 1000, 12, KEYPOINTS, 3.0, false, true), 0.84);
+}
+
+// A figure standing still while the camera pans: every limb moves with the trunk, and every joint is carried
+// (the check that drops a limb moving with the trunk behind it needs another limb moving on its own).
+TEST(Sportpose_KeypointPropagation, aFigureStandingStillKeepsEveryJoint)
+{
+    SyntheticVideoSpec spec = walk();
+    spec.speed_px = 0;
+    spec.stride_hz = 0;
+    spec.figures = 1;
+    for (uint64_t seed = 1000; seed < 1004; ++seed)
+    {
+        const SyntheticVideo video = renderSyntheticVideo(spec, seed);
+        std::vector<Point2f> carried;
+        std::vector<uchar> status;
+        propagateSkeleton(video.frames, video.truth.front()[0], posingFeatureBones(), carried, status);
+        for (int j = 0; j < FEATURE_COUNT; ++j)
+        {
+            EXPECT_EQ(status[j], 1) << "seed " << seed << " " << posingFeatureName(j);
+            EXPECT_LT(norm(carried[j] - video.truth.back()[0][j]), 1.5) << "seed " << seed << " " << posingFeatureName(j);
+        }
+    }
 }
 
 TEST(Sportpose_KeypointPropagation, carriesBackwardWhenTheFramesAreGivenInReverse)
@@ -228,6 +251,15 @@ TEST(Sportpose_KeypointPropagation, refusesBadFramesPointsAndParameters)
     KeypointPropagationParams negative;
     negative.max_forward_backward_px = 0;
     EXPECT_TRUE(throws({image, image}, points, negative));
+    KeypointPropagationParams wide;
+    wide.limb_strip_half_width = 0.3;
+    EXPECT_TRUE(throws({image, image}, points, wide));
+    KeypointPropagationParams ratio;
+    ratio.max_limb_cost_ratio = std::nan("");
+    EXPECT_TRUE(throws({image, image}, points, ratio));
+    KeypointPropagationParams trunk;
+    trunk.trunk_inlier_px = -1;
+    EXPECT_TRUE(throws({image, image}, points, trunk));
     EXPECT_FALSE(throws({image, image}, points, defaults));
 }
 
@@ -237,6 +269,9 @@ TEST(Sportpose_KeypointPropagation, paramsWriteAndReadBack)
     p.window_size = 31;
     p.max_level = 2;
     p.max_forward_backward_px = 0.5;
+    p.trunk_inlier_px = 0.8;
+    p.limb_strip_half_width = 0.05;
+    p.max_limb_cost_ratio = 0.5;
     FileStorage out("params.yml", FileStorage::WRITE | FileStorage::MEMORY);
     out << "propagation" << "{";
     p.write(out);
@@ -249,6 +284,9 @@ TEST(Sportpose_KeypointPropagation, paramsWriteAndReadBack)
     EXPECT_EQ(back.max_level, 2);
     EXPECT_EQ(back.max_forward_backward_px, 0.5);
     EXPECT_EQ(back.max_iterations, p.max_iterations);
+    EXPECT_EQ(back.trunk_inlier_px, 0.8);
+    EXPECT_EQ(back.limb_strip_half_width, 0.05);
+    EXPECT_EQ(back.max_limb_cost_ratio, 0.5);
     FileStorage bad("%YAML:1.0\npropagation: {window_size: 4}\n", FileStorage::READ | FileStorage::MEMORY);
     KeypointPropagationParams kept;
     EXPECT_THROW(kept.read(bad["propagation"]), cv::Exception);

@@ -10,12 +10,15 @@
 
 #include "opencv2/sportpose/keypoint_propagation.hpp"
 
+#include "point_tracking.hpp"
+
 namespace cv {
 namespace sportpose {
 
 KeypointPropagationParams::KeypointPropagationParams()
     : window_size(9), max_level(3), max_forward_backward_px(1.0), max_iterations(30), epsilon(0.01),
-      min_eigen_threshold(1e-4), samples_per_bone(3), max_bone_residual_px(1.5)
+      min_eigen_threshold(1e-4), samples_per_bone(3), max_bone_residual_px(1.5), trunk_inlier_px(0.5),
+      limb_strip_half_width(0.035), max_limb_cost_ratio(0.35)
 {
 }
 
@@ -37,10 +40,18 @@ void checkParams(const KeypointPropagationParams& p)
     CV_CheckGE(p.samples_per_bone, 0, "KeypointPropagationParams::samples_per_bone");
     CV_CheckLE(p.samples_per_bone, 10, "KeypointPropagationParams::samples_per_bone");
     CV_CheckGT(p.max_bone_residual_px, 0.0, "KeypointPropagationParams::max_bone_residual_px");
+    CV_CheckGT(p.trunk_inlier_px, 0.0, "KeypointPropagationParams::trunk_inlier_px");
+    CV_CheckGT(p.limb_strip_half_width, 0.0, "KeypointPropagationParams::limb_strip_half_width");
+    CV_CheckLE(p.limb_strip_half_width, 0.25, "KeypointPropagationParams::limb_strip_half_width");
+    CV_CheckGT(p.max_limb_cost_ratio, 0.0, "KeypointPropagationParams::max_limb_cost_ratio");
+    CV_CheckLE(p.max_limb_cost_ratio, 1.0, "KeypointPropagationParams::max_limb_cost_ratio");
 }
 
-// One frame as the tracker wants it: grey, and its pyramid built once for both directions.
-std::vector<Mat> pyramidOf(const Mat& frame, const KeypointPropagationParams& p)
+}  // namespace
+
+namespace detail {
+
+std::vector<Mat> trackerPyramid(const Mat& frame, const KeypointPropagationParams& p)
 {
     Mat grey;
     if (frame.channels() == 3)
@@ -52,19 +63,20 @@ std::vector<Mat> pyramidOf(const Mat& frame, const KeypointPropagationParams& p)
     return pyramid;
 }
 
-bool inside(const Point2f& q, const Size& size)
+bool insideImage(const Point2f& q, const Size& size)
 {
     return q.x >= 0 && q.y >= 0 && q.x <= size.width - 1 && q.y <= size.height - 1;
 }
 
-}  // namespace
+}  // namespace detail
 
 void KeypointPropagationParams::write(FileStorage& fs) const
 {
     fs << "window_size" << window_size << "max_level" << max_level << "max_forward_backward_px"
        << max_forward_backward_px << "max_iterations" << max_iterations << "epsilon" << epsilon
        << "min_eigen_threshold" << min_eigen_threshold << "samples_per_bone" << samples_per_bone
-       << "max_bone_residual_px" << max_bone_residual_px;
+       << "max_bone_residual_px" << max_bone_residual_px << "trunk_inlier_px" << trunk_inlier_px
+       << "limb_strip_half_width" << limb_strip_half_width << "max_limb_cost_ratio" << max_limb_cost_ratio;
 }
 
 void KeypointPropagationParams::read(const FileNode& node)
@@ -87,24 +99,20 @@ void KeypointPropagationParams::read(const FileNode& node)
     number("min_eigen_threshold", p.min_eigen_threshold);
     number("samples_per_bone", p.samples_per_bone);
     number("max_bone_residual_px", p.max_bone_residual_px);
+    number("trunk_inlier_px", p.trunk_inlier_px);
+    number("limb_strip_half_width", p.limb_strip_half_width);
+    number("max_limb_cost_ratio", p.max_limb_cost_ratio);
     checkParams(p);
     *this = p;
 }
 
-namespace {
+namespace detail {
 
-// The checked inputs of both functions.
-struct Inputs
-{
-    std::vector<Mat> frames;
-    std::vector<Point2f> points;
-};
-
-Inputs checkedInputs(InputArrayOfArrays frames_, InputArray points_, const KeypointPropagationParams& params,
-                     const char* who)
+PropagationInputs checkedPropagationInputs(InputArrayOfArrays frames_, InputArray points_,
+                                           const KeypointPropagationParams& params, const char* who)
 {
     checkParams(params);
-    Inputs in;
+    PropagationInputs in;
     frames_.getMatVector(in.frames);
     if (in.frames.size() < 2)
         CV_Error_(Error::StsBadArg, ("%s: at least two frames (the points' and one to carry them to), got %d", who,
@@ -132,20 +140,10 @@ Inputs checkedInputs(InputArrayOfArrays frames_, InputArray points_, const Keypo
     return in;
 }
 
-// One step of the tracker for every point of `from`: where it is on the next frame, whether it was tracked
-// there (forward and back within the check, inside the image), and its forward-backward distance (-1 where the
-// tracker lost it).
-struct Step
+TrackStep trackStep(const std::vector<Mat>& previous, const std::vector<Mat>& next, const std::vector<Point2f>& from,
+                    const Size& size, const KeypointPropagationParams& params, const std::vector<Point2f>* guess)
 {
-    std::vector<Point2f> to;
-    std::vector<uchar> ok;
-    std::vector<float> fb;
-};
-
-Step track(const std::vector<Mat>& previous, const std::vector<Mat>& next, const std::vector<Point2f>& from,
-           const Size& size, const KeypointPropagationParams& params, const std::vector<Point2f>* guess = nullptr)
-{
-    Step s;
+    TrackStep s;
     s.ok.assign(from.size(), 0);
     s.fb.assign(from.size(), -1.f);
     if (from.empty())
@@ -168,7 +166,7 @@ Step track(const std::vector<Mat>& previous, const std::vector<Mat>& next, const
                          flags, params.min_eigen_threshold);
     for (size_t i = 0; i < from.size(); ++i)
     {
-        if (!forward_ok[i] || !backward_ok[i] || !inside(s.to[i], size))
+        if (!forward_ok[i] || !backward_ok[i] || !insideImage(s.to[i], size))
             continue;
         s.fb[i] = (float)norm(backward[i] - from[i]);
         s.ok[i] = s.fb[i] <= params.max_forward_backward_px;
@@ -176,8 +174,9 @@ Step track(const std::vector<Mat>& previous, const std::vector<Mat>& next, const
     return s;
 }
 
-void writeOutputs(const std::vector<Point2f>& carried, const std::vector<uchar>& status,
-                  const std::vector<float>& errors, OutputArray carried_, OutputArray status_, OutputArray errors_)
+void writePropagationOutputs(const std::vector<Point2f>& carried, const std::vector<uchar>& status,
+                             const std::vector<float>& errors, OutputArray carried_, OutputArray status_,
+                             OutputArray errors_)
 {
     Mat(carried).copyTo(carried_);
     Mat(status).copyTo(status_);
@@ -185,24 +184,25 @@ void writeOutputs(const std::vector<Point2f>& carried, const std::vector<uchar>&
         Mat(errors).copyTo(errors_);
 }
 
-}  // namespace
+}  // namespace detail
 
 void propagateKeypoints(InputArrayOfArrays frames_, InputArray points_, OutputArray carried_, OutputArray status_,
                         OutputArray errors_, const KeypointPropagationParams& params)
 {
-    const Inputs in = checkedInputs(frames_, points_, params, "propagateKeypoints");
+    const detail::PropagationInputs in = detail::checkedPropagationInputs(frames_, points_, params,
+                                                                          "propagateKeypoints");
     const size_t n = in.points.size();
     const Size size = in.frames[0].size();
     std::vector<Point2f> carried = in.points;
     std::vector<uchar> status(n, 1);
     std::vector<float> errors(n, 0.f);
     for (size_t i = 0; i < n; ++i)
-        if (!inside(in.points[i], size))
+        if (!detail::insideImage(in.points[i], size))
             status[i] = 0, errors[i] = -1.f;
-    std::vector<Mat> previous = pyramidOf(in.frames[0], params);
+    std::vector<Mat> previous = detail::trackerPyramid(in.frames[0], params);
     for (size_t f = 1; f < in.frames.size(); ++f)
     {
-        std::vector<Mat> next = pyramidOf(in.frames[f], params);
+        std::vector<Mat> next = detail::trackerPyramid(in.frames[f], params);
         std::vector<size_t> active;
         std::vector<Point2f> from;
         for (size_t i = 0; i < n; ++i)
@@ -213,7 +213,7 @@ void propagateKeypoints(InputArrayOfArrays frames_, InputArray points_, OutputAr
             }
         if (active.empty())
             break;
-        const Step step = track(previous, next, from, size, params);
+        const detail::TrackStep step = detail::trackStep(previous, next, from, size, params);
         for (size_t a = 0; a < active.size(); ++a)
         {
             const size_t i = active[a];
@@ -229,7 +229,7 @@ void propagateKeypoints(InputArrayOfArrays frames_, InputArray points_, OutputAr
         }
         previous.swap(next);
     }
-    writeOutputs(carried, status, errors, carried_, status_, errors_);
+    detail::writePropagationOutputs(carried, status, errors, carried_, status_, errors_);
 }
 
 std::vector<Vec2i> posingFeatureBones()
@@ -241,146 +241,6 @@ std::vector<Vec2i> posingFeatureBones()
             {FEATURE_L_HIP, FEATURE_L_SHOULDER},   {FEATURE_R_HIP, FEATURE_R_SHOULDER},
             {FEATURE_L_HIP, FEATURE_R_HIP},        {FEATURE_L_SHOULDER, FEATURE_R_SHOULDER},
             {FEATURE_PELVIS, FEATURE_HEAD}};
-}
-
-void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArray bones_, OutputArray carried_,
-                       OutputArray status_, OutputArray errors_, const KeypointPropagationParams& params)
-{
-    const Inputs in = checkedInputs(frames_, points_, params, "propagateSkeleton");
-    const int n = (int)in.points.size();
-    std::vector<Vec2i> bones;
-    const Mat bones_mat = bones_.getMat();
-    if (!bones_mat.empty())
-    {
-        const int nb = bones_mat.checkVector(2, CV_32S);
-        if (nb < 0)
-            CV_Error(Error::StsBadArg, "propagateSkeleton: bones must be a vector of Vec2i");
-        bones_mat.reshape(2, nb).copyTo(bones);
-    }
-    for (const Vec2i& b : bones)
-        if (b[0] < 0 || b[1] < 0 || b[0] >= n || b[1] >= n || b[0] == b[1])
-            CV_Error_(Error::StsOutOfRange, ("propagateSkeleton: bone (%d, %d) does not join two of the %d points",
-                                             b[0], b[1], n));
-    const Size size = in.frames[0].size();
-    std::vector<Point2f> carried = in.points;
-    std::vector<uchar> status(n, 1);
-    std::vector<float> errors(n, 0.f);
-    for (int i = 0; i < n; ++i)
-        if (!inside(in.points[i], size))
-            status[i] = 0;
-    const int k = params.samples_per_bone;
-    // Each joint's motion over the last frame: where the tracker starts looking on the next (a swinging limb moves
-    // tens of pixels a frame, about as much as on the frame before).
-    std::vector<Point2f> velocity(n, Point2f(0, 0));
-    std::vector<Mat> previous = pyramidOf(in.frames[0], params);
-    for (size_t f = 1; f < in.frames.size(); ++f)
-    {
-        std::vector<Mat> next = pyramidOf(in.frames[f], params);
-        // The live joints, then k samples along every bone whose two joints are live.
-        std::vector<Point2f> from, guess;
-        std::vector<int> joint_at(n, -1);
-        for (int i = 0; i < n; ++i)
-            if (status[i])
-            {
-                joint_at[i] = (int)from.size();
-                from.push_back(carried[i]);
-                guess.push_back(carried[i] + velocity[i]);
-            }
-        std::vector<int> samples_at(bones.size(), -1);
-        for (size_t b = 0; b < bones.size(); ++b)
-            if (status[bones[b][0]] && status[bones[b][1]])
-            {
-                samples_at[b] = (int)from.size();
-                for (int s = 1; s <= k; ++s)
-                {
-                    const float t = (float)s / (float)(k + 1);
-                    from.push_back(carried[bones[b][0]] + (carried[bones[b][1]] - carried[bones[b][0]]) * t);
-                    guess.push_back(from.back() + velocity[bones[b][0]] * (1 - t) + velocity[bones[b][1]] * t);
-                }
-            }
-        const Step step = track(previous, next, from, size, params, &guess);
-        // Each bone's rigid motion from its tracked points, and where it puts its joints.
-        std::vector<std::vector<Point2f>> placed(n);
-        for (size_t b = 0; b < bones.size(); ++b)
-        {
-            if (samples_at[b] < 0)
-                continue;
-            std::vector<Point2f> src, dst;
-            auto add = [&](int at) {
-                if (at >= 0 && step.ok[at])
-                {
-                    src.push_back(from[at]);
-                    dst.push_back(step.to[at]);
-                }
-            };
-            add(joint_at[bones[b][0]]);
-            add(joint_at[bones[b][1]]);
-            for (int s = 0; s < k; ++s)
-                add(samples_at[b] + s);
-            if (src.size() < 3)
-                continue;  // two points always fit: no evidence that the bone moved rigidly
-            const Mat M = estimateAffinePartial2D(src, dst, noArray(), LMEDS);
-            if (M.empty())
-                continue;
-            std::vector<Point2f> moved;
-            transform(src, moved, M);
-            std::vector<double> residuals;
-            for (size_t i = 0; i < src.size(); ++i)
-                residuals.push_back(norm(moved[i] - dst[i]));
-            std::nth_element(residuals.begin(), residuals.begin() + residuals.size() / 2, residuals.end());
-            if (residuals[residuals.size() / 2] > params.max_bone_residual_px)
-                continue;
-            std::vector<Point2f> ends = {from[joint_at[bones[b][0]]], from[joint_at[bones[b][1]]]}, ends_moved;
-            transform(ends, ends_moved, M);
-            placed[bones[b][0]].push_back(ends_moved[0]);
-            placed[bones[b][1]].push_back(ends_moved[1]);
-        }
-        for (int i = 0; i < n; ++i)
-        {
-            if (!status[i])
-                continue;
-            const int at = joint_at[i];
-            std::vector<Point2f> votes = placed[i];
-            if (!votes.empty() && step.ok[at])
-            {
-                // Its own track counts where it agrees with its bones: else it slid onto the background.
-                Point2f mean(0, 0);
-                for (const Point2f& v : votes)
-                    mean += v * (1.f / votes.size());
-                const float gap = (float)norm(step.to[at] - mean);
-                errors[i] = std::max(errors[i], gap);
-                if (gap <= params.max_forward_backward_px)
-                    votes.push_back(step.to[at]);
-            }
-            else if (step.ok[at])
-                votes.push_back(step.to[at]);
-            if (votes.empty())
-            {
-                status[i] = 0;
-                errors[i] = -1.f;
-                continue;
-            }
-            std::vector<float> xs, ys;
-            for (const Point2f& v : votes)
-                xs.push_back(v.x), ys.push_back(v.y);
-            std::nth_element(xs.begin(), xs.begin() + xs.size() / 2, xs.end());
-            std::nth_element(ys.begin(), ys.begin() + ys.size() / 2, ys.end());
-            const Point2f median(xs[xs.size() / 2], ys[ys.size() / 2]);
-            if (!inside(median, size))
-            {
-                status[i] = 0;
-                errors[i] = -1.f;
-                continue;
-            }
-            velocity[i] = median - carried[i];
-            carried[i] = median;
-        }
-        previous.swap(next);
-    }
-    for (int i = 0; i < n; ++i)
-        if (!status[i])
-            errors[i] = -1.f;
-    writeOutputs(carried, status, errors, carried_, status_, errors_);
 }
 
 }  // namespace sportpose

@@ -41,6 +41,17 @@ struct CV_EXPORTS_W_SIMPLE KeypointPropagationParams
     (rotation, scale, translation) puts them (default 1.5): more means the bone bent, was occluded or was
     mistracked, and it does not carry its joints on that frame. */
     CV_PROP_RW double max_bone_residual_px;
+    /** RANSAC threshold, pixels, > 0, of the trunk's motion in propagateSkeleton() (default 0.5): the grid points
+    over the trunk that move with it within this are its own; an arm or thigh passing in front moves otherwise. */
+    CV_PROP_RW double trunk_inlier_px;
+    /** Half the width of the strip along a limb segment whose texture propagateSkeleton() matches, as a fraction
+    of the segment's length, in (0, 0.25] (default 0.035, at least a pixel): a limb is about a fifth as wide as it
+    is long, and the strip must stay on it as it turns. */
+    CV_PROP_RW double limb_strip_half_width;
+    /** Largest ratio, in (0, 1], of a limb segment's best match to a wrong turn's (the median cost of the turns
+    searched) for propagateSkeleton() to carry the segment's far joint (default 0.35): a segment hidden behind
+    another, or without texture of its own, matches no turn clearly better than the rest. */
+    CV_PROP_RW double max_limb_cost_ratio;
 
     //! Writes the parameters into an open FileStorage map, one key per field.
     void write(FileStorage& fs) const;
@@ -67,23 +78,35 @@ CV_EXPORTS_W void propagateKeypoints(InputArrayOfArrays frames, InputArray point
                                      OutputArray status, OutputArray errors = noArray(),
                                      const KeypointPropagationParams& params = KeypointPropagationParams());
 
-/** @brief Carries the joints of a skeleton through a run of frames: each bone moves rigidly with its own texture.
+/** @brief Carries the joints of a skeleton through a run of frames: the trunk as one rigid body, each limb
+segment turned about its parent joint until its own texture matches.
 
-On every frame each bone (a pair of joints) is sampled at `samples_per_bone` points between its joints; the
-joints and the samples are tracked one frame on as propagateKeypoints() tracks them (pyramidal Lucas–Kanade,
-forward–backward check), and the rotation, scale and translation that best move each bone's tracked points
-(cv::estimateAffinePartial2D, least median of squares) carry its two joints, unless its points disagree with it
-by more than `max_bone_residual_px`. A joint goes where its own track and the bones that carry it agree (their
-median); its own track is dropped when it is more than `max_forward_backward_px` from the bones' placement. A
-joint neither its bones nor its own track carry on some frame is dropped there. Where propagateKeypoints()
-follows a joint's window, which on a thin limb is mostly background, this follows the texture of the limb.
+The bones are pairs of joints. A bone (a, b) whose joint b ends a chain (b is the second joint of no other bone and
+the first of at most one) and whose joint a is in another bone too is a limb segment hanging from a (a thigh from
+the hip, a shank from the knee); every other joint belongs to the trunk. On every frame:
+- the trunk: a grid of points over the convex hull of its joints is tracked as propagateKeypoints() tracks points
+  (pyramidal Lucas–Kanade, forward–backward check), and the rotation, scale and shift most of them agree on
+  (cv::estimateAffinePartial2D, RANSAC within `trunk_inlier_px`) moves the trunk's joints;
+- where the trunk's motion cannot be measured, and for the joints of no limb: each bone is sampled at
+  `samples_per_bone` points between its joints, the joints and samples are tracked, and each bone's own rigid
+  motion (least median of squares, unless its points disagree with it by more than `max_bone_residual_px`) places
+  its two joints; a joint goes where its own track and its bones agree (their median);
+- each limb segment, parents first, is turned about where its parent joint now is (within 35 degrees of its last
+  turn, its length within 2 %) until a thin strip along it (15 % to 85 % of the way, `limb_strip_half_width` of
+  its length either side of the axis) matches its strip on the frame before and on the first frame, each grey
+  difference truncated so that a part hidden by another limb costs no more than a mismatch; its far joint goes
+  to the end of the turned segment. Where the best turn does not match clearly better than a wrong one (its cost
+  above `max_limb_cost_ratio` of the median cost of the turns searched) the far joint is dropped: the segment is
+  hidden, or has no texture of its own.
+A joint nothing places on some frame is dropped there and not carried further. Where propagateKeypoints() follows a
+joint's window, which at the end of a thin limb is mostly background, this follows the texture of the limb.
 @param frames two or more 8-bit images of one size, 1 or 3 channels (BGR), the points on the first
 @param points the joints on `frames[0]`, pixels (a vector of Point2f)
 @param bones pairs of indices into `points` (a vector of Vec2i); a joint in no bone is tracked alone
 @param carried where each joint is on the last frame; for a dropped joint, where it was last placed
 @param status 1 where the joint was carried to the last frame, 0 where it was dropped (uchar per joint)
-@param errors if given: per joint, the largest distance on any frame between its own track and its bones'
-placement (0 where it had no bone, or no own track), pixels; -1 for a dropped joint
+@param errors if given: per joint, the largest distance on any frame between its own track and where its bones or
+its limb segment placed it (0 where it had no own track), pixels; -1 for a dropped joint
 @param params the tracker's parameters
 */
 CV_EXPORTS_W void propagateSkeleton(InputArrayOfArrays frames, InputArray points, InputArray bones,
