@@ -1,13 +1,16 @@
 // This file is part of sportpose. `sportpose_eval_propagation`: how well marks are carried by optical flow.
-//   sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]
-//     textured figures walking (or jogging) on a panning floor (test/synthetic_video.hpp): every joint carried
-//     N frames (default 5) from the first frame of each clip, against the truth there;
+//   sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog] [--height PX] [--per-joint]
+//     textured figures PX tall (default 180) walking (or jogging) on a panning floor (test/synthetic_video.hpp): every joint carried
+//     N frames (default 5) from the first frame of each clip, against the truth there (--per-joint: also each of
+//     the 14 joints apart);
 //   sportpose_eval_propagation --write-clip DIR [--seed S]
 //     a walking clip of 26 frames as DIR/frame_%04d.png and DIR/scene.json marking both figures' true joints and
 //     the floor rectangle (moving with the pan) on every fifth frame (for `sportpose_annotate --measure-clicks`);
 //   sportpose_eval_propagation --scene SCENE --video V
 //     each player's marks carried from each of its key-frames to the next, against the marks there.
-// Both with propagateSkeleton() and propagateKeypoints(). The figures of doc/annotator.md come from here.
+// Both with propagateSkeleton() and propagateKeypoints(); `--params FILE` reads their KeypointPropagationParams
+// (YAML, JSON or XML, as KeypointPropagationParams::write writes them). The figures of doc/annotator.md come from
+// here.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -52,23 +55,27 @@ struct Tally
 };
 
 void carry(const std::vector<Mat>& frames, const std::vector<Point2f>& from, const std::vector<Vec2i>& bones,
-           bool skeleton, std::vector<Point2f>& carried, std::vector<uchar>& status)
+           bool skeleton, const KeypointPropagationParams& params, std::vector<Point2f>& carried,
+           std::vector<uchar>& status)
 {
     if (skeleton)
-        propagateSkeleton(frames, from, bones, carried, status);
+        propagateSkeleton(frames, from, bones, carried, status, noArray(), params);
     else
-        propagateKeypoints(frames, from, carried, status);
+        propagateKeypoints(frames, from, carried, status, noArray(), params);
 }
 
-int synthetic(uint64_t first, int count, int frames, bool jog)
+int synthetic(uint64_t first, int count, int frames, bool jog, double height_px, bool per_joint,
+              const KeypointPropagationParams& params)
 {
     sportpose_test::SyntheticVideoSpec spec;
     spec.frames = frames + 1;
+    spec.height_px = height_px;
     if (!jog)
         spec.stride_hz = 0.9, spec.thigh_swing_deg = 22;
     for (bool skeleton : {true, false})
     {
         Tally all, seen;
+        std::vector<Tally> joint(FEATURE_COUNT);
         for (uint64_t seed = first; seed < first + count; ++seed)
         {
             const sportpose_test::SyntheticVideo v = sportpose_test::renderSyntheticVideo(spec, seed);
@@ -76,11 +83,11 @@ int synthetic(uint64_t first, int count, int frames, bool jog)
             {
                 std::vector<Point2f> carried;
                 std::vector<uchar> status;
-                carry(v.frames, v.truth[0][k], posingFeatureBones(), skeleton, carried, status);
+                carry(v.frames, v.truth[0][k], posingFeatureBones(), skeleton, params, carried, status);
                 for (int j = 0; j < FEATURE_COUNT; ++j)
                 {
                     const bool visible = v.visible.front()[k][j] && v.visible.back()[k][j];
-                    for (Tally* t : {&all, visible ? &seen : nullptr})
+                    for (Tally* t : {&all, visible ? &seen : nullptr, &joint[j]})
                         if (t)
                         {
                             if (status[j])
@@ -96,11 +103,13 @@ int synthetic(uint64_t first, int count, int frames, bool jog)
                     (unsigned long long)(first + count - 1));
         all.print("  every joint");
         seen.print("  seen at both ends");
+        for (int j = 0; per_joint && j < FEATURE_COUNT; ++j)
+            joint[j].print(("    " + posingFeatureName(j)).c_str());
     }
     return 0;
 }
 
-int sceneMarks(const std::string& scene_path, const std::string& video)
+int sceneMarks(const std::string& scene_path, const std::string& video, const KeypointPropagationParams& params)
 {
     const Scene scene = readScene(scene_path);
     VideoCapture capture(video);
@@ -141,7 +150,7 @@ int sceneMarks(const std::string& scene_path, const std::string& video)
                 std::vector<Mat> run(grey.begin() + a.frame, grey.begin() + b.frame + 1);
                 std::vector<Point2f> carried;
                 std::vector<uchar> status;
-                carry(run, from, bones, skeleton, carried, status);
+                carry(run, from, bones, skeleton, params, carried, status);
                 Tally one;
                 for (size_t i = 0; i < features.size(); ++i)
                 {
@@ -206,11 +215,23 @@ int main(int argc, char** argv)
     std::vector<std::string> a(argv + 1, argv + argc);
     try
     {
+        KeypointPropagationParams params;
+        for (size_t i = 0; i + 1 < a.size(); ++i)
+            if (a[i] == "--params")
+            {
+                FileStorage fs(a[i + 1], FileStorage::READ);
+                if (!fs.isOpened())
+                    throw std::runtime_error(a[i + 1] + ": cannot be read as parameters");
+                params.read(fs.root());
+                a.erase(a.begin() + i, a.begin() + i + 2);
+                break;
+            }
         if (!a.empty() && a[0] == "--synthetic")
         {
             uint64_t first = 1000;
             int count = 12, frames = 5;
-            bool jog = false;
+            bool jog = false, per_joint = false;
+            double height_px = sportpose_test::SyntheticVideoSpec().height_px;
             for (size_t i = 1; i < a.size(); ++i)
             {
                 if (a[i] == "--seeds" && i + 2 < a.size())
@@ -219,23 +240,28 @@ int main(int argc, char** argv)
                     frames = std::stoi(a[++i]);
                 else if (a[i] == "--jog")
                     jog = true;
+                else if (a[i] == "--per-joint")
+                    per_joint = true;
+                else if (a[i] == "--height" && i + 1 < a.size())
+                    height_px = std::stod(a[++i]);
                 else
                     throw std::runtime_error("unknown option " + a[i]);
             }
-            return synthetic(first, count, frames, jog);
+            return synthetic(first, count, frames, jog, height_px, per_joint, params);
         }
         if (!a.empty() && a[0] == "--write-clip" && a.size() >= 2)
             return writeClip(a[1], a.size() == 4 && a[2] == "--seed" ? std::stoull(a[3]) : 4000);
         if (a.size() == 4 && a[0] == "--scene" && a[2] == "--video")
-            return sceneMarks(a[1], a[3]);
+            return sceneMarks(a[1], a[3], params);
     }
     catch (const std::exception& e)
     {
         std::cerr << "error: " << e.what() << "\n";
         return 2;
     }
-    std::cerr << "usage: sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]\n"
+    std::cerr << "usage: sportpose_eval_propagation [--params FILE] --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]\n"
+                 "                                  [--height PX] [--per-joint]\n"
                  "       sportpose_eval_propagation --write-clip DIR [--seed S]\n"
-                 "       sportpose_eval_propagation --scene SCENE --video V\n";
+                 "       sportpose_eval_propagation [--params FILE] --scene SCENE --video V\n";
     return 2;
 }
