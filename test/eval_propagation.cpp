@@ -1,8 +1,8 @@
 // This file is part of sportpose. `sportpose_eval_propagation`: how well marks are carried by optical flow.
 //   sportpose_eval_propagation --synthetic [--seeds FIRST COUNT] [--frames N] [--jog] [--height PX] [--per-joint]
-//     textured figures PX tall (default 180) walking (or jogging) on a panning floor (test/synthetic_video.hpp): every joint carried
-//     N frames (default 5) from the first frame of each clip, against the truth there (--per-joint: also each of
-//     the 14 joints apart);
+//     textured figures PX tall (default 180) walking (or jogging) on a panning floor (test/synthetic_video.hpp):
+//     every joint carried N frames (default 5) from the first frame of each clip, against the truth there
+//     (--per-joint: also each of the 14 joints apart);
 //   sportpose_eval_propagation --write-clip DIR [--seed S]
 //     a walking clip of 26 frames as DIR/frame_%04d.png and DIR/scene.json marking both figures' true joints and
 //     the floor rectangle (moving with the pan) on every fifth frame (for `sportpose_annotate --measure-clicks`);
@@ -259,8 +259,8 @@ int main(int argc, char** argv)
         std::cerr << "error: " << e.what() << "\n";
         return 2;
     }
-    std::cerr << "usage: sportpose_eval_propagation [--params FILE] --synthetic [--seeds FIRST COUNT] [--frames N] [--jog]\n"
-                 "                                  [--height PX] [--per-joint]\n"
+    std::cerr << "usage: sportpose_eval_propagation [--params FILE] --synthetic [--seeds FIRST COUNT] [--frames N]\n"
+                 "                                  [--jog] [--height PX] [--per-joint]\n"
                  "       sportpose_eval_propagation --write-clip DIR [--seed S]\n"
                  "       sportpose_eval_propagation [--params FILE] --scene SCENE --video V\n";
     return 2;

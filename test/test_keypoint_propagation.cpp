@@ -94,7 +94,8 @@ TEST(Sportpose_KeypointPropagation, aFigureStandingStillKeepsEveryJoint)
         for (int j = 0; j < FEATURE_COUNT; ++j)
         {
             EXPECT_EQ(status[j], 1) << "seed " << seed << " " << posingFeatureName(j);
-            EXPECT_LT(norm(carried[j] - video.truth.back()[0][j]), 1.5) << "seed " << seed << " " << posingFeatureName(j);
+            EXPECT_LT(norm(carried[j] - video.truth.back()[0][j]), 1.5)
+                << "seed " << seed << " " << posingFeatureName(j);
         }
     }
 }

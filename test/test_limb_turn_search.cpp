@@ -45,9 +45,10 @@ TEST(Sportpose_LimbTurnSearch, findsTheTurnOfATexturedBarAboutItsNearEnd)
     const Mat bar = noiseTexture(Size(44, 10), 2, 160);
     const Point2f pivot(80, 40);
     const double before = 1.2;
-    const Mat first = limbSearchFrame(barFrame(background, bar, pivot, before), Rect(0, 0, 200, 160));
-    const LimbStrip strip = limbStrip(first, pivot, pivot + Point2f((float)std::cos(before), (float)std::sin(before)) * 44.f,
-                                      0.035);
+    const Rect whole(0, 0, 200, 160);
+    const LimbSearchFrame first = limbSearchFrame(barFrame(background, bar, pivot, before), whole);
+    const Point2f end = pivot + Point2f((float)std::cos(before), (float)std::sin(before)) * 44.f;
+    const LimbStrip strip = limbStrip(first, pivot, end, 0.035);
     ASSERT_TRUE(strip.valid());
     EXPECT_NEAR(strip.direction, before, 1e-6);
     EXPECT_NEAR(strip.length, 44, 1e-4);
@@ -55,9 +56,10 @@ TEST(Sportpose_LimbTurnSearch, findsTheTurnOfATexturedBarAboutItsNearEnd)
     {
         // The bar turns and its pivot moves: the search is told where the pivot is now.
         const Point2f moved_pivot = pivot + Point2f(3, -2);
-        const Mat next = limbSearchFrame(barFrame(background, bar, moved_pivot, before + turn), Rect(0, 0, 200, 160));
+        const LimbSearchFrame next = limbSearchFrame(barFrame(background, bar, moved_pivot, before + turn), whole);
         const LimbTurn found = searchLimbTurn({&strip}, next, moved_pivot, before, strip.length);
-        const Point2f truth = moved_pivot + Point2f((float)std::cos(before + turn), (float)std::sin(before + turn)) * 44.f;
+        const double after = before + turn;
+        const Point2f truth = moved_pivot + Point2f((float)std::cos(after), (float)std::sin(after)) * 44.f;
         EXPECT_LT(norm(found.child - truth), 0.75) << "turn " << turn;
         EXPECT_LT(found.cost, 0.1 * found.typical) << "turn " << turn;
     }
@@ -69,18 +71,18 @@ TEST(Sportpose_LimbTurnSearch, aBarHiddenByOtherTextureMatchesNoTurnClearly)
     const Mat bar = noiseTexture(Size(44, 10), 4, 160), other = noiseTexture(Size(44, 10), 5, 160);
     const Point2f pivot(80, 40);
     const double direction = 0.9;
-    const Mat first = limbSearchFrame(barFrame(background, bar, pivot, direction), Rect(20, 0, 180, 160));
-    const LimbStrip strip = limbStrip(first, pivot, pivot + Point2f((float)std::cos(direction), (float)std::sin(direction)) * 44.f,
-                                      0.035);
+    const LimbSearchFrame first = limbSearchFrame(barFrame(background, bar, pivot, direction), Rect(20, 0, 180, 160));
+    const Point2f end = pivot + Point2f((float)std::cos(direction), (float)std::sin(direction)) * 44.f;
+    const LimbStrip strip = limbStrip(first, pivot, end, 0.035);
     // Another limb of the same colour in front of it: no turn matches much better than the rest.
-    const Mat next = limbSearchFrame(barFrame(background, other, pivot, direction), Rect(0, 0, 400, 400));
+    const LimbSearchFrame next = limbSearchFrame(barFrame(background, other, pivot, direction), Rect(0, 0, 400, 400));
     const LimbTurn found = searchLimbTurn({&strip}, next, pivot, direction, strip.length);
     EXPECT_GT(found.cost, 0.35 * found.typical);
 }
 
 TEST(Sportpose_LimbTurnSearch, aStripStaysOnTheBarAndNeedsASegmentLongEnough)
 {
-    const Mat frame = limbSearchFrame(Mat(100, 100, CV_8U, Scalar(128)), Rect(0, 0, 100, 100));
+    const LimbSearchFrame frame = limbSearchFrame(Mat(100, 100, CV_8U, Scalar(128)), Rect(0, 0, 100, 100));
     const LimbStrip strip = limbStrip(frame, Point2f(20, 20), Point2f(20, 64), 0.035);
     ASSERT_TRUE(strip.valid());
     for (const Point2f& at : strip.at)

@@ -11,8 +11,11 @@ namespace detail {
 
 namespace {
 
-bool sample(const Mat& img, float x, float y, float& v)
+bool sample(const LimbSearchFrame& frame, float x, float y, float& v)
 {
+    const Mat& img = frame.grey;
+    x -= frame.origin.x;
+    y -= frame.origin.y;
     if (!(x >= 0 && y >= 0 && x < img.cols - 1 && y < img.rows - 1))
         return false;
     const int x0 = (int)x, y0 = (int)y;
@@ -29,11 +32,12 @@ constexpr float kTruncation = 15;
 
 }  // namespace
 
-Mat limbSearchFrame(const Mat& frame, const Rect& region)
+LimbSearchFrame limbSearchFrame(const Mat& frame, const Rect& region)
 {
-    Mat out(frame.size(), CV_32F, Scalar(0));
+    LimbSearchFrame out;
     const Rect whole(Point(0, 0), frame.size());
     const Rect inner = region & whole;
+    out.origin = inner.tl();
     if (inner.empty())
         return out;
     // The smoothing reads 3 pixels beyond the region (the kernel of sigma 1): read them from the frame.
@@ -45,11 +49,11 @@ Mat limbSearchFrame(const Mat& frame, const Rect& region)
         grey = frame(padded);
     grey.convertTo(smooth, CV_32F);
     GaussianBlur(smooth, smooth, Size(), 1.0);
-    smooth(inner - padded.tl()).copyTo(out(inner));
+    out.grey = smooth(inner - padded.tl()).clone();
     return out;
 }
 
-LimbStrip limbStrip(const Mat& frame, Point2f a, Point2f b, double half_width)
+LimbStrip limbStrip(const LimbSearchFrame& frame, Point2f a, Point2f b, double half_width)
 {
     LimbStrip s;
     const Point2f d = b - a;
@@ -73,7 +77,7 @@ LimbStrip limbStrip(const Mat& frame, Point2f a, Point2f b, double half_width)
     return s;
 }
 
-LimbTurn searchLimbTurn(const std::vector<const LimbStrip*>& templates, const Mat& next, Point2f pivot,
+LimbTurn searchLimbTurn(const std::vector<const LimbStrip*>& templates, const LimbSearchFrame& next, Point2f pivot,
                         double predicted_direction, double length)
 {
     LimbTurn out;

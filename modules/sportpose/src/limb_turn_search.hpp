@@ -12,8 +12,13 @@ namespace sportpose {
 namespace detail {
 
 /** A frame as the limb search reads it: grey, CV_32F, smoothed (sub-pixel samples vary smoothly with position), within
-@p region alone (zero elsewhere: a frame is 640 x 480 to 1920 x 1080, a player a tenth of it). */
-Mat limbSearchFrame(const Mat& frame, const Rect& region);
+a region of it alone (a frame is 640 x 480 to 1920 x 1080, a player a tenth of it); nothing is read outside. */
+struct LimbSearchFrame
+{
+    Mat grey;      //!< the region
+    Point origin;  //!< the region's top-left corner in the frame
+};
+LimbSearchFrame limbSearchFrame(const Mat& frame, const Rect& region);
 
 /** The grey levels along a limb segment from joint a to joint b on one frame: a strip from 15 % to 85 % of the way
 (the ends are shared with the neighbouring segments), @p half_width of the length wide either side of the axis (at
@@ -26,7 +31,7 @@ struct LimbStrip
     double length = 0;         //!< pixels
     bool valid() const { return at.size() >= 8; }
 };
-LimbStrip limbStrip(const Mat& search_frame, Point2f a, Point2f b, double half_width);
+LimbStrip limbStrip(const LimbSearchFrame& frame, Point2f a, Point2f b, double half_width);
 
 struct LimbTurn
 {
@@ -41,7 +46,7 @@ struct LimbTurn
 most about fifteen), and the length, within 2 % of @p length (foreshortening changes it slowly), whose strip
 matches the templates best. Each grey difference is truncated at 15 grey levels, so that the part of a strip hidden
 by another limb costs no more than a mismatch. */
-LimbTurn searchLimbTurn(const std::vector<const LimbStrip*>& templates, const Mat& next, Point2f pivot,
+LimbTurn searchLimbTurn(const std::vector<const LimbStrip*>& templates, const LimbSearchFrame& next, Point2f pivot,
                         double predicted_direction, double length);
 
 }  // namespace detail

@@ -304,10 +304,10 @@ struct LimbTemplates
 // pixels (about the precision of either placement).
 constexpr double kWithTrunkPx = 1.0;
 
-void turnLimbs(const Mat& previous, const Mat& next, const CarryState& before, const FrameTracks& t,
-               const std::vector<Vec2i>& bones, const SkeletonLayout& layout, LimbTemplates& kept, const Mat& trunk,
-               std::vector<double>& turn_rate, const Size& size, const KeypointPropagationParams& params,
-               CarryState& s)
+void turnLimbs(const LimbSearchFrame& previous, const LimbSearchFrame& next, const CarryState& before,
+               const FrameTracks& t, const std::vector<Vec2i>& bones, const SkeletonLayout& layout,
+               LimbTemplates& kept, const Mat& trunk, std::vector<double>& turn_rate, const Size& size,
+               const KeypointPropagationParams& params, CarryState& s)
 {
     for (int b : layout.limbs)
     {
@@ -407,7 +407,7 @@ void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArra
         if (!insideImage(in.points[i], size))
             s.live[i] = 0;
     std::vector<Mat> previous = trackerPyramid(in.frames[0], params);
-    Mat previous_grey = limbSearchFrame(in.frames[0], limbSearchRegion(s, bones, layout));
+    LimbSearchFrame previous_grey = limbSearchFrame(in.frames[0], limbSearchRegion(s, bones, layout));
     LimbTemplates kept;
     kept.first.resize(bones.size());
     kept.turned.assign(bones.size(), 0);
@@ -421,7 +421,7 @@ void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArra
     for (size_t f = 1; f < in.frames.size(); ++f)
     {
         std::vector<Mat> next = trackerPyramid(in.frames[f], params);
-        Mat next_grey = limbSearchFrame(in.frames[f], limbSearchRegion(s, bones, layout));
+        LimbSearchFrame next_grey = limbSearchFrame(in.frames[f], limbSearchRegion(s, bones, layout));
         const CarryState before = s;
         const FrameTracks tracks = trackFrame(previous, next, s, bones, layout, size, params);
         const std::vector<std::vector<Point2f>> votes = boneVotes(tracks, bones, n, params);
@@ -429,7 +429,7 @@ void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArra
         placeJoints(tracks, votes, trunk, layout, size, params, s);
         turnLimbs(previous_grey, next_grey, before, tracks, bones, layout, kept, trunk, turn_rate, size, params, s);
         previous.swap(next);
-        previous_grey = next_grey;
+        previous_grey = std::move(next_grey);
     }
     dropLimbsHiddenByTheTrunk(bones, layout, kept, (int)in.frames.size() - 1, s);
     for (int i = 0; i < n; ++i)
