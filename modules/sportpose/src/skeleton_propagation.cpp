@@ -38,11 +38,12 @@ std::vector<Vec2i> checkedBones(InputArray bones_, int n)
 
 /* The limb segments, parents first: a bone (a, b) whose joint b is the second joint of no other bone and the first
 of at most one (it ends a chain), and whose joint a is in another bone too (the chain hangs from something). Every
-other joint belongs to the trunk. */
+other joint in a bone belongs to the trunk; a joint in no bone is tracked alone. */
 struct SkeletonLayout
 {
     std::vector<int> limbs;      // indices into the bones
     std::vector<bool> limb_end;  // per joint: the far joint of a limb segment
+    std::vector<bool> trunk;     // per joint: in a bone, not a limb segment's far joint
 };
 
 SkeletonLayout skeletonLayout(const std::vector<Vec2i>& bones, int n)
@@ -77,6 +78,9 @@ SkeletonLayout skeletonLayout(const std::vector<Vec2i>& bones, int n)
         if (!taken)
             break;  // a cycle of segments: left to the trunk's placement
     }
+    layout.trunk.assign(n, false);
+    for (int i = 0; i < n; ++i)
+        layout.trunk[i] = degree[i] > 0 && !layout.limb_end[i];
     return layout;
 }
 
@@ -108,7 +112,7 @@ void addTrunkGrid(const CarryState& s, const SkeletonLayout& layout, FrameTracks
     std::vector<Point2f> joints;
     Point2f mean_velocity(0, 0);
     for (size_t i = 0; i < s.at.size(); ++i)
-        if (s.live[i] && !layout.limb_end[i])
+        if (s.live[i] && layout.trunk[i])
             joints.push_back(s.at[i]), mean_velocity += s.velocity[i];
     if (joints.size() < 3)
         return;
@@ -248,7 +252,7 @@ void placeJoints(const FrameTracks& t, const std::vector<std::vector<Point2f>>& 
             continue;
         const int at = t.joint_at[i];
         Point2f to;
-        if (!trunk.empty() && !layout.limb_end[i])
+        if (!trunk.empty() && layout.trunk[i])
             to = moved(trunk, s.at[i]);
         else
         {

@@ -83,7 +83,8 @@ segment turned about its parent joint until its own texture matches.
 
 The bones are pairs of joints. A bone (a, b) whose joint b ends a chain (b is the second joint of no other bone and
 the first of at most one) and whose joint a is in another bone too is a limb segment hanging from a (a thigh from
-the hip, a shank from the knee); every other joint belongs to the trunk. On every frame:
+the hip, a shank from the knee); every other joint in a bone belongs to the trunk, and a joint in no bone is tracked
+alone. On every frame:
 - the trunk: a grid of points over the convex hull of its joints is tracked as propagateKeypoints() tracks points
   (pyramidal Lucas–Kanade, forward–backward check), and the rotation, scale and shift most of them agree on
   (cv::estimateAffinePartial2D, RANSAC within `trunk_inlier_px`) moves the trunk's joints;
