@@ -99,7 +99,10 @@ alone. On every frame:
   to the end of the turned segment. Where the best turn does not match clearly better than a wrong one (its cost
   above `max_limb_cost_ratio` of the median cost of the turns searched) the far joint is dropped: the segment is
   hidden, or has no texture of its own.
-A joint nothing places on some frame is dropped there and not carried further. Where propagateKeypoints() follows a
+Over a run of three frames or more, a limb segment that lay over the trunk (its middle inside the hull of the
+trunk's joints) and moved with the trunk on every frame, while another segment moved on its own, cannot be told
+from the trunk behind it (an arm on the far side of the body): its far joint is dropped, and the joints hanging from
+it. A joint nothing places on some frame is dropped there and not carried further. Where propagateKeypoints() follows a
 joint's window, which at the end of a thin limb is mostly background, this follows the texture of the limb.
 @param frames two or more 8-bit images of one size, 1 or 3 channels (BGR), the points on the first
 @param points the joints on `frames[0]`, pixels (a vector of Point2f)
