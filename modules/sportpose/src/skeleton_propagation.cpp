@@ -57,8 +57,7 @@ SkeletonLayout skeletonLayout(const std::vector<Vec2i>& bones, int n)
             pending.push_back((int)b);
     SkeletonLayout layout;
     layout.limb_end.assign(n, false);
-    // A segment is taken once no pending segment ends at its parent joint (the chains are at most as long as
-    // the bones are many, and acyclic: each far joint has one parent).
+    // Parents first: a segment is taken once no pending segment ends at its parent joint.
     while (!pending.empty())
     {
         bool taken = false;
@@ -103,7 +102,7 @@ struct FrameTracks
     std::vector<Point2f> from, guess;
     std::vector<int> joint_at, samples_at;
     size_t trunk_at = 0;
-    std::vector<Point2f> trunk_hull;  // where the grid was laid; empty without a trunk
+    std::vector<Point2f> trunk_hull;  // the convex hull of the trunk's live joints; empty without a trunk
     TrackStep step;
 };
 
