@@ -18,6 +18,10 @@ using namespace cv::sportpose;
 namespace {
 const size_t kGreyFrames = 64;  // decoded frames kept: a run of key-frames 15 frames apart, a few times over
 const size_t kRuns = 256;       // carried runs kept
+// Frames from its key-frame within which a proposal is carried in one run from the key-frame, so that the key-frame's
+// own texture is what the limbs are matched against and a limb hidden behind the trunk is seen so over the whole
+// run (propagateSkeleton); farther, a run goes on from the frame reached nearest (about 1.5 ms a frame a player).
+const int kWholeRunFrames = 15;
 // Frames the floor is carried over at most: each costs a floor tracking (~10 ms at 640 x 480), and a step that
 // would stall the window for seconds is not worth a proposal.
 const int kMaxFloorFrames = 150;
@@ -128,12 +132,14 @@ const Proposer::Run& Proposer::carry(const ScenePlayerKeyframe& source, const st
         it = runs_.emplace(key, run).first;
     }
     Run& run = it->second;
-    // Go on from the frame reached nearest to the target on the way from the source.
+    // Go on from the frame reached nearest to the target on the way from the source (near the source, from the
+    // source itself).
     const int step = frame >= source.frame ? 1 : -1;
     int reached = source.frame;
-    for (int f = source.frame; f != frame + step; f += step)
-        if (run.at.count(f))
-            reached = f;
+    if (run.at.count(frame) || std::abs(frame - source.frame) > kWholeRunFrames)
+        for (int f = source.frame; f != frame + step; f += step)
+            if (run.at.count(f))
+                reached = f;
     std::vector<int> index_of(FEATURE_COUNT, -1);
     for (size_t i = 0; i < run.features.size(); ++i)
         index_of[run.features[i]] = (int)i;

@@ -52,9 +52,10 @@ struct FloorProposal
 
 A player gets one on a frame where it has no key-frame, from its nearest key-frame that the user marked (not a
 proposed one: a proposal is not carried further), by cv::sportpose::propagateSkeleton through every frame between.
-Where the tracker loses a point and the fit has the player on that frame, the fit's projection is proposed. A
-carried run is kept per (player, source key-frame, its marks), so that stepping on frame by frame tracks one
-more frame each time instead of the whole run again.
+Where the tracker loses a point and the fit has the player on that frame, the fit's projection is proposed. Within
+15 frames of the source key-frame a proposal is carried in one run from it (the limbs are matched against the
+key-frame's own texture); farther, a carried run is kept per (player, source key-frame, its marks), so that
+stepping on frame by frame tracks one more frame each time instead of the whole run again.
 */
 class Proposer
 {

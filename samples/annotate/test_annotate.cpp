@@ -503,6 +503,23 @@ TEST(Sportpose_Annotate, proposals_carry_the_marks_and_enter_accepts_them_then_a
     EXPECT_EQ(t.at(3), nullptr);
 }
 
+// Near its key-frame a proposal is carried in one run from the key-frame: stepping there frame by frame proposes what
+// jumping there does.
+TEST(Sportpose_Annotate, stepping_frame_by_frame_proposes_what_jumping_there_does)
+{
+    ProposalFixture stepped, jumped;
+    stepped.replay(R"([{"frame": 1}, {"frame": 2}, {"frame": 3}])");
+    jumped.replay(R"([{"frame": 3}])");
+    ASSERT_EQ(stepped.session.proposals().size(), 1u);
+    ASSERT_EQ(jumped.session.proposals().size(), 1u);
+    const Proposal &a = stepped.session.proposals()[0], &b = jumped.session.proposals()[0];
+    for (int f = 0; f < FEATURE_COUNT; ++f)
+    {
+        EXPECT_EQ(a.state[f], b.state[f]) << posingFeatureName(f);
+        EXPECT_EQ(a.points[f], b.points[f]) << posingFeatureName(f);
+    }
+}
+
 TEST(Sportpose_Annotate, a_drag_corrects_one_proposed_point_and_the_proposal_waits_for_enter)
 {
     ProposalFixture t;
