@@ -100,41 +100,6 @@ TEST(Sportpose_KeypointPropagation, aFigureStandingStillKeepsEveryJoint)
     }
 }
 
-// A joint in no bone is tracked alone, not moved with the trunk: one over a patch that turns plain is dropped while
-// the trunk around it is carried.
-TEST(Sportpose_KeypointPropagation, aJointInNoBoneIsTrackedAloneBesideATrunk)
-{
-    RNG rng(12);
-    Mat noise(240, 320, CV_32F);
-    rng.fill(noise, RNG::NORMAL, 0, 1);
-    GaussianBlur(noise, noise, Size(), 1.5);
-    normalize(noise, noise, 30, 225, NORM_MINMAX);
-    Mat image;
-    noise.convertTo(image, CV_8U);
-    std::vector<Mat> frames;
-    for (int f = 0; f <= 3; ++f)
-    {
-        Mat out;
-        const Mat shift = (Mat_<double>(2, 3) << 1, 0, 2.0 * f, 0, 1, 0);
-        warpAffine(image, out, shift, image.size(), INTER_LINEAR, BORDER_REFLECT);
-        if (f >= 2)
-            rectangle(out, Rect(135, 75, 30, 30), Scalar(128), FILLED);
-        frames.push_back(out);
-    }
-    // A trunk of four joints in bones, and a fifth joint in none, inside the trunk's hull.
-    const std::vector<Point2f> joints = {{120, 60}, {200, 60}, {200, 160}, {120, 160}, {150, 90}};
-    const std::vector<Vec2i> bones = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
-    std::vector<Point2f> carried;
-    std::vector<uchar> status;
-    propagateSkeleton(frames, joints, bones, carried, status);
-    for (int i = 0; i < 4; ++i)
-    {
-        EXPECT_EQ(status[i], 1) << i;
-        EXPECT_LT(norm(carried[i] - (joints[i] + Point2f(6, 0))), 0.3) << i;
-    }
-    EXPECT_EQ(status[4], 0) << "its own window went plain";
-}
-
 TEST(Sportpose_KeypointPropagation, carriesBackwardWhenTheFramesAreGivenInReverse)
 {
     EXPECT_GE(shareWithin(walk(), 2000, 6, SKELETON, 3.0, true), 0.60);
@@ -158,6 +123,33 @@ Mat shifted(const Mat& image, Point2d by)
     const Mat M = (Mat_<double>(2, 3) << 1, 0, by.x, 0, 1, by.y);
     warpAffine(image, out, M, image.size(), INTER_LINEAR, BORDER_REFLECT);
     return out;
+}
+
+// A joint in no bone is tracked alone, not moved with the trunk: one over a patch that turns plain is dropped while
+// the trunk around it is carried.
+TEST(Sportpose_KeypointPropagation, aJointInNoBoneIsTrackedAloneBesideATrunk)
+{
+    const Mat image = texturedImage(Size(320, 240), 12);
+    std::vector<Mat> frames;
+    for (int f = 0; f <= 3; ++f)
+    {
+        Mat out = shifted(image, Point2d(2.0 * f, 0));
+        if (f >= 2)
+            rectangle(out, Rect(135, 75, 30, 30), Scalar(128), FILLED);
+        frames.push_back(out);
+    }
+    // A trunk of four joints in bones, and a fifth joint in none, inside the trunk's hull.
+    const std::vector<Point2f> joints = {{120, 60}, {200, 60}, {200, 160}, {120, 160}, {150, 90}};
+    const std::vector<Vec2i> bones = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
+    std::vector<Point2f> carried;
+    std::vector<uchar> status;
+    propagateSkeleton(frames, joints, bones, carried, status);
+    for (int i = 0; i < 4; ++i)
+    {
+        EXPECT_EQ(status[i], 1) << i;
+        EXPECT_LT(norm(carried[i] - (joints[i] + Point2f(6, 0))), 0.3) << i;
+    }
+    EXPECT_EQ(status[4], 0) << "its own window went plain";
 }
 
 TEST(Sportpose_KeypointPropagation, aStillImageKeepsEveryPointAndATranslationMovesThemBy)
