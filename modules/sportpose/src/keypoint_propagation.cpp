@@ -51,15 +51,19 @@ void checkParams(const KeypointPropagationParams& p)
 
 namespace detail {
 
+Mat greyFrame(const Mat& frame)
+{
+    if (frame.channels() == 1)
+        return frame;
+    Mat grey;
+    cvtColor(frame, grey, COLOR_BGR2GRAY);
+    return grey;
+}
+
 std::vector<Mat> trackerPyramid(const Mat& frame, const KeypointPropagationParams& p)
 {
-    Mat grey;
-    if (frame.channels() == 3)
-        cvtColor(frame, grey, COLOR_BGR2GRAY);
-    else
-        grey = frame;
     std::vector<Mat> pyramid;
-    buildOpticalFlowPyramid(grey, pyramid, Size(p.window_size, p.window_size), p.max_level);
+    buildOpticalFlowPyramid(greyFrame(frame), pyramid, Size(p.window_size, p.window_size), p.max_level);
     return pyramid;
 }
 

@@ -34,6 +34,7 @@ constexpr float kTruncation = 15;
 
 LimbSearchFrame limbSearchFrame(const Mat& frame, const Rect& region)
 {
+    CV_Assert(frame.type() == CV_8UC1);
     LimbSearchFrame out;
     const Rect whole(Point(0, 0), frame.size());
     const Rect inner = region & whole;
@@ -42,12 +43,8 @@ LimbSearchFrame limbSearchFrame(const Mat& frame, const Rect& region)
         return out;
     // The smoothing reads 3 pixels beyond the region (the kernel of sigma 1): read them from the frame.
     const Rect padded = Rect(inner.tl() - Point(4, 4), inner.size() + Size(8, 8)) & whole;
-    Mat grey, smooth;
-    if (frame.channels() == 3)
-        cvtColor(frame(padded), grey, COLOR_BGR2GRAY);
-    else
-        grey = frame(padded);
-    grey.convertTo(smooth, CV_32F);
+    Mat smooth;
+    frame(padded).convertTo(smooth, CV_32F);
     GaussianBlur(smooth, smooth, Size(), 1.0);
     out.grey = smooth(inner - padded.tl()).clone();
     return out;

@@ -11,8 +11,8 @@ namespace cv {
 namespace sportpose {
 namespace detail {
 
-/** A frame as the limb search reads it: grey, CV_32F, smoothed (sub-pixel samples vary smoothly with position), within
-a region of it alone (a frame is 640 x 480 to 1920 x 1080, a player a tenth of it); nothing is read outside. */
+/** A grey frame (CV_8UC1) as the limb search reads it: CV_32F, smoothed (sub-pixel samples vary smoothly with
+position), within a region of it alone (a frame is 640 x 480 to 1920 x 1080, a player a tenth of it); nothing is read outside. */
 struct LimbSearchFrame
 {
     Mat grey;      //!< the region

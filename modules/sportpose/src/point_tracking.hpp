@@ -26,6 +26,9 @@ struct PropagationInputs
 PropagationInputs checkedPropagationInputs(InputArrayOfArrays frames, InputArray points,
                                            const KeypointPropagationParams& params, const char* who);
 
+//! A frame in grey (a BGR frame converted, a grey one as it is): what the tracker and the limb search read.
+Mat greyFrame(const Mat& frame);
+
 //! One frame as the tracker wants it: grey, its pyramid built once for both directions.
 std::vector<Mat> trackerPyramid(const Mat& frame, const KeypointPropagationParams& params);
 

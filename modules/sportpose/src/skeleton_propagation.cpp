@@ -409,8 +409,9 @@ void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArra
     for (int i = 0; i < n; ++i)
         if (!insideImage(in.points[i], size))
             s.live[i] = 0;
-    std::vector<Mat> previous = trackerPyramid(in.frames[0], params);
-    LimbSearchFrame previous_grey = limbSearchFrame(in.frames[0], limbSearchRegion(s, bones, layout));
+    const Mat first = greyFrame(in.frames[0]);
+    std::vector<Mat> previous = trackerPyramid(first, params);
+    LimbSearchFrame previous_grey = limbSearchFrame(first, limbSearchRegion(s, bones, layout));
     LimbTemplates kept;
     kept.first.resize(bones.size());
     kept.turned.assign(bones.size(), 0);
@@ -423,8 +424,9 @@ void propagateSkeleton(InputArrayOfArrays frames_, InputArray points_, InputArra
     std::vector<double> turn_rate(bones.size(), 0.0);
     for (size_t f = 1; f < in.frames.size(); ++f)
     {
-        std::vector<Mat> next = trackerPyramid(in.frames[f], params);
-        LimbSearchFrame next_grey = limbSearchFrame(in.frames[f], limbSearchRegion(s, bones, layout));
+        const Mat grey = greyFrame(in.frames[f]);
+        std::vector<Mat> next = trackerPyramid(grey, params);
+        LimbSearchFrame next_grey = limbSearchFrame(grey, limbSearchRegion(s, bones, layout));
         const CarryState before = s;
         const FrameTracks tracks = trackFrame(previous, next, s, bones, layout, size, params);
         const std::vector<std::vector<Point2f>> votes = boneVotes(tracks, bones, n, params);
