@@ -334,6 +334,38 @@ TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryIsExact)
     }
 }
 
+TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryOverTheWholeRangesIsExact)
+{
+    // Paths between poses that use all of every range, as above: a step that would take a trunk joint past its
+    // limits holds it on them and meets the targets with the others.
+    const BodyDimensions body;
+    const JointLimits limits;
+    const Ptr<ConstrainedIKSkeleton> ik = ConstrainedIKSkeleton::create(body, limits);
+    std::mt19937 rng(31);
+    int steps = 0, exact = 0;
+    for (int path = 0; path < 10; ++path)
+    {
+        const BodyPose a = randomFeasiblePose(body, limits, rng, 1.0);
+        const BodyPose b = randomFeasiblePose(body, limits, rng, 1.0);
+        BodyPose previous = a;
+        for (int k = 0; k <= 20; ++k, ++steps)
+        {
+            const double t = k / 20.0;
+            BodyPose p = a;
+            p.root_position = (1 - t) * a.root_position + t * b.root_position;
+            for (int j = 1; j < JOINT_COUNT; ++j)
+                p.setRotation(j, limits.joints[j].compose((1 - t) * limits.joints[j].decompose(a.rotation(j)) +
+                                                           t * limits.joints[j].decompose(b.rotation(j))));
+            p.root_position[2] += std::max(0.0, 0.01 - lowest(body, p));
+            const std::vector<Vec3d> f = posingFeatures(body, p);
+            previous = ik->solve(f, noArray(), previous);
+            EXPECT_TRUE(limits.isFeasible(previous, 1e-9)) << "path " << path << " step " << k;
+            exact += maxFeatureError(posingFeatures(body, previous), f) < 1e-9 ? 1 : 0;
+        }
+    }
+    EXPECT_GE(exact, steps * 99 / 100) << exact << " of " << steps << " steps exact";
+}
+
 TEST(Sportpose_ConstrainedIK, elbowAndKneeChooseTheSwivel)
 {
     const BodyDimensions body;

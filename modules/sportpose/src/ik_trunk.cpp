@@ -40,6 +40,21 @@ const double kBodyLike = 0.03;
 const size_t kFinishedStarts = 3;
 // Joint-limit avoidance in the damping: a joint stiffens as it uses up its range.
 const double kAvoidance = 300.0;
+// meetExactly(), Newton's method on targets a body meets exactly: steps at most (from a warm start on a smooth motion
+// four or five reach trunk_tolerance); rounds of trunk joints put on their limits at most; the factor a step shrinks
+// the squared error by short of which it counts as slow, and the slow steps let through (a weak direction, or
+// targets no trunk meets); the damping of the first step, per unit of a joint's give (m^2: 1e-5 is small beside
+// the normal matrix's useful eigenvalues, 1e-3 to 1e-1, and tames the weak ones), divided by kExactDampingRaise
+// after each step down to kExactDampingFloor and multiplied by it, at most kExactRetries times, for a step that
+// does not lower the error.
+const int kExactIterations = 12;
+const int kExactRounds = 3;
+const double kExactContraction = 0.05;
+const int kExactSlowSteps = 4;
+const double kExactDamping = 1e-5;
+const double kExactDampingRaise = 100.0;
+const double kExactDampingFloor = 1e-12;
+const int kExactRetries = 2;
 
 // Fixed-capacity Eigen types: no heap allocation inside the iterations.
 const int kMaxRows = 3 * 5 + 2 * 6 + 2 * 4;
@@ -47,6 +62,10 @@ using Residual = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1>;
 using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, kTrunkVars, 0, kMaxRows, kTrunkVars>;
 using Normal = Eigen::Matrix<double, kTrunkVars, kTrunkVars>;
 using Step = Eigen::Matrix<double, kTrunkVars, 1>;
+// The features' rows alone (meetExactly()).
+const int kMaxFeatureRows = 3 * 5;
+using FeatureJacobian = Eigen::Matrix<double, Eigen::Dynamic, kTrunkVars, 0, kMaxFeatureRows, kTrunkVars>;
+using FeatureNormal = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxFeatureRows, kMaxFeatureRows>;
 
 // Which trunk joints a band of the Jacobian's rows (a feature's three, a limit's two) depends on: most blocks of the
 // Jacobian are zero (a hip hangs from the pelvis alone), and the normal equations skip them.
@@ -242,10 +261,28 @@ struct TrunkProblem
         return r.squaredNorm();
     }
 
+    //! The features' rows alone (what meetExactly() solves): @p r holds featureRows() values.
+    double featureResidual(const Kin& kin, Residual& r) const
+    {
+        r.resize(featureRows());
+        for (size_t i = 0; i < rows.size(); ++i)
+            r.segment<3>(3 * (int)i) = featurePosition(model.table, kin, rows[i]) - targets.p[rows[i]];
+        return r.squaredNorm();
+    }
+
     //! Fills @p J and its non-zero bands; returns how many bands.
     int jacobian(const PoseQ& pose, const Kin& kin, const Residual& r, Jacobian& J, RowBands& bands) const
     {
         J.resize(size(), kTrunkVars);  // only the bands' blocks are written, and read
+        int band_count = featureJacobian(kin, J, bands);
+        limitJacobian(pose, kin, r, J, bands, band_count);
+        return band_count;
+    }
+
+    //! The features' rows of @p J (sized by the caller) and their bands; returns how many bands.
+    template <typename Matrix>
+    int featureJacobian(const Kin& kin, Matrix& J, RowBands& bands) const
+    {
         int band_count = 0;
         // d p / d(world rotation at joint j) = -[p - p_j]x, for every joint the feature hangs from.
         for (size_t i = 0; i < rows.size(); ++i)
@@ -262,9 +299,16 @@ struct TrunkProblem
                 const Vec3 l = p - kin.p[j];
                 Mat3 cross;
                 cross << 0, l.z(), -l.y(), -l.z(), 0, l.x(), l.y(), -l.x(), 0;
-                J.block<3, 3>(3 * (int)i, 3 * v) = cross;
+                J.template block<3, 3>(3 * (int)i, 3 * v) = cross;
             }
         }
+        return band_count;
+    }
+
+    // The limit rows of @p J, with their bands appended after @p band_count.
+    void limitJacobian(const PoseQ& pose, const Kin& kin, const Residual& r, Jacobian& J, RowBands& bands,
+                       int& band_count) const
+    {
         // Limit rows by forward differences. A trunk joint's rows depend on its own rotation only; an implied
         // limb's on the world rotation of its parent, which a world-frame delta at any ancestor turns alike.
         const double h = 1e-7;
@@ -299,7 +343,6 @@ struct TrunkProblem
             }
             row += 2;
         }
-        return band_count;
     }
 
     void apply(const Step& delta, const Kin& kin, PoseQ& pose) const
@@ -382,6 +425,151 @@ double levenbergMarquardt(const TrunkProblem& problem, int max_iterations, PoseQ
             break;
     }
     return cost;
+}
+
+// Newton's method for the under-determined features, from (pose, kin): each step the least-norm one in the metric
+// of the LM's damping weights (@p give: per joint a 3x3 block, the inverse of its stiffness; zero holds a joint where
+// it is), damped a little. It converges in four or five steps where the LM's damping, decaying from 1e-3, takes ten.
+// False when the steps do not reach trunk_tolerance (see the kExact constants).
+bool newtonSteps(const TrunkProblem& problem, const std::array<Mat3, kTrunkCount>& give, PoseQ& pose, Kin& kin)
+{
+    const double tol2 = problem.model.params.trunk_tolerance * problem.model.params.trunk_tolerance;
+    Residual r;
+    FeatureJacobian J;
+    RowBands bands;
+    double cost = problem.featureResidual(kin, r);
+    double damping = kExactDamping;
+    int slow_steps = 0;
+    for (int it = 0; cost > tol2; ++it)
+    {
+        if (it == kExactIterations)
+            return false;
+        J.resize(problem.featureRows(), kTrunkVars);
+        const int features = problem.featureJacobian(kin, J, bands);
+        // delta = -G J^T (J G J^T + damping)^-1 r, G = diag(give): the least-norm form of the damped normal
+        // equations (J^T J + damping G^-1) delta = -J^T r, through a system as small as the features' rows, its
+        // blocks summed from the Jacobian's non-zero 3x3 blocks alone.
+        FeatureNormal M(3 * features, 3 * features);
+        for (int a = 0; a < features; ++a)
+        {
+            for (int b = a; b < features; ++b)
+            {
+                Mat3 block = Mat3::Zero();
+                const unsigned both = bands[a].joints & bands[b].joints;
+                for (int v = 0; v < kTrunkCount; ++v)
+                    if (both >> v & 1u)
+                        block += J.block<3, 3>(3 * a, 3 * v) * give[v] * J.block<3, 3>(3 * b, 3 * v).transpose();
+                M.block<3, 3>(3 * a, 3 * b) = block;
+                M.block<3, 3>(3 * b, 3 * a) = block.transpose();
+            }
+        }
+        // A step that does not lower the error went far along a weak direction: tried again from where it
+        // started with more damping, a few times before giving up.
+        for (int attempt = 0;; ++attempt)
+        {
+            FeatureNormal Md = M;
+            Md.diagonal().array() += damping;
+            const Eigen::LLT<FeatureNormal> llt(Md);
+            const Residual y = llt.solve(r);
+            Step delta = Step::Zero();
+            for (int a = 0; a < features; ++a)
+                for (int v = 0; v < kTrunkCount; ++v)
+                    if (bands[a].joints >> v & 1u)
+                        delta.segment<3>(3 * v) -=
+                            give[v] * J.block<3, 3>(3 * a, 3 * v).transpose() * y.segment<3>(3 * a);
+            if (llt.info() != Eigen::Success || !delta.allFinite())
+                return false;
+            PoseQ candidate = pose;
+            problem.apply(delta, kin, candidate);
+            Kin candidate_kin = kin;
+            trunkForward(problem.model.table, candidate, candidate_kin);
+            Residual candidate_r;
+            const double c = problem.featureResidual(candidate_kin, candidate_r);
+            if (c < cost)
+            {
+                // A step that shrinks the error but little is along a weak direction, or a sign of targets no
+                // trunk meets exactly: a few are let through.
+                if (!(c < kExactContraction * cost) && ++slow_steps > kExactSlowSteps)
+                    return false;
+                pose = candidate;
+                kin = candidate_kin;
+                r = candidate_r;
+                cost = c;
+                damping = std::max(damping / kExactDampingRaise, kExactDampingFloor);
+                break;
+            }
+            if (attempt == kExactRetries)
+                return false;
+            damping *= kExactDampingRaise;
+        }
+    }
+    return true;
+}
+
+bool withinLimit(const JointLimit& limit, const Quat& q, bool with_twist)
+{
+    return limitRows(limit, q, with_twist, 1.0).isZero();
+}
+
+/* Targets a body meets exactly (the features of a posed skeleton, as retargeting, a round trip or a user's own
+skeleton give), by newtonSteps() from the warm start; a trunk joint the answer takes past its limits is then put on them and held there
+(an active set), and the others meet the targets again. Returns false, leaving @p pose and @p kin wherever it
+stopped, when the steps do not converge, more joints than kExactRounds allow need holding, or a limb root the marked
+limbs imply is left outside its limits; solveTrunk() then solves from the warm start as if this had not run. */
+bool meetExactly(const TrunkProblem& problem, const std::vector<ImpliedLimb>& limbs, PoseQ& pose, Kin& kin)
+{
+    const std::vector<JointLimit>& limits = problem.model.limits;
+    const Targets& targets = problem.targets;
+    const double tol2 = problem.model.params.trunk_tolerance * problem.model.params.trunk_tolerance;
+    std::array<Mat3, kTrunkCount> give;
+    for (int v = 0; v < kTrunkCount; ++v)
+        give[v] = Mat3::Identity() / kTrunkStiffness[v];
+    // Both hips fix the pelvis but for its tilt about them, and solveTrunk() turned the hip axis onto theirs: hips
+    // met so leave the steps the head and shoulders, the pelvis turning about the hip axis alone (its offsets to
+    // the hips lie on that axis); hips not met are targets no trunk meets exactly.
+    TrunkProblem upper = problem;
+    if (targets.has[FEATURE_L_HIP] && targets.has[FEATURE_R_HIP])
+    {
+        double hips = 0;
+        for (int f : {FEATURE_L_HIP, FEATURE_R_HIP})
+            hips += (featurePosition(problem.model.table, kin, f) - targets.p[f]).squaredNorm();
+        if (hips > tol2)
+            return false;
+        const Vec3 across = targets.p[FEATURE_R_HIP] - targets.p[FEATURE_L_HIP];
+        if (across.norm() < 1e-9)
+            return false;
+        const Vec3 axis = across.normalized();
+        give[0] = axis * axis.transpose() / kTrunkStiffness[0];
+        upper.rows.clear();
+        for (int f : problem.rows)
+            if (f != FEATURE_L_HIP && f != FEATURE_R_HIP)
+                upper.rows.push_back(f);
+    }
+    for (int round = 0; round < kExactRounds; ++round)
+    {
+        if (!newtonSteps(upper, give, pose, kin))
+            return false;
+        bool held_more = false;
+        for (int v = 1; v < kTrunkCount; ++v)
+        {
+            const int j = kTrunkJoints[v];
+            if (!withinLimit(limits[j], pose.q[j], true))
+            {
+                pose.q[j] = toQuat(limits[j].project(fromQuat(pose.q[j])));
+                give[v].setZero();
+                held_more = true;
+            }
+        }
+        if (!held_more)
+        {
+            for (const ImpliedLimb& l : limbs)
+                if (!withinLimit(limits[l.root], problem.impliedLocal(kin, l, Vec3::Zero()), l.twist_defined))
+                    return false;
+            return problem.featureCost(kin) <= tol2;
+        }
+        trunkForward(problem.model.table, pose, kin);
+    }
+    return false;
 }
 
 // The starts other than the warm start `pose` (with `kin` its forward kinematics): the thorax turned in closed form
@@ -555,6 +743,18 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
             l.twist_defined = false;
         }
         limbs.push_back(l);
+    }
+    // Targets a body meets exactly are met by Newton's steps; the others (every target lifted from noisy marks: the
+    // hips farther apart or closer than the body's) by the phases below from the warm start, as if this had not run.
+    {
+        PoseQ exact = pose;
+        Kin exact_kin = kin;
+        if (meetExactly(problem, limbs, exact, exact_kin))
+        {
+            pose = exact;
+            kin = exact_kin;
+            return;
+        }
     }
     const double tol2 = model.params.trunk_tolerance * model.params.trunk_tolerance;
     // The three phases from one start; returns the final squared residual.
