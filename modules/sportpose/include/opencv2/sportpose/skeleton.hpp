@@ -26,9 +26,10 @@ The five rules of @cite Unzueta2014, chains in the order trunk, left leg, left a
    otherwise the nearest reachable point along the same direction;
 5. elbows and knees choose the swivel angle of their limb (the paper's Fig. 5), restricted to the interval in
    which the shoulder/hip stays inside its limits and the elbow/knee above the floor.
-The trunk (root orientation, spine, clavicles) is one small damped least-squares problem over the hips, head and
-shoulders, because the twist of the spine is observed only through the shoulders; every iterate is projected
-into the joint limits. The floor: no floor point (BodyKinematics::floor_points) below Z = 0; a wrist or ankle
+The trunk (root orientation, spine, clavicles) is solved as one over the hips, head and shoulders, because the
+twist of the spine is observed only through the shoulders: targets a body meets exactly by Newton's least-norm
+steps (a joint they would take past its limits held on them), the others by a small damped least-squares problem
+whose iterates are projected into the joint limits. The floor: no floor point (BodyKinematics::floor_points) below Z = 0; a wrist or ankle
 whose limb would go through the floor is raised and its limb solved again, and whatever still lies below (a
 trunk pushed into the floor) lifts the whole body. A missing (occluded) feature leaves its part of the body as
 in the initial pose. The result is always finite and feasible.
