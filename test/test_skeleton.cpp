@@ -308,6 +308,24 @@ TEST(Sportpose_ConstrainedIK, trunkRestartsFindWhatAColdStartMisses)
     EXPECT_GE(far_without, far);
 }
 
+namespace {
+
+// A smooth path of feasible poses from a (t = 0) to b (t = 1): per-joint interpolation of the swing-twist
+// coordinates, the root interpolated and raised to keep the body 1 cm above the floor.
+BodyPose pathPose(const BodyDimensions& body, const JointLimits& limits, const BodyPose& a, const BodyPose& b,
+                  double t)
+{
+    BodyPose p = a;
+    p.root_position = (1 - t) * a.root_position + t * b.root_position;
+    for (int j = 1; j < JOINT_COUNT; ++j)
+        p.setRotation(j, limits.joints[j].compose((1 - t) * limits.joints[j].decompose(a.rotation(j)) +
+                                                   t * limits.joints[j].decompose(b.rotation(j))));
+    p.root_position[2] += std::max(0.0, 0.01 - lowest(body, p));
+    return p;
+}
+
+}  // namespace
+
 TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryIsExact)
 {
     const BodyDimensions body;
@@ -319,15 +337,7 @@ TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryIsExact)
     BodyPose previous = a;
     for (int k = 0; k <= 20; ++k)
     {
-        // A smooth path of feasible poses: per-joint interpolation of the swing-twist coordinates.
-        const double t = k / 20.0;
-        BodyPose p = a;
-        p.root_position = (1 - t) * a.root_position + t * b.root_position;
-        for (int j = 1; j < JOINT_COUNT; ++j)
-            p.setRotation(j, limits.joints[j].compose((1 - t) * limits.joints[j].decompose(a.rotation(j)) +
-                                                       t * limits.joints[j].decompose(b.rotation(j))));
-        p.root_position[2] += std::max(0.0, 0.01 - lowest(body, p));
-        const std::vector<Vec3d> f = posingFeatures(body, p);
+        const std::vector<Vec3d> f = posingFeatures(body, pathPose(body, limits, a, b, k / 20.0));
         previous = ik->solve(f, noArray(), previous);
         EXPECT_LT(maxFeatureError(posingFeatures(body, previous), f), 1e-9) << "step " << k;
         EXPECT_TRUE(limits.isFeasible(previous));
@@ -350,14 +360,7 @@ TEST(Sportpose_ConstrainedIK, warmStartOnATrajectoryOverTheWholeRangesIsExact)
         BodyPose previous = a;
         for (int k = 0; k <= 20; ++k, ++steps)
         {
-            const double t = k / 20.0;
-            BodyPose p = a;
-            p.root_position = (1 - t) * a.root_position + t * b.root_position;
-            for (int j = 1; j < JOINT_COUNT; ++j)
-                p.setRotation(j, limits.joints[j].compose((1 - t) * limits.joints[j].decompose(a.rotation(j)) +
-                                                           t * limits.joints[j].decompose(b.rotation(j))));
-            p.root_position[2] += std::max(0.0, 0.01 - lowest(body, p));
-            const std::vector<Vec3d> f = posingFeatures(body, p);
+            const std::vector<Vec3d> f = posingFeatures(body, pathPose(body, limits, a, b, k / 20.0));
             previous = ik->solve(f, noArray(), previous);
             EXPECT_TRUE(limits.isFeasible(previous, 1e-9)) << "path " << path << " step " << k;
             exact += maxFeatureError(posingFeatures(body, previous), f) < 1e-9 ? 1 : 0;
