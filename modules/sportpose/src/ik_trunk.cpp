@@ -744,8 +744,9 @@ void solveTrunk(const IKModel& model, const Targets& targets, PoseQ& pose, Kin& 
         }
         limbs.push_back(l);
     }
-    // Targets a body meets exactly are met by Newton's steps; the others (every target lifted from noisy marks: the
-    // hips farther apart or closer than the body's) by the phases below from the warm start, as if this had not run.
+    // Targets a body meets exactly are met by Newton's steps; the others (targets lifted from noisy marks: the hips
+    // farther apart or closer than the body's), and those on which the steps stall, by the phases below from the
+    // warm start, as if this had not run.
     {
         PoseQ exact = pose;
         Kin exact_kin = kin;
