@@ -40,13 +40,13 @@ const double kBodyLike = 0.03;
 const size_t kFinishedStarts = 3;
 // Joint-limit avoidance in the damping: a joint stiffens as it uses up its range.
 const double kAvoidance = 300.0;
-// meetExactly(), Newton's method on targets a body meets exactly: steps at most (from a warm start on a smooth motion
-// four or five reach trunk_tolerance); rounds of trunk joints put on their limits at most; the factor a step shrinks
-// the squared error by short of which it counts as slow, and the slow steps let through (a weak direction, or
-// targets no trunk meets); the damping of the first step, per unit of a joint's give (m^2: 1e-5 is small beside
-// the normal matrix's useful eigenvalues, 1e-3 to 1e-1, and tames the weak ones), divided by kExactDampingRaise
-// after each step down to kExactDampingFloor and multiplied by it, at most kExactRetries times, for a step that
-// does not lower the error.
+// meetExactly(), Newton's method on targets a body meets exactly: steps at most (from a warm start on a smooth
+// motion four or five reach trunk_tolerance); rounds of trunk joints put on their limits at most; the factor a step
+// shrinks the squared error by short of which it counts as slow, and the slow steps let through (a weak direction,
+// or targets no trunk meets); the damping of the first step, added to the diagonal of the rows' system J G J^T
+// (m^2: 1e-5 is small beside that system's useful eigenvalues, 1e-3 to 1e-1, and tames the weak ones), divided by
+// kExactDampingRaise after each step down to kExactDampingFloor and multiplied by it, at most kExactRetries times,
+// for a step that does not lower the error.
 const int kExactIterations = 12;
 const int kExactRounds = 3;
 const double kExactContraction = 0.05;
@@ -512,8 +512,8 @@ bool withinLimit(const JointLimit& limit, const Quat& q, bool with_twist)
 }
 
 /* Targets a body meets exactly (the features of a posed skeleton, as retargeting, a round trip or a user's own
-skeleton give), by newtonSteps() from the warm start; a trunk joint the answer takes past its limits is then put on them and held there
-(an active set), and the others meet the targets again. Returns false, leaving @p pose and @p kin wherever it
+skeleton give), by newtonSteps() from the warm start; a trunk joint the answer takes past its limits is then put on
+them and held there (an active set), and the others meet the targets again. Returns false, leaving @p pose and @p kin wherever it
 stopped, when the steps do not converge, more joints than kExactRounds allow need holding, or a limb root the marked
 limbs imply is left outside its limits; solveTrunk() then solves from the warm start as if this had not run. */
 bool meetExactly(const TrunkProblem& problem, const std::vector<ImpliedLimb>& limbs, PoseQ& pose, Kin& kin)
