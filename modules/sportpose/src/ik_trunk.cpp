@@ -513,9 +513,10 @@ bool withinLimit(const JointLimit& limit, const Quat& q, bool with_twist)
 
 /* Targets a body meets exactly (the features of a posed skeleton, as retargeting, a round trip or a user's own
 skeleton give), by newtonSteps() from the warm start; a trunk joint the answer takes past its limits is then put on
-them and held there (an active set), and the others meet the targets again. Returns false, leaving @p pose and @p kin wherever it
-stopped, when the steps do not converge, more joints than kExactRounds allow need holding, or a limb root the marked
-limbs imply is left outside its limits; solveTrunk() then solves from the warm start as if this had not run. */
+them and held there (an active set), and the others meet the targets again. Returns false, leaving @p pose and
+@p kin wherever it stopped, when the hips are not met, the steps do not converge, more joints than kExactRounds allow
+need holding, or a limb root the marked limbs imply is left outside its limits; solveTrunk() then solves from the
+warm start as if this had not run. */
 bool meetExactly(const TrunkProblem& problem, const std::vector<ImpliedLimb>& limbs, PoseQ& pose, Kin& kin)
 {
     const std::vector<JointLimit>& limits = problem.model.limits;
