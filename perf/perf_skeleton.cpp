@@ -127,6 +127,10 @@ void BM_ConstrainedIK_FullBody(benchmark::State& state)
     solveAlongTrajectory(state, *ConstrainedIKSkeleton::create(tr.body, tr.limits), tr.features);
 }
 BENCHMARK(BM_ConstrainedIK_FullBody)->Unit(benchmark::kMicrosecond);
+// The same over exactly four passes of the trajectory: the count to compare under callgrind, where the iterations
+// Google Benchmark picks cover the trajectory unevenly (its poses do not cost alike).
+BENCHMARK(BM_ConstrainedIK_FullBody)->Name("BM_ConstrainedIK_FullBody_800Solves")->Iterations(800)
+    ->Unit(benchmark::kMicrosecond);
 
 // The same trajectory with 1 cm of Gaussian noise on every target, as PlayerFitter's targets lifted from noisy
 // marks are: no solve is exact, so with the default (Params::trunk_restart_above 0) every trunk solve restarts from
