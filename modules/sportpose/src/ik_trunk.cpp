@@ -470,6 +470,8 @@ bool newtonSteps(const TrunkProblem& problem, const std::array<Mat3, kTrunkCount
             FeatureNormal Md = M;
             Md.diagonal().array() += damping;
             const Eigen::LLT<FeatureNormal> llt(Md);
+            if (llt.info() != Eigen::Success)
+                return false;
             const Residual y = llt.solve(r);
             Step delta = Step::Zero();
             for (int a = 0; a < features; ++a)
@@ -477,7 +479,7 @@ bool newtonSteps(const TrunkProblem& problem, const std::array<Mat3, kTrunkCount
                     if (bands[a].joints >> v & 1u)
                         delta.segment<3>(3 * v) -=
                             give[v] * J.block<3, 3>(3 * a, 3 * v).transpose() * y.segment<3>(3 * a);
-            if (llt.info() != Eigen::Success || !delta.allFinite())
+            if (!delta.allFinite())
                 return false;
             PoseQ candidate = pose;
             problem.apply(delta, kin, candidate);
@@ -506,7 +508,9 @@ bool newtonSteps(const TrunkProblem& problem, const std::array<Mat3, kTrunkCount
     return true;
 }
 
-bool withinLimit(const JointLimit& limit, const Quat& q, bool with_twist)
+// Is a limb root the marked limbs imply within its limits (its twist only where the limb's bend defines it)? The
+// test of the LM's projected phase, whose rows count a true overuse alone.
+bool impliedWithinLimit(const JointLimit& limit, const Quat& q, bool with_twist)
 {
     return limitRows(limit, q, with_twist, 1.0).isZero();
 }
@@ -554,7 +558,8 @@ bool meetExactly(const TrunkProblem& problem, const std::vector<ImpliedLimb>& li
         for (int v = 1; v < kTrunkCount; ++v)
         {
             const int j = kTrunkJoints[v];
-            if (!withinLimit(limits[j], pose.q[j], true))
+            // The test project() makes: a joint it would move is put on its limits, one it leaves is kept.
+            if (!limits[j].isFeasible(fromQuat(pose.q[j]), 1e-12))
             {
                 pose.q[j] = toQuat(limits[j].project(fromQuat(pose.q[j])));
                 give[v].setZero();
@@ -564,7 +569,7 @@ bool meetExactly(const TrunkProblem& problem, const std::vector<ImpliedLimb>& li
         if (!held_more)
         {
             for (const ImpliedLimb& l : limbs)
-                if (!withinLimit(limits[l.root], problem.impliedLocal(kin, l, Vec3::Zero()), l.twist_defined))
+                if (!impliedWithinLimit(limits[l.root], problem.impliedLocal(kin, l, Vec3::Zero()), l.twist_defined))
                     return false;
             return problem.featureCost(kin) <= tol2;
         }
